@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(morphogrid VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(MG_WERROR "Treat warnings as errors (CI)" OFF)
+option(MG_ENABLE_ASSERTS "Enable MG_ASSERT programmer-error checks" ON)
+option(MG_BUILD_TESTS "Build the test suite" ON)
+option(MG_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(MG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(MgHelpers)
+
+# Determinism contract (ARCHITECTURE.md): no -ffast-math, no -march=native.
+# Guard against them arriving through the environment.
+foreach(flag_var CMAKE_CXX_FLAGS CMAKE_C_FLAGS)
+  if("${${flag_var}}" MATCHES "fast-math|march=native|Ofast")
+    message(FATAL_ERROR "${flag_var} contains a flag that breaks bit-identical evaluation: ${${flag_var}}")
+  endif()
+endforeach()
+
+if(MG_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+
+add_subdirectory(proto)
+add_subdirectory(worker)
+add_subdirectory(coordinator)
+add_subdirectory(cli)
+
+if(MG_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(MG_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

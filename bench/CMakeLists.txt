@@ -1,0 +1,10 @@
+# Google Benchmark programs; run with --benchmark_format=json.
+file(GLOB MG_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+foreach(src ${MG_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE mg_coordinator mg_worker mg_proto benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE MG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  mg_target_warnings(${name})
+endforeach()

@@ -1,0 +1,7 @@
+# cli: the one user-facing binary, thin over the libraries.
+file(GLOB MG_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_executable(morphogrid ${MG_CLI_SOURCES})
+target_include_directories(morphogrid PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(morphogrid PRIVATE mg_coordinator mg_worker mg_proto
+                      CLI11::CLI11 nlohmann_json::nlohmann_json)
+mg_target_warnings(morphogrid)

@@ -1,0 +1,30 @@
+// The subcommands of `morphogrid`. Each cmd_*.cc adds one subcommand with
+// its options and a run function; main() parses and runs the chosen one.
+//
+// Exit statuses (docs/cli.md): 0 done, 1 failed at run time, 2 bad input
+// (command line, genome, topology, unknown id).
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace mg::cli {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;
+inline constexpr int kExitBadInput = 2;
+
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+using CommandList = std::vector<Command>;
+
+// One per cmd_*.cc.
+void add_random_genome_command(CLI::App& app, CommandList& commands);
+void add_eval_command(CLI::App& app, CommandList& commands);
+
+}  // namespace mg::cli

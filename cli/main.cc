@@ -1,0 +1,26 @@
+// morphogrid: the command-line entry point. Each subcommand lives in its own
+// cmd_*.cc; this file parses the command line and runs the chosen one.
+#include <CLI/CLI.hpp>
+
+#include "cli/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"morphogrid: evolve embodied virtual creatures in tiered Training Grounds"};
+  app.set_version_flag("--version", "morphogrid 0.1.0");
+  app.require_subcommand(1);
+
+  mg::cli::CommandList commands;
+  mg::cli::add_random_genome_command(app, commands);
+  mg::cli::add_eval_command(app, commands);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);  // prints help or the usage error
+    return rc == 0 ? mg::cli::kExitOk : mg::cli::kExitBadInput;
+  }
+  for (const auto& command : commands) {
+    if (command.app->parsed()) return command.run();
+  }
+  return mg::cli::kExitBadInput;
+}

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Installs morphogrid's build and run dependencies from Debian's packages.
+# Idempotent: asks apt only for what is missing. Needs root (or sudo).
+set -euo pipefail
+
+PACKAGES=(
+  cmake ninja-build g++ pkg-config
+  libode-dev                 # physics
+  cyclonedds-dev cyclonedds-tools  # DDS transport (C API, idlc)
+  libeigen3-dev              # small vector algebra in the worker
+  libsqlite3-dev sqlite3     # the store
+  libgtest-dev libgmock-dev  # tests
+  libbenchmark-dev           # bench/
+  libcli11-dev               # command line
+  nlohmann-json3-dev         # genome JSON form, --json output
+  libtomlplusplus-dev        # topology files
+  libxxhash-dev              # content digests (XXH3-128)
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if ((${#missing[@]})); then
+  SUDO=""
+  [[ $(id -u) -eq 0 ]] || SUDO="sudo"
+  echo "deps: installing ${missing[*]}"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

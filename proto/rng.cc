@@ -1,0 +1,89 @@
+#include "proto/rng.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "proto/assert.h"
+
+namespace mg {
+namespace {
+
+constexpr std::uint64_t kGamma = 0x9e3779b97f4a7c15ULL;
+
+std::uint64_t mix64(std::uint64_t z) {
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+std::uint64_t absorb(std::uint64_t h, std::uint64_t part) {
+  return mix64(h ^ mix64(part + kGamma));
+}
+
+}  // namespace
+
+std::uint64_t Rng::derive(std::uint64_t parent, std::initializer_list<std::uint64_t> parts) {
+  std::uint64_t h = mix64(parent ^ 0x6d6f7270686f6772ULL);  // "morphogr"
+  for (std::uint64_t p : parts) h = absorb(h, p);
+  return absorb(h, parts.size());
+}
+
+std::uint64_t Rng::derive(std::uint64_t parent, std::string_view purpose,
+                          std::initializer_list<std::uint64_t> parts) {
+  // FNV-1a over the purpose name, then the numeric parts.
+  std::uint64_t name = 0xcbf29ce484222325ULL;
+  for (unsigned char c : purpose) name = (name ^ c) * 0x100000001b3ULL;
+  std::uint64_t h = absorb(mix64(parent ^ 0x6d6f7270686f6772ULL), name);
+  for (std::uint64_t p : parts) h = absorb(h, p);
+  return absorb(h, parts.size());
+}
+
+std::uint64_t Rng::next_u64() {
+  const std::uint64_t n = state_.counter++;
+  return mix64(state_.key + (n + 1) * kGamma);
+}
+
+double Rng::uniform() {
+  return static_cast<double>(next_u64() >> 11) * 0x1.0p-53;
+}
+
+double Rng::uniform(double lo, double hi) {
+  MG_ASSERT(lo <= hi, "uniform(lo, hi) with lo > hi");
+  return lo + (hi - lo) * uniform();
+}
+
+std::uint64_t Rng::below(std::uint64_t n) {
+  MG_ASSERT(n > 0, "below(0)");
+  // Lemire's nearly divisionless method with rejection.
+  unsigned __int128 m = static_cast<unsigned __int128>(next_u64()) * n;
+  auto low = static_cast<std::uint64_t>(m);
+  if (low < n) {
+    const std::uint64_t threshold = (0 - n) % n;
+    while (low < threshold) {
+      m = static_cast<unsigned __int128>(next_u64()) * n;
+      low = static_cast<std::uint64_t>(m);
+    }
+  }
+  return static_cast<std::uint64_t>(m >> 64);
+}
+
+int Rng::range(int lo, int hi) {
+  MG_ASSERT(lo <= hi, "range(lo, hi) with lo > hi");
+  const auto span = static_cast<std::uint64_t>(static_cast<std::int64_t>(hi) - lo) + 1;
+  return static_cast<int>(lo + static_cast<std::int64_t>(below(span)));
+}
+
+double Rng::normal() {
+  // 1 - uniform() is in (0, 1], so the logarithm is finite.
+  const double u1 = 1.0 - uniform();
+  const double u2 = uniform();
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+}
+
+bool Rng::bernoulli(double p) {
+  if (p <= 0.0) return false;
+  if (p >= 1.0) return true;
+  return uniform() < p;
+}
+
+}  // namespace mg

@@ -1,0 +1,72 @@
+// What an evaluation simulates: the task (SPEC.md section 4) and the physics
+// settings (section 3). Plain settings structs with defaults and units; the
+// worker turns them into an ODE world. Both travel on the wire with every
+// batch, so an evaluation is a pure function of (genome, TaskSpec,
+// PhysicsSettings, environment seed).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string_view>
+
+namespace mg::proto {
+
+enum class TaskKind : std::uint8_t { kWalk = 0, kJump = 1, kLight = 2 };
+
+// "walk", "jump", "light".
+std::string_view task_name(TaskKind kind);
+std::optional<TaskKind> parse_task(std::string_view name);
+
+struct LightSpec {
+  double start_distance_m = 10.0;  // D0: distance from the settled root at measurement start
+  double height_m = 0.0;           // light height above the ground plane
+  double sensing_radius_m = 20.0;  // r in d_n = min(1, log(d + 1) / log(r)); > 1
+  bool angles_beyond_radius = true;  // whether sva/svd report direction beyond r
+  double relocation_period_s = 0.0;  // > 0: move the light to a new bearing every period (off: 0)
+};
+
+struct SettleSpec {
+  double min_s = 0.5;              // always settle at least this long
+  double max_s = 3.0;              // and at most this long
+  double rest_speed = 0.05;        // root linear speed [m/s] counted as rest
+  double rest_angular_speed = 0.2; // root angular speed [rad/s] counted as rest
+  double rest_time_s = 0.2;        // rest must hold this long to end settling
+};
+
+struct TaskSpec {
+  TaskKind kind = TaskKind::kWalk;
+  double eval_seconds = 10.0;  // measured simulated time after settling
+  SettleSpec settle;
+  LightSpec light;             // used only by kLight; no light exists otherwise
+};
+
+enum class Stepper : std::uint8_t {
+  kAuto = 0,       // dWorldStep up to auto_quickstep_bodies bodies, QuickStep above
+  kStep = 1,       // dWorldStep (exact LCP; never reads ODE's random seed)
+  kQuickStep = 2,  // dWorldQuickStep (iterative; ODE's seed reset per evaluation)
+};
+
+struct PhysicsSettings {
+  double dt_s = 0.01;             // fixed time step
+  int control_period_steps = 1;   // physics steps per brain update
+  double gravity = 9.81;          // [m/s^2], along -z
+  double density = 1000.0;        // [kg/m^3] of every box
+  double friction = 1.0;          // Coulomb friction coefficient with the ground
+  double max_motor_speed = 5.0;   // [rad/s] at effector output +-1
+  // Maximum motor torque of a joint is strength * torque_scale * g * m * L,
+  // m the mass and L the longest edge of the part the joint moves: strength 1
+  // holds the part out horizontally torque_scale / 0.5 times over.
+  double torque_scale = 2.0;
+  Stepper stepper = Stepper::kAuto;
+  int auto_quickstep_bodies = 12;
+  int quickstep_iterations = 20;
+  double erp = 0.2;
+  double cfm = 1e-5;
+  double spawn_clearance_m = 0.05;  // lowest point of the body above the ground at spawn
+  // Exploit and explosion guards (SPEC.md sections 3-4), checked every step.
+  double max_body_speed = 30.0;           // [m/s] any body
+  double max_body_angular_speed = 100.0;  // [rad/s] any body
+  double max_anchor_separation_m = 0.1;   // hinge anchor drift between the two bodies
+};
+
+}  // namespace mg::proto

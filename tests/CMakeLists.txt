@@ -1,0 +1,7 @@
+# Tests mirror the sources. Every folder with a CMakeLists.txt registers its
+# tests with mg_add_test(... LABELS unit|integration|slow).
+file(GLOB_RECURSE MG_TEST_LISTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
+foreach(list_file ${MG_TEST_LISTS})
+  get_filename_component(dir ${list_file} DIRECTORY)
+  add_subdirectory(${dir})
+endforeach()

@@ -1,0 +1,42 @@
+// Evaluating one creature (SPEC.md sections 3-4): genome in, fitness out.
+//
+// evaluate() is a pure function of (genome, task, physics, env_seed): the
+// same inputs give a bit-identical EvalResult (state_digest included) in any
+// process, batch or order. It never throws and never ends the process on a
+// bad genome or an exploding creature: those become an invalid result with a
+// named failure.
+//
+// Sequence: validate and build the phenotype; create its own ODE world; drop
+// it from the fixed spawn pose and settle (motors holding still) until the
+// root rests (bounded by TaskSpec::settle); reset the brain's time; then run
+// eval_seconds of control steps (sense, brain step, effectors, physics step,
+// guards) while the task's fitness is accumulated.
+//
+// Thread rules: with a QuickStep world ODE's process-global random seed is
+// reset before each evaluation, so evaluate one creature at a time per
+// process (parallelism comes from processes, ARCHITECTURE.md).
+#pragma once
+
+#include <cstdint>
+#include <span>
+
+#include "proto/eval_result.h"
+#include "proto/genome/genome.h"
+#include "proto/genome/limits.h"
+#include "proto/task.h"
+
+namespace mg::worker {
+
+proto::EvalResult evaluate(const proto::Genome& genome, const proto::TaskSpec& task,
+                           const proto::PhysicsSettings& physics, std::uint64_t env_seed,
+                           const proto::GenomeBudget& budget = {});
+
+// Decodes the binary genome first; a genome that does not decode or validate
+// gives an invalid result with Failure::kInvalidGenome and the decoder's
+// message in `detail`.
+proto::EvalResult evaluate_encoded(std::span<const std::uint8_t> genome_bytes,
+                                   const proto::TaskSpec& task,
+                                   const proto::PhysicsSettings& physics, std::uint64_t env_seed,
+                                   const proto::GenomeBudget& budget = {});
+
+}  // namespace mg::worker
