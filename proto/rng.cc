@@ -1,6 +1,7 @@
 #include "proto/rng.h"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "proto/assert.h"
@@ -54,17 +55,12 @@ double Rng::uniform(double lo, double hi) {
 
 std::uint64_t Rng::below(std::uint64_t n) {
   MG_ASSERT(n > 0, "below(0)");
-  // Lemire's nearly divisionless method with rejection.
-  unsigned __int128 m = static_cast<unsigned __int128>(next_u64()) * n;
-  auto low = static_cast<std::uint64_t>(m);
-  if (low < n) {
-    const std::uint64_t threshold = (0 - n) % n;
-    while (low < threshold) {
-      m = static_cast<unsigned __int128>(next_u64()) * n;
-      low = static_cast<std::uint64_t>(m);
-    }
-  }
-  return static_cast<std::uint64_t>(m >> 64);
+  // Rejection sampling: draw from the largest multiple of n below 2^64.
+  const std::uint64_t limit = std::numeric_limits<std::uint64_t>::max() -
+                              std::numeric_limits<std::uint64_t>::max() % n;
+  std::uint64_t x = next_u64();
+  while (x >= limit) x = next_u64();
+  return x % n;
 }
 
 int Rng::range(int lo, int hi) {

@@ -49,7 +49,7 @@ class Rng {
   double uniform();
   // Uniform in [lo, hi). REQUIRES: lo <= hi.
   double uniform(double lo, double hi);
-  // Uniform integer in [0, n). REQUIRES: n > 0. Unbiased (Lemire's method).
+  // Uniform integer in [0, n). REQUIRES: n > 0. Unbiased (rejection sampling).
   std::uint64_t below(std::uint64_t n);
   // Uniform integer in [lo, hi] inclusive. REQUIRES: lo <= hi.
   int range(int lo, int hi);
