@@ -1,0 +1,29 @@
+#include "cli/io.h"
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <sstream>
+
+namespace mg::cli {
+
+Result<std::string> read_text_file(const std::string& path) {
+  if (path == "-") {
+    std::ostringstream buf;
+    buf << std::cin.rdbuf();
+    return buf.str();
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Status::not_found(path + ": cannot open: " + std::strerror(errno));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) return Status::io_error(path + ": read failed");
+  return text;
+}
+
+void print_error(const std::string& command, const std::string& message) {
+  std::cerr << "morphogrid " << command << ": " << message << "\n";
+}
+
+}  // namespace mg::cli
