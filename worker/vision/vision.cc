@@ -1,6 +1,9 @@
 #include "worker/vision/vision.h"
 
+#include <algorithm>
 #include <cmath>
+
+#include <Eigen/Geometry>
 
 #include "proto/assert.h"
 

@@ -1,0 +1,1 @@
+mg_add_test(vision_test SOURCES vision_test.cc DEPS mg_worker LABELS unit)
