@@ -1,5 +1,6 @@
 #include "proto/genome/unroll.h"
 
+#include <algorithm>
 #include <cstddef>
 #include <string>
 
@@ -7,6 +8,8 @@
 
 namespace mg::proto {
 namespace {
+
+constexpr int kReserveParts = 64;
 
 // One part on the current root-to-part path and the next link to try.
 struct Frame {
@@ -26,7 +29,8 @@ Result<std::vector<UnrolledPart>> unroll(const Genome& genome, int max_parts) {
   if (max_parts < 1) return budget_error(max_parts);
 
   std::vector<UnrolledPart> parts;
-  parts.reserve(static_cast<std::size_t>(max_parts));
+  // The budget may be large while the body is small: reserve a little only.
+  parts.reserve(static_cast<std::size_t>(std::min(max_parts, kReserveParts)));
   // on_path[n]: how many parts of node n lie on the path from the root to
   // the part on top of the stack (that part included).
   std::vector<int> on_path(genome.nodes.size(), 0);

@@ -2,6 +2,7 @@
 #include "proto/genome/unroll.h"
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -234,6 +235,14 @@ TEST(Unroll, ExponentialGraphAbortsWithinBudget) {
   r = unroll(g, 200'000);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.status().code(), Status::Code::kOverBudget);
+}
+
+TEST(Unroll, HugeBudgetOnSmallGraphCostsOnlyTheParts) {
+  Genome g = nodes_with_limits({2});
+  add_link(g, 0, 0);
+  auto r = unroll(g, std::numeric_limits<int>::max());
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r->size(), 2u);
 }
 
 TEST(Unroll, NonPositiveBudgetIsOverBudget) {
