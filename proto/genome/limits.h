@@ -32,6 +32,7 @@ inline constexpr double kMaxWeight = 5.0;    // |weight| <= kMaxWeight
 inline constexpr double kMaxBias = 5.0;      // |bias| <= kMaxBias
 inline constexpr double kMinFrequency = 0.05;  // oscillator [Hz]
 inline constexpr double kMaxFrequency = 5.0;
+inline constexpr double kMaxPhase = kMaxAngle;  // |phase| <= kMaxPhase [rad]
 
 struct GenomeBudget {
   int max_nodes = 12;             // nodes in the graph
