@@ -1,0 +1,161 @@
+#include "coordinator/evolution/vision_infusion.h"
+
+#include <algorithm>
+#include <cstddef>
+#include <map>
+
+#include "proto/genome/unroll.h"
+#include "proto/genome/validate.h"
+
+namespace mg::coordinator {
+namespace {
+
+using proto::NeuronKind;
+
+std::vector<std::uint16_t> valid_targets(const proto::Subnetwork& net) {
+  std::vector<std::uint16_t> t;
+  for (std::size_t i = 0; i < net.neurons.size(); ++i) {
+    if (!proto::is_sensor(net.neurons[i].kind)) t.push_back(static_cast<std::uint16_t>(i));
+  }
+  return t;
+}
+
+}  // namespace
+
+std::string VisionSet::to_string() const {
+  std::string s;
+  auto add = [&](bool on, const char* name) {
+    if (!on) return;
+    if (!s.empty()) s += ",";
+    s += name;
+  };
+  add(sva, "sva");
+  add(svd, "svd");
+  add(svaz, "svaz");
+  return s;
+}
+
+Result<VisionSet> parse_vision_list(std::string_view text) {
+  VisionSet set;
+  if (text.empty() || text == "none") return set;
+  std::size_t start = 0;
+  int item = 0;
+  while (start <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    const std::string_view name = text.substr(start, comma - start);
+    bool* slot = name == "sva" ? &set.sva : name == "svd" ? &set.svd : name == "svaz" ? &set.svaz : nullptr;
+    const std::string where = "vision[" + std::to_string(item) + "]";
+    if (slot == nullptr) {
+      return Status::invalid_argument(where + ": unknown vision neuron '" + std::string(name) +
+                                      "' (expected sva, svd or svaz)");
+    }
+    if (*slot) return Status::invalid_argument(where + ": '" + std::string(name) + "' given twice");
+    *slot = true;
+    start = comma + 1;
+    ++item;
+  }
+  return set;
+}
+
+Result<InfusionReport> infuse_vision(proto::Genome& genome, const VisionSet& vision,
+                                     Rng& topology_rng, Rng& weight_rng,
+                                     const proto::GenomeBudget& budget,
+                                     const InfusionSettings& settings) {
+  InfusionReport report;
+  if (vision.empty()) return report;
+  proto::Genome g = genome;
+  proto::Subnetwork& root = g.nodes[0].brain;
+
+  std::vector<NeuronKind> kinds;
+  if (vision.sva) kinds.push_back(NeuronKind::kVisionAlpha);
+  if (vision.svd) kinds.push_back(NeuronKind::kVisionSignedDistance);
+  if (vision.svaz) kinds.push_back(NeuronKind::kVisionBeta);
+  for (NeuronKind k : kinds) {
+    for (const proto::Neuron& n : root.neurons) {
+      if (n.kind == k) {
+        return Status::invalid_argument("nodes[0].brain: already has vision neuron kind " +
+                                        std::to_string(static_cast<int>(k)));
+      }
+    }
+  }
+  if (static_cast<int>(root.neurons.size() + kinds.size()) > budget.max_neurons_per_node) {
+    return Status::over_budget("nodes[0].brain.neurons: " + std::to_string(root.neurons.size()) +
+                               " + " + std::to_string(kinds.size()) +
+                               " vision neurons, more than " +
+                               std::to_string(budget.max_neurons_per_node) +
+                               " (budget max_neurons_per_node)");
+  }
+  Result<std::vector<proto::UnrolledPart>> unrolled = proto::unroll(g, budget.max_parts);
+  if (!unrolled.ok()) return unrolled.status();
+  const std::vector<proto::UnrolledPart>& parts = *unrolled;
+
+  const std::vector<std::uint16_t> root_targets = valid_targets(root);
+  const auto first_new = static_cast<std::uint16_t>(root.neurons.size());
+  for (NeuronKind k : kinds) {
+    proto::Neuron n;
+    n.kind = k;
+    report.neurons.push_back(static_cast<int>(root.neurons.size()));
+    root.neurons.push_back(n);
+  }
+
+  // Candidate links per receiving node, in a fixed order.
+  std::map<int, std::vector<proto::NeuralLink>> candidates;
+  for (int v : report.neurons) {
+    for (std::uint16_t t : root_targets) {
+      candidates[0].push_back({{proto::Scope::kLocal, 0, static_cast<std::uint16_t>(v)}, t, 0.0});
+    }
+  }
+  std::vector<int> children;
+  for (const proto::UnrolledPart& p : parts) {
+    if (p.parent == 0 && std::find(children.begin(), children.end(), p.node) == children.end()) {
+      children.push_back(p.node);
+    }
+  }
+  for (int c : children) {
+    bool only_root = true;
+    for (std::size_t i = 1; i < parts.size(); ++i) {
+      if (parts[i].node != c || parts[i].parent == 0) continue;
+      const int parent_node = parts[static_cast<std::size_t>(parts[i].parent)].node;
+      if (parent_node == 0 || g.nodes[static_cast<std::size_t>(parent_node)].brain.neurons.size() > first_new) {
+        only_root = false;
+        break;
+      }
+    }
+    if (!only_root) {
+      report.skipped_children.push_back(c);
+      continue;
+    }
+    report.linked_children.push_back(c);
+    for (int v : report.neurons) {
+      for (std::uint16_t t : valid_targets(g.nodes[static_cast<std::size_t>(c)].brain)) {
+        candidates[c].push_back({{proto::Scope::kParent, 0, static_cast<std::uint16_t>(v)}, t, 0.0});
+      }
+    }
+  }
+
+  for (auto& [node, links] : candidates) {
+    proto::Subnetwork& net = g.nodes[static_cast<std::size_t>(node)].brain;
+    const auto free_slots = static_cast<std::size_t>(
+        std::max(0, budget.max_links_per_subnetwork - static_cast<int>(net.links.size())));
+    std::vector<std::size_t> chosen(links.size());
+    for (std::size_t i = 0; i < chosen.size(); ++i) chosen[i] = i;
+    if (chosen.size() > free_slots) {
+      for (std::size_t i = 0; i < free_slots; ++i) {
+        std::swap(chosen[i], chosen[i + topology_rng.below(chosen.size() - i)]);
+      }
+      chosen.resize(free_slots);
+      std::sort(chosen.begin(), chosen.end());
+    }
+    for (std::size_t i : chosen) {
+      proto::NeuralLink l = links[i];
+      l.weight = weight_rng.uniform(-settings.weight_range, settings.weight_range);
+      net.links.push_back(l);
+      ++report.links;
+    }
+  }
+  MG_RETURN_IF_ERROR(proto::validate_genome(g, budget).with_context("vision infusion"));
+  genome = std::move(g);
+  return report;
+}
+
+}  // namespace mg::coordinator

@@ -1,0 +1,74 @@
+// Vision infusion (SPEC.md section 6): adds a chosen subset of the vision
+// neurons {sva, svd, svaz} to the root part's subnetwork and links each new
+// neuron, with random weights, to the valid neurons of the root part and of
+// the root's direct children, and to nothing else.
+//
+// Definitions:
+// - The new neurons are appended to nodes[0]'s subnetwork in the order sva,
+//   svd, svaz. Vision neurons are sensors: they take no inputs, so "linked
+//   to" means they feed the valid neurons, i.e. every non-sensor neuron
+//   (computational, oscillator, effector).
+// - Root: local links {local, new neuron} -> each valid neuron of nodes[0].
+// - Direct children: the parts grown directly from the root part (unrolled
+//   body). For each distinct node C among them, parent links
+//   {parent, new neuron} -> each valid neuron of C's subnetwork. Such a
+//   parent reference also acts in every other part grown from C; C is left
+//   out (reported in `skipped_children`) unless in every such part the
+//   reference is inert (its parent part's node has fewer neurons than the
+//   new neuron's index, and is not the root node) so the link reaches the
+//   root's neuron only.
+// - Link budget: where a subnetwork has fewer free link slots than new
+//   links, a subset is drawn from `topology_rng`; the weights are drawn from
+//   `weight_rng`, uniform in +-weight_range. Clones of one seed infused with
+//   copies of one topology stream and different weight streams therefore
+//   share morphology and network topology and differ only in weights.
+//
+// Errors (the genome is left unchanged): a chosen kind already present in
+// the root (kInvalidArgument); the root's neurons over max_neurons_per_node
+// or the result over another budget (kOverBudget).
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "proto/genome/genome.h"
+#include "proto/genome/limits.h"
+#include "proto/rng.h"
+#include "proto/status.h"
+
+namespace mg::coordinator {
+
+struct VisionSet {
+  bool sva = false;
+  bool svd = false;
+  bool svaz = false;
+  bool empty() const { return !sva && !svd && !svaz; }
+  int count() const { return int{sva} + int{svd} + int{svaz}; }
+  // "sva,svd,svaz" order; "" when empty.
+  std::string to_string() const;
+  friend bool operator==(const VisionSet&, const VisionSet&) = default;
+};
+
+// Parses a comma-separated list of sva, svd, svaz ("" or "none": empty).
+// Unknown or repeated names are errors naming the item.
+Result<VisionSet> parse_vision_list(std::string_view text);
+
+struct InfusionSettings {
+  double weight_range = 1.0;  // new link weights uniform in [-weight_range, weight_range]
+};
+
+struct InfusionReport {
+  std::vector<int> neurons;          // indices of the new neurons in nodes[0]'s subnetwork
+  int links = 0;                     // neural links added
+  std::vector<int> linked_children;  // nodes whose subnetwork received parent links
+  std::vector<int> skipped_children; // direct-child nodes left out (see above)
+};
+
+// REQUIRES: `genome` passes validate_genome(genome, budget).
+Result<InfusionReport> infuse_vision(proto::Genome& genome, const VisionSet& vision,
+                                     Rng& topology_rng, Rng& weight_rng,
+                                     const proto::GenomeBudget& budget,
+                                     const InfusionSettings& settings = {});
+
+}  // namespace mg::coordinator
