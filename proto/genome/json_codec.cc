@@ -130,8 +130,9 @@ Status expect_object(const Json& j, const std::string& path,
                      std::initializer_list<std::string_view> required,
                      std::initializer_list<std::string_view> optional) {
   if (!j.is_object()) return type_error(path, "an object", j);
-  for (const auto& [key, value] : j.items()) {
-    const auto known = [&](std::initializer_list<std::string_view> keys) {
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string& key = it.key();
+    const auto known = [&key](std::initializer_list<std::string_view> keys) {
       return std::find(keys.begin(), keys.end(), key) != keys.end();
     };
     if (!known(required) && !known(optional)) {

@@ -65,6 +65,7 @@ Bytes one_node_bytes() {
 }
 
 TEST(GenomeBinary, EncodesTheDocumentedLayout) {
+  EXPECT_EQ(one_node_bytes().size(), 150u);
   EXPECT_EQ(encode_genome(one_node_genome()), one_node_bytes());
   Result<Genome> g = decode_genome(one_node_bytes());
   ASSERT_TRUE(g.ok()) << g.status().to_string();

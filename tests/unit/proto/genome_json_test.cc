@@ -3,6 +3,8 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <string>
 
@@ -62,6 +64,19 @@ constexpr const char* kHandWritten = R"({
 
 TEST(GenomeJson, DecodesHandWrittenGenomeWithDefaults) {
   Result<Genome> g = parse_genome_json(kHandWritten);
+  ASSERT_TRUE(g.ok()) << g.status().to_string();
+  EXPECT_EQ(*g, small_genome());
+}
+
+TEST(GenomeJson, TheExampleInTheDocsIsValid) {
+  std::ifstream in(std::string(MG_SOURCE_DIR) + "/docs/genome.md");
+  ASSERT_TRUE(in.good());
+  const std::string doc((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto begin = doc.find("```json\n");
+  ASSERT_NE(begin, std::string::npos);
+  const auto end = doc.find("```", begin + 8);
+  ASSERT_NE(end, std::string::npos);
+  Result<Genome> g = parse_genome_json(std::string_view(doc).substr(begin + 8, end - begin - 8));
   ASSERT_TRUE(g.ok()) << g.status().to_string();
   EXPECT_EQ(*g, small_genome());
 }
