@@ -26,5 +26,6 @@ using CommandList = std::vector<Command>;
 // One per cmd_*.cc.
 void add_random_genome_command(CLI::App& app, CommandList& commands);
 void add_eval_command(CLI::App& app, CommandList& commands);
+void add_evolve_command(CLI::App& app, CommandList& commands);
 
 }  // namespace mg::cli

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   mg::cli::CommandList commands;
   mg::cli::add_random_genome_command(app, commands);
   mg::cli::add_eval_command(app, commands);
+  mg::cli::add_evolve_command(app, commands);
 
   try {
     app.parse(argc, argv);

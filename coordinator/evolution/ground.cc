@@ -58,7 +58,7 @@ double default_moving_threshold(proto::TaskKind task) {
   switch (task) {
     case proto::TaskKind::kWalk: return 0.1;
     case proto::TaskKind::kJump: return 0.02;
-    case proto::TaskKind::kLight: return 1e-4;
+    case proto::TaskKind::kLight: return 0.01;
   }
   return 0.0;
 }

@@ -50,7 +50,7 @@ struct CensusSettings {
   int max_topup_passes = 3;
 };
 
-// walk 0.1 m, jump 0.02 m, light 1e-4 m per control step.
+// walk 0.1 m (displacement), jump 0.02 m (height), light 0.01 m/s (approach speed).
 double default_moving_threshold(proto::TaskKind task);
 
 struct GroundSpec {
