@@ -10,12 +10,13 @@ std::string_view failure_name(Failure f) {
     case Failure::kJointExplosion: return "joint_explosion";
     case Failure::kSpeedLimit: return "speed_limit";
     case Failure::kOdeError: return "ode_error";
+    case Failure::kInvalidSettings: return "invalid_settings";
   }
   return "unknown";
 }
 
 std::optional<Failure> parse_failure(std::string_view name) {
-  for (int i = 0; i <= static_cast<int>(Failure::kOdeError); ++i) {
+  for (int i = 0; i <= static_cast<int>(Failure::kInvalidSettings); ++i) {
     const auto f = static_cast<Failure>(i);
     if (failure_name(f) == name) return f;
   }

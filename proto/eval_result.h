@@ -19,9 +19,11 @@ enum class Failure : std::uint8_t {
   kJointExplosion = 3,  // a hinge's two anchors drifted apart
   kSpeedLimit = 4,      // a body moved or spun faster than physically plausible
   kOdeError = 5,        // ODE reported an internal error
+  kInvalidSettings = 6, // the task or physics settings are out of range (nothing was simulated)
 };
 
-// "none", "invalid_genome", "non_finite", "joint_explosion", "speed_limit", "ode_error".
+// "none", "invalid_genome", "non_finite", "joint_explosion", "speed_limit", "ode_error",
+// "invalid_settings".
 std::string_view failure_name(Failure f);
 std::optional<Failure> parse_failure(std::string_view name);
 

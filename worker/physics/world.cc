@@ -122,6 +122,7 @@ struct World::Impl {
   std::vector<double> joint_lo, joint_hi, max_torque;
   std::array<dContact, kMaxContactsPerBox> contacts{};
   std::int64_t steps = 0;
+  int last_contacts = 0;
   Status failure;  // ok until ODE reported an error
   OdeMessageLog messages;
 
@@ -194,8 +195,10 @@ struct World::Impl {
   }
 
   void collide_with_ground() {
+    last_contacts = 0;
     for (std::size_t i = 0; i < geoms.size(); ++i) {
       const int found = dCollide(geoms[i], plane, kMaxContactsPerBox, &contacts[0].geom, sizeof(dContact));
+      last_contacts += found;
       for (int c = 0; c < found; ++c) {
         dContact& contact = contacts[static_cast<std::size_t>(c)];
         contact.surface.mode = dContactApprox1;
@@ -239,6 +242,7 @@ Result<World> World::create(const Phenotype& phenotype, const proto::PhysicsSett
 int World::body_count() const { return static_cast<int>(impl_->bodies.size()); }
 StepperKind World::stepper() const { return impl_->stepper; }
 std::int64_t World::steps() const { return impl_->steps; }
+int World::last_contact_count() const { return impl_->last_contacts; }
 double World::dt() const { return impl_->settings.dt_s; }
 bool World::failed() const { return !impl_->failure.is_ok(); }
 

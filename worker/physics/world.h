@@ -83,6 +83,7 @@ class World {
   int body_count() const;
   StepperKind stepper() const;
   std::int64_t steps() const;  // step() calls that succeeded
+  int last_contact_count() const;  // ground contacts of the last step
   double dt() const;
   bool failed() const;
 
