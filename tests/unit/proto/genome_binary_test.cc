@@ -98,11 +98,16 @@ TEST(GenomeBinary, RoundTripsEveryDoubleBitPattern) {
 }
 
 TEST(GenomeBinary, RejectsEveryTruncatedPrefix) {
-  const Bytes bytes = encode_genome(small_genome());
-  for (std::size_t n = 0; n < bytes.size(); ++n) {
-    const Result<Genome> g = decode_genome(std::span(bytes).first(n));
-    ASSERT_FALSE(g.ok()) << "prefix of " << n << " bytes";
-    expect_error(g.status(), Code::kCorruption, "genome bytes: truncated at offset ");
+  Rng rng(Rng::derive(7, "binary-prefixes"));
+  std::vector<Genome> genomes = {small_genome(), one_node_genome()};
+  for (int i = 0; i < 5; ++i) genomes.push_back(random_genome(rng));
+  for (const Genome& genome : genomes) {
+    const Bytes bytes = encode_genome(genome);
+    for (std::size_t n = 0; n < bytes.size(); ++n) {
+      const Result<Genome> g = decode_genome(std::span(bytes).first(n));
+      ASSERT_FALSE(g.ok()) << "prefix of " << n << " bytes";
+      expect_error(g.status(), Code::kCorruption, "genome bytes: truncated at offset ");
+    }
   }
 }
 
