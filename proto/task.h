@@ -58,7 +58,7 @@ struct PhysicsSettings {
   // holds the part out horizontally torque_scale / 0.5 times over.
   double torque_scale = 2.0;
   Stepper stepper = Stepper::kAuto;
-  int auto_quickstep_bodies = 12;
+  int auto_quickstep_bodies = 5;  // measured crossover, docs/performance.md
   int quickstep_iterations = 20;
   double erp = 0.2;
   double cfm = 1e-5;
