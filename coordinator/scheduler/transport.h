@@ -1,0 +1,50 @@
+// What the coordinator's runtime needs from a transport: worker statuses,
+// lost workers and batch results in, batches and ground statuses out. The
+// DDS implementation is coordinator/transport/dds_coordinator_transport.h;
+// tests use an in-memory one. No DDS types appear here.
+//
+// Contract for implementations:
+// - a WorkerStatus event is delivered only once a batch sent to that
+//   worker would reach it (the DDS transport waits for its writer to match
+//   the worker's reader), and again on every change;
+// - WorkerLost is delivered when the worker's status instance is disposed
+//   or loses its last writer (lease or liveliness expiry);
+// - events are delivered in the order they were observed;
+// - notify_fd() becomes readable when take_events() may return something;
+//   take_events() never blocks and resets that readiness.
+#pragma once
+
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "proto/idl/messages.h"
+#include "proto/status.h"
+
+namespace mg::coordinator {
+
+struct WorkerLost {
+  std::string worker_id;
+};
+
+// Something the transport could not use (a sample that failed
+// proto::wire::from_wire, a DDS call that failed); logged and counted.
+struct TransportProblem {
+  std::string message;
+};
+
+using TransportEvent =
+    std::variant<proto::WorkerStatus, WorkerLost, proto::BatchResult, TransportProblem>;
+
+class CoordinatorTransport {
+ public:
+  virtual ~CoordinatorTransport() = default;
+  virtual int notify_fd() const = 0;
+  virtual Status take_events(std::vector<TransportEvent>& out) = 0;
+  // Publishes `batch` to the worker named in batch.worker_id. Errors: the
+  // worker is unknown to the transport, or the write failed.
+  virtual Status send_batch(const proto::BatchAssignment& batch) = 0;
+  virtual Status publish_ground_status(const proto::GroundStatus& status) = 0;
+};
+
+}  // namespace mg::coordinator

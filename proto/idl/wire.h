@@ -1,0 +1,84 @@
+// Conversion between the plain messages (messages.h) and the idlc-generated
+// DDS types. Only the transport parts (worker/transport,
+// coordinator/transport) include this header: it brings in dds/dds.h.
+//
+// Writing: a *View builds a DDS sample that points into a plain message
+// (strings, genome bytes and sequences are not copied). REQUIRES: the
+// message outlives the view and is not changed while the view is used.
+//
+// Reading: from_wire() copies a received sample into a plain message and
+// checks what a sender could get wrong: the protocol version, enumeration
+// values, counts and sizes (messages.h). Errors are Status::kCorruption or
+// kInvalidArgument naming the field, e.g.
+//   "tournaments[1].creatures[0].genome: 300000 bytes, more than 262144".
+// A sample from a misbehaving writer never crashes the reader.
+#pragma once
+
+#include <vector>
+
+#include "proto/idl/batch.h"
+#include "proto/idl/ground.h"
+#include "proto/idl/messages.h"
+#include "proto/idl/worker.h"
+#include "proto/status.h"
+
+namespace mg::proto::wire {
+
+class WorkerStatusView {
+ public:
+  explicit WorkerStatusView(const WorkerStatus& status);
+  WorkerStatusView(const WorkerStatusView&) = delete;
+  WorkerStatusView& operator=(const WorkerStatusView&) = delete;
+  const mg_idl_WorkerStatus* sample() const { return &sample_; }
+
+ private:
+  mg_idl_WorkerStatus sample_{};
+};
+
+class BatchView {
+ public:
+  explicit BatchView(const BatchAssignment& batch);
+  BatchView(const BatchView&) = delete;
+  BatchView& operator=(const BatchView&) = delete;
+  const mg_idl_Batch* sample() const { return &sample_; }
+
+ private:
+  mg_idl_Batch sample_{};
+  std::vector<mg_idl_Tournament> tournaments_;
+  std::vector<mg_idl_Creature> creatures_;
+};
+
+class BatchResultView {
+ public:
+  explicit BatchResultView(const BatchResult& result);
+  BatchResultView(const BatchResultView&) = delete;
+  BatchResultView& operator=(const BatchResultView&) = delete;
+  const mg_idl_BatchResult* sample() const { return &sample_; }
+
+ private:
+  mg_idl_BatchResult sample_{};
+  std::vector<mg_idl_CreatureResult> creatures_;
+};
+
+class GroundStatusView {
+ public:
+  explicit GroundStatusView(const GroundStatus& status);
+  GroundStatusView(const GroundStatusView&) = delete;
+  GroundStatusView& operator=(const GroundStatusView&) = delete;
+  const mg_idl_GroundStatus* sample() const { return &sample_; }
+
+ private:
+  mg_idl_GroundStatus sample_{};
+};
+
+Result<WorkerStatus> from_wire(const mg_idl_WorkerStatus& sample);
+Result<BatchAssignment> from_wire(const mg_idl_Batch& sample);
+Result<BatchResult> from_wire(const mg_idl_BatchResult& sample);
+Result<GroundStatus> from_wire(const mg_idl_GroundStatus& sample);
+
+// The identifying fields of a batch (worker, session, batch id, attempt,
+// ground, round; no settings or creatures), readable even when from_wire()
+// rejects the sample, so the worker can answer it with an error result.
+BatchAssignment batch_header(const mg_idl_Batch& sample);
+
+}  // namespace mg::proto::wire
