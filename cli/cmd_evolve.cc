@@ -41,6 +41,9 @@ struct EvolveOptions {
   int tournament_size = 3;
   int round_size = 0;
   std::string save_best;
+  double weight_probability = 0.10;
+  double weight_sigma = 0.5;
+  double infusion_weight_range = 1.0;
   bool json = false;
 };
 
@@ -72,6 +75,9 @@ int run_evolve(const EvolveOptions& o) {
   spec.task.kind = *kind;
   spec.task.eval_seconds = o.eval_seconds;
   spec.vision = *vision;
+  spec.operators.weights.probability = o.weight_probability;
+  spec.operators.weights.sigma = o.weight_sigma;
+  spec.infusion.weight_range = o.infusion_weight_range;
 
   Result<coordinator::Ground> created = Status::internal("not created");
   if (o.from.empty()) {
@@ -123,7 +129,10 @@ int run_evolve(const EvolveOptions& o) {
       ++ops[static_cast<int>(t.op)];
       fell_back += t.fell_back ? 1 : 0;
     }
-    if (progress) {
+    if (progress && out->census) {
+      std::fprintf(stderr, "\revolve: census pass %d, %d of %d can move   ", census_passes, out->moving,
+                   o.population);
+    } else if (progress) {
       std::fprintf(stderr, "\revolve: tournament %lld/%lld  best %.4f  mean %.4f   ",
                    static_cast<long long>(ground.state().tournaments),
                    static_cast<long long>(spec.tournaments), out->stats.best, out->stats.mean);
@@ -208,6 +217,14 @@ void add_evolve_command(CLI::App& app, CommandList& commands) {
                   "Disjoint tournaments per round (0: population / (2 * tournament size))")
       ->capture_default_str();
   sub->add_option("--save-best", opts->save_best, "Write the final best genome (JSON) to this file");
+  sub->add_option("--weight-probability", opts->weight_probability,
+                  "Tier 2: probability that weight mutation moves each neural link weight")
+      ->capture_default_str();
+  sub->add_option("--weight-sigma", opts->weight_sigma, "Tier 2: Gaussian step of a moved weight")
+      ->capture_default_str();
+  sub->add_option("--infusion-weight-range", opts->infusion_weight_range,
+                  "Vision links get weights uniform in +-this")
+      ->capture_default_str();
   sub->add_flag("--json", opts->json, "Print one JSON object");
   commands.push_back({sub, [opts]() { return run_evolve(*opts); }});
 }

@@ -99,8 +99,14 @@ Status validate_spec(const GroundSpec& spec) {
       !(op.p_mutation + op.p_crossover + op.p_graft > 0)) {
     return Status::invalid_argument("operators: probabilities must be >= 0 with a positive sum");
   }
-  if (!(op.weights.probability >= 0 && op.weights.probability <= 1) || !(op.weights.sigma >= 0)) {
+  if (!(op.weights.probability >= 0 && op.weights.probability <= 1) ||
+      !(op.weights.sigma >= 0 && std::isfinite(op.weights.sigma))) {
     return Status::invalid_argument("operators.weights: probability in [0, 1] and sigma >= 0 required");
+  }
+  if (!(spec.infusion.weight_range >= 0 && spec.infusion.weight_range <= proto::kMaxWeight)) {
+    return Status::invalid_argument("infusion.weight_range: must be in [0, " +
+                                    std::to_string(proto::kMaxWeight) + "], got " +
+                                    std::to_string(spec.infusion.weight_range));
   }
   if (!(op.mutation.mutations_per_genome >= 0) || !(op.mating_mutation_scale >= 0)) {
     return Status::invalid_argument("operators.mutation: rates must be >= 0");

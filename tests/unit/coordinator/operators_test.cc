@@ -1,5 +1,6 @@
 // Property tests of the Tier-1 and Tier-2 operators over many random parents.
 #include <cmath>
+#include <cstdio>
 #include <cstddef>
 #include <vector>
 
@@ -74,6 +75,8 @@ TEST_P(OffspringOfEachOperator, PassValidationAndEveryBudgetAfterUnrolling) {
     as_drawn += child.op == op ? 1 : 0;
     pool.offer(child.genome);
   }
+  std::printf("%s: %d of %d offspring fell back\n", std::string(operator_name(op)).c_str(), fell_back,
+              kOffspring);
   // The operator itself, not the fallback, makes almost every offspring.
   EXPECT_LT(fell_back, kOffspring / 20) << operator_name(op);
   EXPECT_GT(as_drawn, kOffspring * 95 / 100) << operator_name(op);
@@ -109,7 +112,8 @@ TEST(RawOperators, NeverProduceMalformedGenomes) {
     }
     if (proto::validate_genome(m, pool.budget()).is_ok()) pool.offer(m);
   }
-  EXPECT_LT(over_budget, 3 * kOffspring / 5);
+  std::printf("raw operators: %d of %d results over budget\n", over_budget, 3 * kOffspring);
+  EXPECT_LT(over_budget, 3 * kOffspring / 10);
 }
 
 TEST(Mutation, MakesAboutOneChangePerGenome) {
@@ -127,6 +131,7 @@ TEST(Mutation, MakesAboutOneChangePerGenome) {
     unchanged += r.total() == 0 ? 1 : 0;
   }
   const double mean = total / passes;
+  std::printf("mutation: %.3f changes per pass, %d of %d passes changed nothing\n", mean, unchanged, passes);
   EXPECT_GT(mean, 0.85);
   EXPECT_LT(mean, 1.15);
   // Roughly Poisson(1): about e^-1 of the passes change nothing.
