@@ -3,14 +3,21 @@
 // evaluate() is a pure function of (genome, task, physics, env_seed): the
 // same inputs give a bit-identical EvalResult (state_digest included) in any
 // process, batch or order. It never throws and never ends the process on a
-// bad genome or an exploding creature: those become an invalid result with a
-// named failure.
+// bad genome, bad settings, an exploding creature or an ODE error: those
+// become an invalid result (valid = false, fitness 0) with a named failure
+// (kInvalidGenome, kInvalidSettings, kNonFinite, kSpeedLimit,
+// kJointExplosion, kOdeError) and a detail naming the field, body or joint
+// and the value. (Only memory exhaustion escapes, as std::bad_alloc: it says
+// nothing about the creature.) Rank by `valid` first: a valid light
+// follower can score below 0. Definitions and thresholds: docs/physics.md.
 //
-// Sequence: validate and build the phenotype; create its own ODE world; drop
-// it from the fixed spawn pose and settle (motors holding still) until the
-// root rests (bounded by TaskSpec::settle); reset the brain's time; then run
+// Sequence: check the settings; validate and build the phenotype; create
+// its own ODE world; drop it from the fixed spawn pose and settle (motors
+// holding still) until the root rests (bounded by TaskSpec::settle); reset
+// the brain's time; then run
 // eval_seconds of control steps (sense, brain step, effectors, physics step,
-// guards) while the task's fitness is accumulated.
+// guards) while the task's fitness is accumulated. evaluate_observed()
+// (observer.h) runs the same evaluation with per-step callbacks.
 //
 // Thread rules: with a QuickStep world ODE's process-global random seed is
 // reset before each evaluation, so evaluate one creature at a time per
