@@ -1,5 +1,6 @@
 #include "worker/eval/task_fitness.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
