@@ -105,10 +105,11 @@ class Evaluation {
     const double rest_w2 = s.rest_angular_speed * s.rest_angular_speed;
     world_.hold_motors();
     std::int64_t at_rest = 0;
+    bool alive = true;
     for (std::int64_t n = 1; n <= max_steps; ++n) {
       if (!physics_step(EvalPhase::kSettle)) {
-        settle_steps_ = world_.steps();
-        return false;
+        alive = false;
+        break;
       }
       const bool resting = world_.linear_velocity(0).squaredNorm() <= rest_v2 &&
                            world_.angular_velocity(0).squaredNorm() <= rest_w2;
@@ -116,7 +117,7 @@ class Evaluation {
       if (n >= min_steps && at_rest >= rest_steps) break;
     }
     settle_steps_ = world_.steps();
-    return true;
+    return alive;
   }
 
   void measure() {
@@ -137,7 +138,6 @@ class Evaluation {
     }
 
     const std::size_t parts = sensors_.size();
-    std::int64_t done = 0;
     for (std::int64_t i = 1; i <= control_steps; ++i) {
       const bool relocated = task_fitness.begin_control_step(i, world_.position(0));
       for (std::size_t p = 1; p < parts; ++p) sensors_[p] = world_.joint_sensor(static_cast<int>(p));
@@ -172,9 +172,8 @@ class Evaluation {
         task_fitness.after_physics_step(world_.position(0));
       }
       task_fitness.end_control_step(world_.position(0));
-      done = i;
     }
-    fitness_ = task_fitness.fitness(world_.position(0), done);
+    fitness_ = task_fitness.fitness(world_.position(0), control_steps);
   }
 
   const Phenotype& ph_;
