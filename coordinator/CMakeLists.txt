@@ -1,10 +1,18 @@
-# coordinator: evolution (GA, operators, vision infusion), and later the
-# topology parser, store, scheduler and transport. Never includes worker/.
+# coordinator: evolution (GA, operators, vision infusion), topology parsing,
+# the SQLite store and the experiment runner; later the scheduler and
+# transport. Never includes worker/. Only store/ includes sqlite3.h and only
+# topology/ includes toml++.
+find_package(SQLite3 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+
 file(GLOB MG_COORDINATOR_SOURCES CONFIGURE_DEPENDS
-     ${CMAKE_CURRENT_SOURCE_DIR}/evolution/*.cc)
-if(MG_COORDINATOR_SOURCES)
-  mg_library(mg_coordinator SOURCES ${MG_COORDINATOR_SOURCES} DEPS mg_proto)
-else()
-  add_library(mg_coordinator INTERFACE)
-  target_link_libraries(mg_coordinator INTERFACE mg_proto)
-endif()
+     ${CMAKE_CURRENT_SOURCE_DIR}/evolution/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/topology/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/store/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/experiment/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/scheduler/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/transport/*.cc)
+mg_library(mg_coordinator SOURCES ${MG_COORDINATOR_SOURCES} DEPS mg_proto)
+target_link_libraries(mg_coordinator PRIVATE SQLite::SQLite3 tomlplusplus::tomlplusplus)
+# scheduler/ speaks the plain runtime messages; only transport/ includes dds/dds.h.
+target_link_libraries(mg_coordinator PUBLIC mg_messages PRIVATE mg_wire)
