@@ -27,5 +27,7 @@ using CommandList = std::vector<Command>;
 void add_random_genome_command(CLI::App& app, CommandList& commands);
 void add_eval_command(CLI::App& app, CommandList& commands);
 void add_evolve_command(CLI::App& app, CommandList& commands);
+void add_run_command(CLI::App& app, CommandList& commands);
+void add_digest_command(CLI::App& app, CommandList& commands);
 
 }  // namespace mg::cli

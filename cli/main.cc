@@ -13,6 +13,8 @@ int main(int argc, char** argv) {
   mg::cli::add_random_genome_command(app, commands);
   mg::cli::add_eval_command(app, commands);
   mg::cli::add_evolve_command(app, commands);
+  mg::cli::add_run_command(app, commands);
+  mg::cli::add_digest_command(app, commands);
 
   try {
     app.parse(argc, argv);

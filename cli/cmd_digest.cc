@@ -1,0 +1,50 @@
+// `morphogrid digest --db FILE [--experiment ID]`: prints one line, the
+// 32-hex-digit Digest128 of the database's scientific content (genomes,
+// fitnesses, tournaments, promotions; never timestamps, worker names or
+// timings; docs/schema.md "Digest"), of one experiment or of all of them.
+// Opens the database read-only. Exit 2: no such file, not a morphogrid
+// database, another schema version, an unknown experiment id.
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "cli/commands.h"
+#include "cli/io.h"
+#include "coordinator/store/store.h"
+
+namespace mg::cli {
+namespace {
+
+struct DigestOptions {
+  std::string db;
+  std::int64_t experiment = 0;  // 0: all
+};
+
+int run_digest(const DigestOptions& o) {
+  auto store = coordinator::Store::open(o.db, coordinator::Store::Mode::kReadOnly);
+  if (!store.ok()) {
+    print_error("digest", store.status().message());
+    const auto code = store.status().code();
+    return code == Status::Code::kInternal || code == Status::Code::kIoError ? kExitFailure : kExitBadInput;
+  }
+  auto digest = o.experiment > 0 ? (*store)->experiment_digest(o.experiment) : (*store)->digest();
+  if (!digest.ok()) {
+    print_error("digest", digest.status().message());
+    return digest.status().code() == Status::Code::kNotFound ? kExitBadInput : kExitFailure;
+  }
+  std::cout << digest->hex() << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_digest_command(CLI::App& app, CommandList& commands) {
+  auto opts = std::make_shared<DigestOptions>();
+  CLI::App* sub = app.add_subcommand("digest", "Print the content hash of a database (or of one experiment)");
+  sub->add_option("--db", opts->db, "Database file")->required();
+  sub->add_option("--experiment", opts->experiment, "Experiment id (default: every experiment)")
+      ->check(CLI::PositiveNumber);
+  commands.push_back({sub, [opts]() { return run_digest(*opts); }});
+}
+
+}  // namespace mg::cli

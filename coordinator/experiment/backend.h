@@ -1,0 +1,80 @@
+// How the experiment runner gets evaluations done: an asynchronous backend.
+// The runner submits one ground's step (a RoundPlan) under a key and later
+// collects completed batches, in any order; it never has more than one step
+// of a ground outstanding, and applies each ground's results in plan order.
+//
+// Implementations: InProcessBackend (below) over an Evaluator in this
+// process; the distributed runtime provides one over its scheduler.
+//
+// Contract for implementations:
+// - every submitted key is returned by collect() exactly once, unless
+//   discarded first; results are one per plan item, in item order, each a
+//   pure function of the item (evaluator.h), so where and when a batch ran
+//   never changes the outcome;
+// - a BatchDone with a non-ok `results` means that batch could not be
+//   evaluated (the runner may submit it again); an error from collect()
+//   means the backend itself is gone.
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "coordinator/evolution/evaluator.h"
+#include "coordinator/evolution/ground.h"
+#include "proto/eval_result.h"
+#include "proto/status.h"
+
+namespace mg::coordinator {
+
+struct BatchDone {
+  std::uint64_t key = 0;
+  Result<std::vector<proto::EvalResult>> results = Status::internal("not evaluated");
+  std::string worker;  // who evaluated it (metadata, never part of the digest)
+};
+
+class EvalBackend {
+ public:
+  virtual ~EvalBackend() = default;
+  // How many more steps the backend takes now; 0: collect first.
+  virtual std::size_t free_slots() const = 0;
+  // Hands over a step; the backend keeps what it needs. Errors: the
+  // backend cannot take it (nothing was queued).
+  virtual Status submit(std::uint64_t key, const RoundPlan& plan) = 0;
+  // The steps completed since the last call; waits at most `max_wait` for
+  // the first one when none is ready (an empty vector then).
+  virtual Result<std::vector<BatchDone>> collect(std::chrono::milliseconds max_wait) = 0;
+  // Forgets a submitted step; it is never returned.
+  virtual void discard(std::uint64_t key) = 0;
+};
+
+// Evaluates in this process with an Evaluator, one step per collect() call
+// in submission order (collect does the work, so it may take longer than
+// max_wait). `capacity` steps may wait at once.
+//
+// Thread rules: one thread; the Evaluator's own rules apply.
+class InProcessBackend : public EvalBackend {
+ public:
+  // REQUIRES: `evaluator` outlives the backend; capacity >= 1.
+  InProcessBackend(Evaluator& evaluator, std::string worker_name, std::size_t capacity = 1);
+
+  std::size_t free_slots() const override;
+  Status submit(std::uint64_t key, const RoundPlan& plan) override;
+  Result<std::vector<BatchDone>> collect(std::chrono::milliseconds max_wait) override;
+  void discard(std::uint64_t key) override;
+
+  std::uint64_t evaluations() const { return evaluations_; }
+
+ private:
+  Evaluator& evaluator_;
+  std::string worker_;
+  std::size_t capacity_;
+  std::deque<std::pair<std::uint64_t, EvalBatch>> queue_;
+  std::uint64_t evaluations_ = 0;
+};
+
+}  // namespace mg::coordinator

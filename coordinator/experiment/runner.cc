@@ -1,0 +1,427 @@
+#include "coordinator/experiment/runner.h"
+
+#include <limits>
+#include <sstream>
+
+#include "coordinator/experiment/pools.h"
+
+namespace mg::coordinator {
+namespace {
+
+bool ended(GroundStage s) {
+  return s == GroundStage::kFinished || s == GroundStage::kFailed || s == GroundStage::kCancelled;
+}
+
+Status corrupt(std::string_view table, std::int64_t row, const std::string& message) {
+  return Status::corruption(std::string(table) + " row " + std::to_string(row) + ": " + message);
+}
+
+}  // namespace
+
+struct Runner::Active {
+  GroundInstance inst;
+  std::size_t index = 0;                 // position in Experiment::grounds
+  GroundRow row;
+  std::optional<std::int64_t> source_pool;
+  std::optional<std::int64_t> promotion_pool;
+  std::optional<Ground> ground;
+  std::optional<RoundPlan> plan;         // in flight
+  std::uint64_t key = 0;
+  int failures = 0;                      // failed batches of the current step
+  std::int64_t assigned = 0;             // evaluations committed + in flight
+
+  const GroundDef& def(const Topology& t) const { return t.grounds[static_cast<std::size_t>(inst.ground)]; }
+  bool runnable() const {
+    return row.status == GroundStage::kRunning && ground && !plan && !ground->finished();
+  }
+};
+
+struct Runner::Experiment {
+  ExperimentRow row;
+  Topology topology;
+  std::vector<Active> grounds;  // instance order
+  std::int64_t assigned = 0;
+  std::int64_t committed_here = 0;
+  bool dirty = true;            // a ground ended or the experiment was loaded: look for ready grounds
+  bool running() const { return row.status == ExperimentStage::kRunning; }
+};
+
+Runner::Runner(Store& store, EvalBackend& backend, RunnerOptions options)
+    : store_(store), backend_(backend), options_(std::move(options)) {}
+
+Runner::~Runner() = default;
+
+Result<std::int64_t> Runner::submit(const Topology& topology) {
+  auto id = store_.create_experiment(topology);
+  MG_RETURN_IF_ERROR(id);
+  MG_RETURN_IF_ERROR(attach(*id));
+  return *id;
+}
+
+Status Runner::attach(std::int64_t id) {
+  for (const auto& e : experiments_) {
+    if (e->row.id == id) return Status::ok();
+  }
+  auto row = store_.experiment(id);
+  MG_RETURN_IF_ERROR(row);
+  auto e = std::make_unique<Experiment>();
+  e->row = std::move(row).value();
+  auto topology = parse_topology(e->row.topology, e->row.topology_file);
+  if (!topology.ok()) return corrupt("experiments", id, "topology: " + topology.status().message());
+  e->topology = std::move(topology).value();
+
+  auto pools = store_.pools(id);
+  MG_RETURN_IF_ERROR(pools);
+  if (pools->size() != e->topology.pools.size()) {
+    return corrupt("experiments", id, "has " + std::to_string(pools->size()) + " pools, its topology " +
+                                          std::to_string(e->topology.pools.size()));
+  }
+  auto pool_id = [&](const std::string& name) -> std::optional<std::int64_t> {
+    for (const PoolRow& p : *pools) {
+      if (p.name == name) return p.id;
+    }
+    return std::nullopt;
+  };
+  auto rows = store_.grounds(id);
+  MG_RETURN_IF_ERROR(rows);
+  const std::vector<GroundInstance> instances = expand_instances(e->topology);
+  if (rows->size() != instances.size()) {
+    return corrupt("experiments", id, "has " + std::to_string(rows->size()) + " grounds, its topology " +
+                                          std::to_string(instances.size()) + " ground instances");
+  }
+  for (std::size_t i = 0; i < instances.size(); ++i) {
+    const GroundRow& r = (*rows)[i];
+    const GroundInstance& inst = instances[i];
+    if (r.ground_index != inst.ground || r.replica != inst.replica || r.seed != inst.seed) {
+      return corrupt("grounds", r.id, "ground " + std::to_string(r.ground_index) + " replica " +
+                                          std::to_string(r.replica) + " does not match the topology's instance " +
+                                          inst.label);
+    }
+    Active g;
+    g.inst = inst;
+    g.index = i;
+    g.row = r;
+    g.assigned = r.evaluations;
+    const GroundDef& def = g.def(e->topology);
+    if (!def.source_pool.empty()) g.source_pool = pool_id(def.source_pool);
+    if (!def.promotion.pool.empty()) g.promotion_pool = pool_id(def.promotion.pool);
+    if ((!def.source_pool.empty() && !g.source_pool) || (!def.promotion.pool.empty() && !g.promotion_pool)) {
+      return corrupt("grounds", r.id, "refers to a pool the experiment does not have");
+    }
+    e->assigned += g.assigned;
+    e->grounds.push_back(std::move(g));
+  }
+  if (e->running()) {
+    for (Active& g : e->grounds) {
+      if (g.row.status == GroundStage::kRunning) MG_RETURN_IF_ERROR(resume_ground(*e, g));
+    }
+  }
+  experiments_.push_back(std::move(e));
+  return end_if_done(*experiments_.back());
+}
+
+Status Runner::resume_ground(Experiment& e, Active& g) {
+  auto stored = store_.ground_state(g.row.id);
+  MG_RETURN_IF_ERROR(stored);
+  if (!*stored) return corrupt("grounds", g.row.id, "running, but ground_states has no row for it");
+  if ((*stored)->step != g.row.steps) {
+    return corrupt("ground_states", g.row.id, "step " + std::to_string((*stored)->step) + ", the ground row says " +
+                                                  std::to_string(g.row.steps));
+  }
+  auto ground = Ground::resume(instance_spec(e.topology, g.inst), std::move((*stored)->state));
+  if (!ground.ok()) return corrupt("ground_states", g.row.id, ground.status().message());
+  if (ground->finished()) return corrupt("grounds", g.row.id, "running, but its stored state is finished");
+  g.ground.emplace(std::move(ground).value());
+  return Status::ok();
+}
+
+Status Runner::start_ground(Experiment& e, Active& g) {
+  const GroundDef& def = g.def(e.topology);
+  const GroundSpec spec = instance_spec(e.topology, g.inst);
+  std::optional<std::int64_t> seed_promotion;
+  std::string how = "tier 1, random genotypes";
+  Result<Ground> made = Status::internal("not made");
+  if (def.tier == 1) {
+    made = Ground::create(spec);
+  } else {
+    auto promotions = store_.promotions(e.row.id);
+    MG_RETURN_IF_ERROR(promotions);
+    std::vector<PoolFiller> fillers;
+    for (const Active& f : e.grounds) {
+      if (f.promotion_pool != g.source_pool) continue;
+      PoolFiller pf;
+      pf.ended = ended(f.row.status);
+      for (const PromotionRow& p : *promotions) {
+        if (p.ground_id == f.row.id && p.pool_id == *g.source_pool) pf.members.push_back(p);
+      }
+      fillers.push_back(std::move(pf));
+    }
+    const PoolReadiness ready = pool_readiness(*e.topology.find_pool(def.source_pool), fillers);
+    if (!ready.ready) return Status::ok();
+    if (ready.members.empty()) {
+      return fail(e, g, "pool \"" + def.source_pool + "\" is empty: the grounds filling it promoted nobody");
+    }
+    const PromotionRow& member = ready.members[choose_seed_member(g.inst.seed, ready.members.size())];
+    auto seed = store_.genome(member.ground_id, member.individual);
+    MG_RETURN_IF_ERROR(seed);
+    std::string source_label;
+    for (const Active& f : e.grounds) {
+      if (f.row.id == member.ground_id) source_label = f.inst.label;
+    }
+    how = "tier 2, seed " + source_label + " individual " + std::to_string(member.individual) + " (rank " +
+          std::to_string(member.rank) + ") from pool " + def.source_pool;
+    made = Ground::create_from_seed(spec, *seed);
+    seed_promotion = member.id;
+  }
+  if (!made.ok()) return fail(e, g, made.status().message());
+  MG_RETURN_IF_ERROR(store_.start_ground({g.row.id, &made->state(), seed_promotion}));
+  g.row.status = GroundStage::kRunning;
+  g.row.seed_promotion = seed_promotion;
+  g.ground.emplace(std::move(made).value());
+  emit(e, &g, RunnerEvent::Kind::kGroundStarted, how);
+  return Status::ok();
+}
+
+Status Runner::start_waiting(Experiment& e) {
+  e.dirty = false;
+  for (Active& g : e.grounds) {
+    if (!e.running()) break;
+    if (g.row.status == GroundStage::kWaiting) MG_RETURN_IF_ERROR(start_ground(e, g));
+  }
+  return Status::ok();
+}
+
+Status Runner::fill_backend() {
+  while (backend_.free_slots() > 0) {
+    Experiment* best_e = nullptr;
+    Active* best_g = nullptr;
+    for (const auto& e : experiments_) {
+      if (!e->running()) continue;
+      if (best_e != nullptr && e->assigned >= best_e->assigned) continue;
+      Active* pick = nullptr;
+      for (Active& g : e->grounds) {
+        if (g.runnable() && (pick == nullptr || g.assigned < pick->assigned)) pick = &g;
+      }
+      if (pick != nullptr) {
+        best_e = e.get();
+        best_g = pick;
+      }
+    }
+    if (best_g == nullptr) return Status::ok();
+    RoundPlan plan = best_g->ground->plan();
+    const std::uint64_t key = next_key_++;
+    MG_RETURN_IF_ERROR(backend_.submit(key, plan));
+    const auto n = static_cast<std::int64_t>(plan.slots.size());
+    best_g->plan = std::move(plan);
+    best_g->key = key;
+    best_g->assigned += n;
+    best_e->assigned += n;
+    in_flight_[key] = {best_e, best_g->index};
+  }
+  return Status::ok();
+}
+
+Status Runner::handle(const BatchDone& done) {
+  auto it = in_flight_.find(done.key);
+  if (it == in_flight_.end()) return Status::ok();  // discarded
+  Experiment& e = *it->second.first;
+  Active& g = e.grounds[it->second.second];
+  in_flight_.erase(it);
+  const auto n = static_cast<std::int64_t>(g.plan->slots.size());
+  std::string problem;
+  if (!done.results.ok()) {
+    problem = done.results.status().message();
+  } else if (done.results->size() != g.plan->slots.size()) {
+    problem = "the backend returned " + std::to_string(done.results->size()) + " results for " +
+              std::to_string(n) + " evaluations";
+  }
+  if (problem.empty()) return commit(e, g, *done.results, done.worker);
+  g.plan.reset();
+  g.assigned -= n;
+  e.assigned -= n;
+  if (++g.failures > options_.max_batch_retries) {
+    return fail(e, g, "step " + std::to_string(g.row.steps + 1) + " could not be evaluated (" +
+                          std::to_string(g.failures) + " attempts): " + problem);
+  }
+  return Status::ok();  // planned and submitted again by the next fill_backend()
+}
+
+Status Runner::commit(Experiment& e, Active& g, const std::vector<proto::EvalResult>& results,
+                      const std::string& worker) {
+  const RoundPlan plan = std::move(*g.plan);
+  g.plan.reset();
+  auto outcome = g.ground->apply(plan, results);
+  if (!outcome.ok()) return fail(e, g, "applying step " + std::to_string(g.row.steps + 1) + ": " +
+                                           outcome.status().message());
+  const bool finished = g.ground->finished();
+  StepRecord rec;
+  rec.ground_id = g.row.id;
+  rec.step = g.row.steps + 1;
+  rec.plan = &plan;
+  rec.results = results;
+  rec.outcome = &*outcome;
+  rec.state = &g.ground->state();
+  rec.worker = worker;
+  rec.finished = finished;
+  const GroundDef& def = g.def(e.topology);
+  if (finished && g.promotion_pool) rec.promotions = select_promotions(g.ground->state(), def.promotion, *g.promotion_pool);
+  const Status s = store_.commit_step(rec);
+  if (!s.is_ok()) {
+    // The ground in memory is a step ahead of the database: forget the
+    // experiment, so that attach() reloads it from its last commit.
+    for (auto k = in_flight_.begin(); k != in_flight_.end();) {
+      if (k->second.first == &e) {
+        backend_.discard(k->first);
+        k = in_flight_.erase(k);
+      } else {
+        ++k;
+      }
+    }
+    for (auto x = experiments_.begin(); x != experiments_.end(); ++x) {
+      if (x->get() == &e) {
+        experiments_.erase(x);
+        break;
+      }
+    }
+    return s;
+  }
+  const auto n = static_cast<std::int64_t>(results.size());
+  g.failures = 0;
+  g.row.steps = rec.step;
+  g.row.tournaments_done = g.ground->state().tournaments;
+  g.row.evaluations += n;
+  e.committed_here += n;
+  emit(e, &g, RunnerEvent::Kind::kStepCommitted);
+  if (!finished) return Status::ok();
+  g.row.status = GroundStage::kFinished;
+  std::ostringstream msg;
+  if (g.promotion_pool) {
+    msg << rec.promotions.size() << " promoted into pool " << def.promotion.pool;
+    if (!rec.promotions.empty()) msg << " (best " << rec.promotions.front().fitness << ")";
+  } else {
+    msg << "no promotion rule";
+  }
+  emit(e, &g, RunnerEvent::Kind::kGroundFinished, msg.str());
+  g.ground.reset();  // its state lives in the store now
+  e.dirty = true;
+  return end_if_done(e);
+}
+
+Status Runner::fail(Experiment& e, Active& g, const std::string& why) {
+  if (g.plan) {
+    backend_.discard(g.key);
+    in_flight_.erase(g.key);
+    g.plan.reset();
+  }
+  MG_RETURN_IF_ERROR(store_.fail_ground(g.row.id, why));
+  g.row.status = GroundStage::kFailed;
+  g.row.error = why;
+  g.ground.reset();
+  e.dirty = true;
+  emit(e, &g, RunnerEvent::Kind::kGroundFailed, why);
+  return end_if_done(e);
+}
+
+Status Runner::end_if_done(Experiment& e) {
+  if (!e.running()) return Status::ok();
+  int failed = 0;
+  std::string first_error;
+  for (const Active& g : e.grounds) {
+    if (!ended(g.row.status)) return Status::ok();
+    if (g.row.status == GroundStage::kFailed) {
+      if (failed++ == 0) first_error = g.inst.label + ": " + g.row.error;
+    }
+  }
+  const ExperimentStage stage = failed > 0 ? ExperimentStage::kFailed : ExperimentStage::kFinished;
+  const std::string error = failed > 0 ? std::to_string(failed) + " ground(s) failed; first: " + first_error : "";
+  MG_RETURN_IF_ERROR(store_.set_experiment_status(e.row.id, stage, error));
+  e.row.status = stage;
+  e.row.error = error;
+  emit(e, nullptr, RunnerEvent::Kind::kExperimentFinished, std::string(status_name(stage)));
+  return Status::ok();
+}
+
+Status Runner::cancel(std::int64_t id) {
+  MG_RETURN_IF_ERROR(store_.experiment(id));
+  for (auto k = in_flight_.begin(); k != in_flight_.end();) {
+    if (k->second.first->row.id == id) {
+      Active& g = k->second.first->grounds[k->second.second];
+      backend_.discard(k->first);
+      g.plan.reset();
+      k = in_flight_.erase(k);
+    } else {
+      ++k;
+    }
+  }
+  MG_RETURN_IF_ERROR(store_.cancel_experiment(id));
+  for (const auto& e : experiments_) {
+    if (e->row.id != id || !e->running()) continue;
+    e->row.status = ExperimentStage::kCancelled;
+    for (Active& g : e->grounds) {
+      if (!ended(g.row.status)) g.row.status = GroundStage::kCancelled;
+      g.ground.reset();
+    }
+    emit(*e, nullptr, RunnerEvent::Kind::kExperimentFinished, "cancelled");
+  }
+  return Status::ok();
+}
+
+Result<bool> Runner::poll() {
+  for (std::size_t i = 0; i < experiments_.size(); ++i) {
+    Experiment& e = *experiments_[i];
+    if (e.running() && e.dirty) MG_RETURN_IF_ERROR(start_waiting(e));
+  }
+  MG_RETURN_IF_ERROR(fill_backend());
+  if (in_flight_.empty()) {
+    if (!has_work()) return false;
+    for (const auto& e : experiments_) {
+      if (e->dirty) return true;  // something ended just now: look again next pass
+    }
+    return Status::internal("runner: experiments are running but no ground can advance");
+  }
+  auto done = backend_.collect(options_.collect_wait);
+  MG_RETURN_IF_ERROR(done);
+  for (const BatchDone& d : *done) MG_RETURN_IF_ERROR(handle(d));
+  return has_work();
+}
+
+Status Runner::run(const std::function<bool()>& stop) {
+  for (;;) {
+    auto more = poll();
+    MG_RETURN_IF_ERROR(more);
+    if (!*more) return Status::ok();
+    if (stop && stop()) return Status::ok();
+  }
+}
+
+bool Runner::has_work() const {
+  for (const auto& e : experiments_) {
+    if (e->running()) return true;
+  }
+  return false;
+}
+
+std::int64_t Runner::evaluations_committed(std::int64_t experiment) const {
+  for (const auto& e : experiments_) {
+    if (e->row.id == experiment) return e->committed_here;
+  }
+  return 0;
+}
+
+void Runner::emit(const Experiment& e, const Active* g, RunnerEvent::Kind kind, std::string message) const {
+  if (!options_.on_event) return;
+  RunnerEvent ev;
+  ev.kind = kind;
+  ev.experiment = e.row.id;
+  ev.experiment_name = e.row.name;
+  if (g != nullptr) {
+    ev.ground = g->inst.label;
+    ev.tournaments = g->row.tournaments_done;
+    ev.total_tournaments = g->def(e.topology).spec.tournaments;
+    if (g->ground) ev.stats = population_stats(g->ground->state());
+  }
+  ev.message = std::move(message);
+  options_.on_event(ev);
+}
+
+}  // namespace mg::coordinator

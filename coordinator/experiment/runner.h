@@ -1,0 +1,140 @@
+// The experiment runner: drives the ground instances of one or more
+// experiments (topology.h) through an EvalBackend, keeping everything in a
+// Store, so that a killed process restarts from the database and reaches
+// the same final digest.
+//
+// Ground lifecycle (grounds.status in the store):
+//   waiting  -> running   Tier 1 at once; Tier 2 when its pool is ready
+//                         (pools.h): one seed member drawn, cloned,
+//                         vision-infused (Ground::create_from_seed); the
+//                         initial population is committed with the seed's
+//                         promotion id (start_ground);
+//   running  -> running   one step per commit: the plan goes to the backend,
+//                         the results are applied in plan order and the
+//                         step, its evaluations, tournaments, births,
+//                         statistics and the GA state are committed in one
+//                         transaction (Store::commit_step);
+//   running  -> finished  the last step's commit also holds the ground's
+//                         promotions (pools.h), so a pool never holds part
+//                         of a ground;
+//   waiting/running -> failed     the ground cannot be made (empty pool, a
+//                         seed that does not validate, infusion over budget)
+//                         or a step failed max_batch_retries times; the
+//                         others go on;
+//   -> cancelled          cancel().
+// An experiment ends when all its grounds have: finished, or failed if any
+// ground failed.
+//
+// Restart: attach() rebuilds every running ground with Ground::resume()
+// from its stored GA state; steps in flight when the process died are
+// planned again (plans are a pure function of the state) and committed
+// once.
+//
+// Fair sharing: whenever the backend has a free slot, the runnable ground
+// served next is chosen from the experiment with the fewest evaluations
+// assigned so far (committed plus in flight; ties: lower experiment id),
+// then within it the ground with the fewest (ties: instance order). So
+// several experiments advance round by round, interleaved, and none waits
+// for another to finish. Which ground goes first never changes any result.
+//
+// Thread rules: one thread drives a Runner; it owns neither the store nor
+// the backend.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "coordinator/evolution/ground.h"
+#include "coordinator/experiment/backend.h"
+#include "coordinator/store/store.h"
+#include "coordinator/topology/topology.h"
+#include "proto/status.h"
+
+namespace mg::coordinator {
+
+struct RunnerEvent {
+  enum class Kind : std::uint8_t {
+    kGroundStarted,       // message: "tier 1, random genotypes" / "tier 2, seed <ground> #<id> from pool <p>"
+    kStepCommitted,
+    kGroundFinished,      // message: the promotions
+    kGroundFailed,        // message: why
+    kExperimentFinished,  // message: the final status
+  };
+  Kind kind = Kind::kStepCommitted;
+  std::int64_t experiment = 0;
+  std::string experiment_name;
+  std::string ground;                // instance label
+  std::int64_t tournaments = 0;      // done
+  std::int64_t total_tournaments = 0;
+  PopulationStats stats;             // after the step
+  std::string message;
+};
+
+struct RunnerOptions {
+  std::function<void(const RunnerEvent&)> on_event;  // may be empty
+  int max_batch_retries = 3;                         // failed batches of one step before the ground fails
+  std::chrono::milliseconds collect_wait{200};       // per poll() when nothing is ready
+};
+
+class Runner {
+ public:
+  // REQUIRES: store (read-write) and backend outlive the runner.
+  Runner(Store& store, EvalBackend& backend, RunnerOptions options = {});
+  ~Runner();
+  Runner(const Runner&) = delete;
+  Runner& operator=(const Runner&) = delete;
+
+  // Stores a validated topology as a new experiment and attaches it.
+  Result<std::int64_t> submit(const Topology& topology);
+  // Loads a stored experiment (from its stored topology text) to run or
+  // resume it; an ended experiment is loaded but has nothing to do.
+  // Errors: unknown id (kNotFound), rows inconsistent with the topology
+  // (kCorruption naming the table and row).
+  Status attach(std::int64_t experiment);
+  // Cancels an attached or stored experiment: its steps in flight are
+  // discarded and its unfinished grounds marked cancelled.
+  Status cancel(std::int64_t experiment);
+
+  // One pass: starts grounds that became ready, fills the backend's free
+  // slots fairly, collects what completed, applies and commits it.
+  // Returns whether work remains. Errors: the store or the backend failed
+  // (the database stays at its last commit; attach again to resume).
+  Result<bool> poll();
+  // poll() until no work remains or `stop` returns true (checked after
+  // every pass, so after the latest commit).
+  Status run(const std::function<bool()>& stop = {});
+
+  bool has_work() const;
+  // Evaluations committed in this process, per experiment (for tests).
+  std::int64_t evaluations_committed(std::int64_t experiment) const;
+
+ private:
+  struct Active;
+  struct Experiment;
+
+  Status start_waiting(Experiment& e);
+  Status start_ground(Experiment& e, Active& g);
+  Status resume_ground(Experiment& e, Active& g);
+  Status fill_backend();
+  Status handle(const BatchDone& done);
+  Status commit(Experiment& e, Active& g, const std::vector<proto::EvalResult>& results,
+                const std::string& worker);
+  Status fail(Experiment& e, Active& g, const std::string& why);
+  Status end_if_done(Experiment& e);
+  void emit(const Experiment& e, const Active* g, RunnerEvent::Kind kind, std::string message = {}) const;
+
+  Store& store_;
+  EvalBackend& backend_;
+  RunnerOptions options_;
+  std::vector<std::unique_ptr<Experiment>> experiments_;
+  std::map<std::uint64_t, std::pair<Experiment*, std::size_t>> in_flight_;  // key -> ground
+  std::uint64_t next_key_ = 1;
+};
+
+}  // namespace mg::coordinator

@@ -1,0 +1,19 @@
+// The store's SQL schema, version kSchemaVersion, documented table by table
+// in docs/schema.md. A database made by another version is refused (never
+// migrated silently).
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+
+namespace mg::coordinator {
+
+inline constexpr int kSchemaVersion = 1;
+// PRAGMA application_id of every morphogrid database: "MGRD".
+inline constexpr std::int32_t kApplicationId = 0x4D475244;
+
+// The CREATE statements (tables, indices, views), run in one transaction on
+// a new database; they also set PRAGMA user_version and meta.schema_version.
+std::string_view schema_sql();
+
+}  // namespace mg::coordinator

@@ -1,0 +1,90 @@
+// RAII owners of a SQLite connection and its prepared statements, every
+// sqlite3_* return code checked and reported with sqlite3_errmsg. Internal
+// to coordinator/store: the only header of the project that includes
+// sqlite3.h, and only the store's .cc files include it.
+//
+// Thread rules: one Db per thread; statements belong to their Db.
+#pragma once
+
+#include <sqlite3.h>
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "proto/status.h"
+
+namespace mg::coordinator::sqlite {
+
+class Stmt {
+ public:
+  Stmt(sqlite3* db, sqlite3_stmt* stmt, std::string sql) : db_(db), stmt_(stmt), sql_(std::move(sql)) {}
+  ~Stmt();
+  Stmt(const Stmt&) = delete;
+  Stmt& operator=(const Stmt&) = delete;
+
+  // Binds parameter i (from 1). A failed bind is reported by the next step().
+  Stmt& bind(int i, std::int64_t v);
+  Stmt& bind(int i, std::uint64_t v) { return bind(i, static_cast<std::int64_t>(v)); }
+  Stmt& bind(int i, int v) { return bind(i, std::int64_t{v}); }
+  Stmt& bind(int i, bool v) { return bind(i, std::int64_t{v ? 1 : 0}); }
+  Stmt& bind(int i, double v);
+  Stmt& bind(int i, std::string_view v);
+  Stmt& bind(int i, const char* v) { return bind(i, std::string_view(v)); }
+  Stmt& bind(int i, std::span<const std::uint8_t> v);
+  Stmt& bind_null(int i);
+
+  // One step: true when a row is ready, false when done.
+  Result<bool> step();
+  // Steps to completion (for statements returning no rows), then resets.
+  Status run();
+  // Resets and clears the bindings, ready for the next use.
+  void reset();
+
+  bool is_null(int col) const;
+  std::int64_t col_int(int col) const;
+  std::uint64_t col_u64(int col) const { return static_cast<std::uint64_t>(col_int(col)); }
+  double col_double(int col) const;
+  std::string col_text(int col) const;
+  std::vector<std::uint8_t> col_blob(int col) const;
+  int col_type(int col) const;
+  int columns() const;  // of the result rows  // SQLITE_INTEGER, SQLITE_FLOAT, SQLITE_TEXT, SQLITE_BLOB, SQLITE_NULL
+
+ private:
+  void note(int rc);
+  sqlite3* db_;
+  sqlite3_stmt* stmt_;
+  std::string sql_;
+  int bind_error_ = SQLITE_OK;
+};
+
+class Db {
+ public:
+  // Opens `path`; read-only never creates the file. Errors name the path.
+  static Result<std::unique_ptr<Db>> open(const std::string& path, bool read_only);
+  ~Db();
+  Db(const Db&) = delete;
+  Db& operator=(const Db&) = delete;
+
+  // Runs one or more statements without parameters.
+  Status exec(std::string_view sql);
+  // A prepared statement, compiled once per Db and reused (reset) after.
+  Result<Stmt*> prepare(std::string_view sql);
+  std::int64_t last_insert_rowid() const;
+  int changes() const;
+  // "context: <sqlite message> (code)".
+  Status error(std::string_view context, int rc) const;
+  const std::string& path() const { return path_; }
+
+ private:
+  Db(sqlite3* db, std::string path) : db_(db), path_(std::move(path)) {}
+  sqlite3* db_;
+  std::string path_;
+  std::map<std::string, std::unique_ptr<Stmt>, std::less<>> cache_;
+};
+
+}  // namespace mg::coordinator::sqlite

@@ -1,0 +1,337 @@
+// Store: opening, schema checks and the reads. Writes are in
+// store_write.cc, the digest in store_digest.cc.
+#include "coordinator/store/store.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include "coordinator/store/schema.h"
+#include "coordinator/store/sqlite_db.h"
+#include "proto/genome/binary_codec.h"
+
+namespace mg::coordinator {
+namespace {
+
+template <typename E, std::size_t N>
+std::optional<E> parse_enum(std::string_view text, const std::string_view (&names)[N]) {
+  for (std::size_t i = 0; i < N; ++i) {
+    if (names[i] == text) return static_cast<E>(i);
+  }
+  return std::nullopt;
+}
+
+constexpr std::string_view kExperimentStage[] = {"running", "finished", "failed", "cancelled"};
+constexpr std::string_view kGroundStage[] = {"waiting", "running", "finished", "failed", "cancelled"};
+
+Status corrupt(std::string_view table, std::int64_t row, std::string_view message) {
+  return Status::corruption(std::string(table) + " row " + std::to_string(row) + ": " + std::string(message));
+}
+
+}  // namespace
+
+std::string_view status_name(ExperimentStage s) { return kExperimentStage[static_cast<int>(s)]; }
+std::string_view status_name(GroundStage s) { return kGroundStage[static_cast<int>(s)]; }
+
+std::string topology_text_hash(std::string_view text) {
+  Digest d;
+  d.str(text);
+  return d.finish().hex();
+}
+
+Store::Store(std::unique_ptr<sqlite::Db> db, std::string path, int lock_fd, bool read_only)
+    : db_(std::move(db)), path_(std::move(path)), lock_fd_(lock_fd), read_only_(read_only) {}
+
+Store::~Store() {
+  db_.reset();  // close SQLite before dropping the lock (closing any fd drops POSIX locks)
+  if (lock_fd_ >= 0) ::close(lock_fd_);
+}
+
+Result<std::unique_ptr<Store>> Store::open(const std::string& path, Mode mode, Sync sync) {
+  const bool read_only = mode == Mode::kReadOnly;
+  int fd = -1;
+  if (read_only) {
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0) {
+      return Status::not_found(path + ": no such database (" + std::strerror(errno) + ")");
+    }
+  } else {
+    fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) return Status::io_error(path + ": cannot open the database: " + std::strerror(errno));
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd);
+      return Status::io_error(path + ": the database is open for writing by another process " +
+                              "(a running coordinator?); it has one writer at a time");
+    }
+  }
+  Result<std::unique_ptr<sqlite::Db>> db = sqlite::Db::open(path, read_only);
+  if (!db.ok()) {
+    if (fd >= 0) ::close(fd);
+    return db.status();
+  }
+  std::unique_ptr<Store> store(new Store(std::move(db).value(), path, fd, read_only));
+  MG_RETURN_IF_ERROR(store->db_->exec("PRAGMA busy_timeout = 10000;"));
+  // The schema is checked before anything is changed (WAL mode is a change).
+  MG_RETURN_IF_ERROR(store->check_schema(read_only));
+  if (!read_only) {
+    MG_RETURN_IF_ERROR(store->db_->exec(sync == Sync::kFull ? "PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL;"
+                                                            : "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL;"));
+  }
+  MG_RETURN_IF_ERROR(store->db_->exec("PRAGMA foreign_keys = ON;"));
+  return store;
+}
+
+Status Store::check_schema(bool read_only) {
+  auto objects = db_->prepare("SELECT count(*) FROM sqlite_master");
+  if (!objects.ok()) {
+    return Status::invalid_argument(path_ + ": not a SQLite database: " + objects.status().message());
+  }
+  auto has = (*objects)->step();
+  if (!has.ok()) return Status::invalid_argument(path_ + ": not a SQLite database: " + has.status().message());
+  const std::int64_t count = (*objects)->col_int(0);
+  (*objects)->reset();
+  if (count == 0) {
+    if (read_only) return Status::invalid_argument(path_ + ": empty file, not a morphogrid database");
+    return transaction("create schema", [&] { return db_->exec(schema_sql()); });
+  }
+  auto app = db_->prepare("PRAGMA application_id");
+  MG_RETURN_IF_ERROR(app);
+  MG_RETURN_IF_ERROR((*app)->step());
+  const std::int64_t id = (*app)->col_int(0);
+  (*app)->reset();
+  if (id != kApplicationId) {
+    return Status::invalid_argument(path_ + ": not a morphogrid database (application_id " + std::to_string(id) +
+                                    ", expected " + std::to_string(kApplicationId) + ")");
+  }
+  auto version = db_->prepare("SELECT value FROM meta WHERE key = 'schema_version'");
+  if (!version.ok()) {
+    return Status::invalid_argument(path_ + ": morphogrid database without a meta table: " +
+                                    version.status().message());
+  }
+  auto row = (*version)->step();
+  MG_RETURN_IF_ERROR(row);
+  const std::string v = *row ? (*version)->col_text(0) : "";
+  (*version)->reset();
+  if (v != std::to_string(kSchemaVersion)) {
+    return Status::invalid_argument(path_ + ": database schema version " + (v.empty() ? "(none)" : v) +
+                                    "; this build of morphogrid reads version " + std::to_string(kSchemaVersion) +
+                                    " (docs/schema.md)");
+  }
+  return Status::ok();
+}
+
+Status Store::transaction(std::string_view what, const std::function<Status()>& body) {
+  if (read_only_) return Status::internal(path_ + ": " + std::string(what) + ": the store is read-only");
+  MG_RETURN_IF_ERROR(db_->exec("BEGIN IMMEDIATE"));
+  Status s = body();
+  if (s.is_ok()) {
+    if (hook_) hook_(what);
+    s = db_->exec("COMMIT");
+    if (s.is_ok()) return s;
+  }
+  const Status rollback = db_->exec("ROLLBACK");
+  (void)rollback;  // the body's error is the one to report
+  return s.with_context(std::string(what));
+}
+
+Result<std::vector<ExperimentRow>> Store::experiments() const {
+  auto st = db_->prepare(
+      "SELECT id, name, seed, topology_file, topology, topology_hash, status, coalesce(error, '') "
+      "FROM experiments ORDER BY id");
+  MG_RETURN_IF_ERROR(st);
+  sqlite::Stmt& s = **st;
+  std::vector<ExperimentRow> out;
+  for (;;) {
+    auto row = s.step();
+    MG_RETURN_IF_ERROR(row);
+    if (!*row) break;
+    ExperimentRow e;
+    e.id = s.col_int(0);
+    e.name = s.col_text(1);
+    e.seed = s.col_u64(2);
+    e.topology_file = s.col_text(3);
+    e.topology = s.col_text(4);
+    e.topology_hash = s.col_text(5);
+    const auto status = parse_enum<ExperimentStage>(s.col_text(6), kExperimentStage);
+    if (!status) return corrupt("experiments", e.id, "status: unknown value \"" + s.col_text(6) + "\"");
+    e.status = *status;
+    e.error = s.col_text(7);
+    out.push_back(std::move(e));
+  }
+  s.reset();
+  return out;
+}
+
+Result<ExperimentRow> Store::experiment(std::int64_t id) const {
+  auto all = experiments();
+  MG_RETURN_IF_ERROR(all);
+  for (ExperimentRow& e : *all) {
+    if (e.id == id) return std::move(e);
+  }
+  return Status::not_found(path_ + ": no experiment with id " + std::to_string(id));
+}
+
+Result<std::vector<GroundRow>> Store::grounds(std::int64_t experiment) const {
+  auto st = db_->prepare(
+      "SELECT id, experiment_id, ground_index, replica, label, tier, seed, status, coalesce(error, ''), "
+      "seed_promotion_id, steps, tournaments_done, evaluations FROM grounds WHERE experiment_id = ?1 "
+      "ORDER BY ground_index, replica");
+  MG_RETURN_IF_ERROR(st);
+  sqlite::Stmt& s = **st;
+  s.bind(1, experiment);
+  std::vector<GroundRow> out;
+  for (;;) {
+    auto row = s.step();
+    MG_RETURN_IF_ERROR(row);
+    if (!*row) break;
+    GroundRow g;
+    g.id = s.col_int(0);
+    g.experiment_id = s.col_int(1);
+    g.ground_index = static_cast<int>(s.col_int(2));
+    g.replica = static_cast<int>(s.col_int(3));
+    g.label = s.col_text(4);
+    g.tier = static_cast<int>(s.col_int(5));
+    g.seed = s.col_u64(6);
+    const auto status = parse_enum<GroundStage>(s.col_text(7), kGroundStage);
+    if (!status) return corrupt("grounds", g.id, "status: unknown value \"" + s.col_text(7) + "\"");
+    g.status = *status;
+    g.error = s.col_text(8);
+    if (!s.is_null(9)) g.seed_promotion = s.col_int(9);
+    g.steps = s.col_int(10);
+    g.tournaments_done = s.col_int(11);
+    g.evaluations = s.col_int(12);
+    out.push_back(std::move(g));
+  }
+  s.reset();
+  return out;
+}
+
+Result<std::vector<PoolRow>> Store::pools(std::int64_t experiment) const {
+  auto st = db_->prepare(
+      "SELECT id, pool_index, name, min_members FROM pools WHERE experiment_id = ?1 ORDER BY pool_index");
+  MG_RETURN_IF_ERROR(st);
+  sqlite::Stmt& s = **st;
+  s.bind(1, experiment);
+  std::vector<PoolRow> out;
+  for (;;) {
+    auto row = s.step();
+    MG_RETURN_IF_ERROR(row);
+    if (!*row) break;
+    out.push_back({s.col_int(0), static_cast<int>(s.col_int(1)), s.col_text(2), static_cast<int>(s.col_int(3))});
+  }
+  s.reset();
+  return out;
+}
+
+Result<std::vector<PromotionRow>> Store::promotions(std::int64_t experiment) const {
+  auto st = db_->prepare(
+      "SELECT pr.id, pr.pool_id, pr.ground_id, pr.individual, pr.rank, pr.fitness FROM promotions pr "
+      "JOIN pools p ON p.id = pr.pool_id JOIN grounds g ON g.id = pr.ground_id "
+      "WHERE p.experiment_id = ?1 ORDER BY p.pool_index, g.ground_index, g.replica, pr.rank");
+  MG_RETURN_IF_ERROR(st);
+  sqlite::Stmt& s = **st;
+  s.bind(1, experiment);
+  std::vector<PromotionRow> out;
+  for (;;) {
+    auto row = s.step();
+    MG_RETURN_IF_ERROR(row);
+    if (!*row) break;
+    out.push_back({s.col_int(0), s.col_int(1), s.col_int(2), s.col_u64(3), static_cast<int>(s.col_int(4)),
+                   s.col_double(5)});
+  }
+  s.reset();
+  return out;
+}
+
+Result<proto::Genome> Store::genome(std::int64_t ground_id, std::uint64_t individual) const {
+  auto st = db_->prepare("SELECT id, genome FROM individuals WHERE ground_id = ?1 AND individual = ?2");
+  MG_RETURN_IF_ERROR(st);
+  sqlite::Stmt& s = **st;
+  s.bind(1, ground_id).bind(2, individual);
+  auto row = s.step();
+  MG_RETURN_IF_ERROR(row);
+  if (!*row) {
+    return Status::not_found(path_ + ": no individual " + std::to_string(individual) + " in ground " +
+                             std::to_string(ground_id));
+  }
+  const std::int64_t id = s.col_int(0);
+  const std::vector<std::uint8_t> bytes = s.col_blob(1);
+  s.reset();
+  Result<proto::Genome> g = proto::decode_genome(bytes);
+  if (!g.ok()) return corrupt("individuals", id, "genome: " + g.status().message());
+  return g;
+}
+
+Result<std::optional<StoredState>> Store::ground_state(std::int64_t ground_id) const {
+  auto st = db_->prepare("SELECT step, state FROM ground_states WHERE ground_id = ?1");
+  MG_RETURN_IF_ERROR(st);
+  sqlite::Stmt& s = **st;
+  s.bind(1, ground_id);
+  auto row = s.step();
+  MG_RETURN_IF_ERROR(row);
+  if (!*row) return std::optional<StoredState>();
+  StoredState out;
+  out.step = s.col_int(0);
+  const std::vector<std::uint8_t> bytes = s.col_blob(1);
+  s.reset();
+  Result<GaState> state = decode_state(bytes);
+  if (!state.ok()) return corrupt("ground_states", ground_id, "state: " + state.status().message());
+  out.state = std::move(state).value();
+  return std::optional<StoredState>(std::move(out));
+}
+
+Result<std::int64_t> Store::count_rows(std::string_view table) const {
+  static constexpr std::string_view kTables[] = {"experiments", "pools", "grounds", "ground_states",
+                                                 "rounds", "individuals", "evaluations", "tournaments",
+                                                 "tournament_stats", "promotions", "workers"};
+  bool known = false;
+  for (std::string_view t : kTables) known = known || t == table;
+  if (!known) return Status::invalid_argument("count_rows: unknown table \"" + std::string(table) + "\"");
+  auto st = db_->prepare("SELECT count(*) FROM " + std::string(table));
+  MG_RETURN_IF_ERROR(st);
+  MG_RETURN_IF_ERROR((*st)->step());
+  const std::int64_t n = (*st)->col_int(0);
+  (*st)->reset();
+  return n;
+}
+
+Result<std::vector<GroundSummary>> Store::summary(std::int64_t experiment) const {
+  auto st = db_->prepare(
+      "SELECT g.id, g.label, g.tier, g.status, coalesce(g.error, ''), g.tournaments_done, g.evaluations, "
+      "(SELECT s.best FROM tournament_stats s WHERE s.ground_id = g.id ORDER BY s.tournaments DESC LIMIT 1), "
+      "(SELECT s.mean FROM tournament_stats s WHERE s.ground_id = g.id ORDER BY s.tournaments DESC LIMIT 1), "
+      "(SELECT count(*) FROM promotions p WHERE p.ground_id = g.id), coalesce(pp.name, '') "
+      "FROM grounds g LEFT JOIN pools pp ON pp.id = g.promotion_pool_id "
+      "WHERE g.experiment_id = ?1 ORDER BY g.ground_index, g.replica");
+  MG_RETURN_IF_ERROR(st);
+  sqlite::Stmt& s = **st;
+  s.bind(1, experiment);
+  std::vector<GroundSummary> out;
+  for (;;) {
+    auto row = s.step();
+    MG_RETURN_IF_ERROR(row);
+    if (!*row) break;
+    GroundSummary g;
+    g.label = s.col_text(1);
+    g.tier = static_cast<int>(s.col_int(2));
+    const auto status = parse_enum<GroundStage>(s.col_text(3), kGroundStage);
+    if (!status) return corrupt("grounds", s.col_int(0), "status: unknown value \"" + s.col_text(3) + "\"");
+    g.status = *status;
+    g.error = s.col_text(4);
+    g.tournaments_done = s.col_int(5);
+    g.evaluations = s.col_int(6);
+    if (!s.is_null(7)) g.best = s.col_double(7);
+    if (!s.is_null(8)) g.mean = s.col_double(8);
+    g.promoted = s.col_int(9);
+    g.pool = s.col_text(10);
+    out.push_back(std::move(g));
+  }
+  s.reset();
+  return out;
+}
+
+}  // namespace mg::coordinator

@@ -1,0 +1,205 @@
+// The coordinator's SQLite store (docs/schema.md): experiments, grounds,
+// rounds, tournaments, evaluations, individuals, per-tournament statistics,
+// pools, promotions, GA/RNG state and the workers seen.
+//
+// Rules (ARCHITECTURE.md "SQLite rules"): WAL mode, synchronous=FULL (Sync); the
+// coordinator is the only writer (a read-write Store holds an exclusive
+// advisory lock on the file, so a second writer is refused); every write
+// below is one transaction, so a process killed at any instant leaves the
+// database at the last commit; statements are prepared once and reused.
+//
+// Errors: a file that is not a morphogrid database or has another schema
+// version is refused at open (kInvalidArgument, naming both versions); a
+// row that cannot be read back (unknown enum text, undecodable state or
+// genome) is kCorruption naming the table and row id; SQLite failures are
+// kInternal/kIoError with SQLite's message.
+//
+// Thread rules: a Store belongs to one thread.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "coordinator/evolution/ga_state.h"
+#include "coordinator/evolution/ground.h"
+#include "coordinator/topology/topology.h"
+#include "proto/digest.h"
+#include "proto/eval_result.h"
+#include "proto/genome/genome.h"
+#include "proto/status.h"
+
+namespace mg::coordinator {
+
+namespace sqlite {
+class Db;
+}
+
+enum class ExperimentStage : std::uint8_t { kRunning, kFinished, kFailed, kCancelled };
+enum class GroundStage : std::uint8_t { kWaiting, kRunning, kFinished, kFailed, kCancelled };
+std::string_view status_name(ExperimentStage s);  // "running", "finished", "failed", "cancelled"
+std::string_view status_name(GroundStage s);      // "waiting", "running", ...
+// experiments.topology_hash of a topology text: Digest128 hex of the text.
+std::string topology_text_hash(std::string_view text);
+
+struct ExperimentRow {
+  std::int64_t id = 0;
+  std::string name;
+  std::uint64_t seed = 0;
+  std::string topology_file;
+  std::string topology;       // the TOML text as submitted
+  std::string topology_hash;  // Digest128 hex of the text
+  ExperimentStage status = ExperimentStage::kRunning;
+  std::string error;
+};
+
+struct GroundRow {
+  std::int64_t id = 0;
+  std::int64_t experiment_id = 0;
+  int ground_index = 0;
+  int replica = 0;
+  std::string label;
+  int tier = 1;
+  std::uint64_t seed = 0;
+  GroundStage status = GroundStage::kWaiting;
+  std::string error;
+  std::optional<std::int64_t> seed_promotion;  // Tier 2: promotions.id it started from
+  std::int64_t steps = 0;
+  std::int64_t tournaments_done = 0;
+  std::int64_t evaluations = 0;
+};
+
+struct PoolRow {
+  std::int64_t id = 0;
+  int pool_index = 0;
+  std::string name;
+  int min_members = 0;
+};
+
+struct PromotionRow {
+  std::int64_t id = 0;
+  std::int64_t pool_id = 0;
+  std::int64_t ground_id = 0;
+  std::uint64_t individual = 0;  // GA id within its ground
+  int rank = 0;                  // 0: best of its ground
+  double fitness = 0.0;
+};
+
+// One line of a run's summary.
+struct GroundSummary {
+  std::string label;
+  int tier = 1;
+  GroundStage status = GroundStage::kWaiting;
+  std::string error;
+  std::int64_t tournaments_done = 0;
+  std::int64_t evaluations = 0;
+  std::optional<double> best;  // of the latest tournament_stats row, if any valid
+  std::optional<double> mean;
+  std::int64_t promoted = 0;   // promotions made by this ground
+  std::string pool;            // where they went
+};
+
+struct StoredState {
+  std::int64_t step = 0;  // steps committed
+  GaState state;
+};
+
+// A ground's first commit: its initial population (step 0).
+struct GroundStart {
+  std::int64_t ground_id = 0;
+  const GaState* state = nullptr;              // REQUIRES: non-null
+  std::optional<std::int64_t> seed_promotion;  // Tier 2
+};
+
+struct NewPromotion {
+  std::int64_t pool_id = 0;
+  std::uint64_t individual = 0;
+  int rank = 0;
+  double fitness = 0.0;
+};
+
+// One applied step (census pass or round) of one ground.
+struct StepRecord {
+  std::int64_t ground_id = 0;
+  std::int64_t step = 0;                          // 1, 2, ...: steps applied so far
+  const RoundPlan* plan = nullptr;                // REQUIRES: non-null
+  std::span<const proto::EvalResult> results;     // one per plan item
+  const StepOutcome* outcome = nullptr;           // REQUIRES: non-null
+  const GaState* state = nullptr;                 // after apply; REQUIRES: non-null
+  std::string_view worker;                        // who evaluated (metadata: rounds, workers)
+  bool finished = false;                          // the ground finished with this step
+  std::vector<NewPromotion> promotions;           // when finished
+};
+
+class Store {
+ public:
+  enum class Mode : std::uint8_t { kReadWrite, kReadOnly };
+  // kFull: a commit is on disk when it returns (PRAGMA synchronous=FULL),
+  // so it survives a power loss. kNormal (synchronous=NORMAL): it survives
+  // a killed process but the latest commits may be lost on power loss;
+  // much faster where fsync is slow (tests).
+  enum class Sync : std::uint8_t { kFull, kNormal };
+
+  // Read-write creates the file and the schema when the file is new or
+  // empty. Read-only never writes (and fails on a missing file).
+  static Result<std::unique_ptr<Store>> open(const std::string& path, Mode mode, Sync sync = Sync::kFull);
+  ~Store();
+  Store(const Store&) = delete;
+  Store& operator=(const Store&) = delete;
+
+  const std::string& path() const { return path_; }
+
+  // ---- reads
+  Result<std::vector<ExperimentRow>> experiments() const;
+  Result<ExperimentRow> experiment(std::int64_t id) const;  // kNotFound for an unknown id
+  Result<std::vector<GroundRow>> grounds(std::int64_t experiment) const;  // by (ground_index, replica)
+  Result<std::vector<PoolRow>> pools(std::int64_t experiment) const;      // by pool_index
+  // By pool_index, then the ground's (ground_index, replica), then rank.
+  Result<std::vector<PromotionRow>> promotions(std::int64_t experiment) const;
+  Result<proto::Genome> genome(std::int64_t ground_id, std::uint64_t individual) const;
+  Result<std::optional<StoredState>> ground_state(std::int64_t ground_id) const;
+  Result<std::int64_t> count_rows(std::string_view table) const;  // for tests and summaries
+  Result<std::vector<GroundSummary>> summary(std::int64_t experiment) const;  // by (ground_index, replica)
+  // Digest128 of an experiment's scientific content (docs/schema.md
+  // "Digest"): independent of ids, timestamps, worker names and of other
+  // experiments in the file.
+  Result<Digest128> experiment_digest(std::int64_t id) const;
+  // Of the whole file: the experiment's digest when it holds one (so a
+  // file with one experiment has the digest of that experiment wherever it
+  // ran), else a Digest128 over every experiment's digest in id order.
+  Result<Digest128> digest() const;
+
+  // ---- writes (read-write only), one transaction each
+  // The experiment, its pools and its ground instances (all "waiting").
+  Result<std::int64_t> create_experiment(const Topology& topology);
+  Status start_ground(const GroundStart& start);
+  Status commit_step(const StepRecord& record);
+  Status fail_ground(std::int64_t ground_id, std::string_view error);
+  Status set_experiment_status(std::int64_t id, ExperimentStage status, std::string_view error = {});
+  // Marks every unfinished ground of the experiment, and the experiment, cancelled.
+  Status cancel_experiment(std::int64_t id);
+
+  // Called inside every write transaction just before COMMIT, with a name
+  // for the write ("commit_step" ...). For fault-injection tests.
+  void set_commit_hook(std::function<void(std::string_view)> hook) { hook_ = std::move(hook); }
+
+ private:
+  Store(std::unique_ptr<sqlite::Db> db, std::string path, int lock_fd, bool read_only);
+  Status check_schema(bool read_only);
+  Status transaction(std::string_view what, const std::function<Status()>& body);
+  Status insert_individual(std::int64_t ground_id, const Individual& ind, int slot, std::int64_t step);
+  Status write_state(std::int64_t ground_id, std::int64_t step, const GaState& state);
+
+  std::unique_ptr<sqlite::Db> db_;
+  std::string path_;
+  int lock_fd_ = -1;
+  bool read_only_ = false;
+  std::function<void(std::string_view)> hook_;
+};
+
+}  // namespace mg::coordinator

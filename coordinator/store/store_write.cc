@@ -1,0 +1,301 @@
+// Store: the writes, each one transaction.
+#include <cmath>
+
+#include "coordinator/store/sqlite_db.h"
+#include "coordinator/store/store.h"
+#include "proto/genome/binary_codec.h"
+
+namespace mg::coordinator {
+namespace {
+
+constexpr std::string_view kNow = "strftime('%Y-%m-%dT%H:%M:%fZ', 'now')";
+
+std::string with_now(std::string_view sql_before, std::string_view sql_after) {
+  return std::string(sql_before) + std::string(kNow) + std::string(sql_after);
+}
+
+void bind_stat(sqlite::Stmt& s, int i, const PopulationStats& stats, double v) {
+  if (stats.valid > 0) {
+    s.bind(i, v);
+  } else {
+    s.bind_null(i);
+  }
+}
+
+}  // namespace
+
+Result<std::int64_t> Store::create_experiment(const Topology& topology) {
+  std::int64_t experiment_id = 0;
+  const Status s = transaction("create_experiment", [&]() -> Status {
+    auto ins = db_->prepare(with_now(
+        "INSERT INTO experiments (name, seed, description, topology_file, topology, topology_hash, status, "
+        "created_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, 'running', ", ")"));
+    MG_RETURN_IF_ERROR(ins);
+    (*ins)->bind(1, topology.name).bind(2, topology.seed).bind(3, topology.description);
+    (*ins)->bind(4, topology.file).bind(5, topology.text).bind(6, topology_text_hash(topology.text));
+    MG_RETURN_IF_ERROR((*ins)->run());
+    experiment_id = db_->last_insert_rowid();
+
+    std::vector<std::int64_t> pool_ids;
+    auto pool = db_->prepare(
+        "INSERT INTO pools (experiment_id, pool_index, name, min_members) VALUES (?1, ?2, ?3, ?4)");
+    MG_RETURN_IF_ERROR(pool);
+    for (std::size_t i = 0; i < topology.pools.size(); ++i) {
+      const PoolDef& p = topology.pools[i];
+      (*pool)->bind(1, experiment_id).bind(2, static_cast<std::int64_t>(i)).bind(3, p.name).bind(4, p.min_members);
+      MG_RETURN_IF_ERROR((*pool)->run());
+      pool_ids.push_back(db_->last_insert_rowid());
+    }
+    auto pool_id = [&](const std::string& name) -> std::optional<std::int64_t> {
+      for (std::size_t i = 0; i < topology.pools.size(); ++i) {
+        if (topology.pools[i].name == name) return pool_ids[i];
+      }
+      return std::nullopt;
+    };
+
+    auto ground = db_->prepare(
+        "INSERT INTO grounds (experiment_id, ground_index, replica, name, label, tier, task, seed, population, "
+        "tournaments, tournament_size, round_size, eval_seconds, vision, source_pool_id, promotion_pool_id, "
+        "promotion_best, promotion_threshold, status) VALUES "
+        "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, 'waiting')");
+    MG_RETURN_IF_ERROR(ground);
+    for (const GroundInstance& inst : expand_instances(topology)) {
+      const GroundDef& g = topology.grounds[static_cast<std::size_t>(inst.ground)];
+      sqlite::Stmt& st = **ground;
+      st.bind(1, experiment_id).bind(2, inst.ground).bind(3, inst.replica).bind(4, g.name).bind(5, inst.label);
+      st.bind(6, g.tier).bind(7, proto::task_name(g.spec.task.kind)).bind(8, inst.seed);
+      st.bind(9, g.spec.population).bind(10, g.spec.tournaments).bind(11, g.spec.tournament_size);
+      st.bind(12, effective_round_size(g.spec)).bind(13, g.spec.task.eval_seconds).bind(14, g.spec.vision.to_string());
+      const auto source = pool_id(g.source_pool);
+      const auto promote = pool_id(g.promotion.pool);
+      if (source) st.bind(15, *source); else st.bind_null(15);
+      if (promote) st.bind(16, *promote); else st.bind_null(16);
+      if (g.promotion.best) st.bind(17, *g.promotion.best); else st.bind_null(17);
+      if (g.promotion.threshold) st.bind(18, *g.promotion.threshold); else st.bind_null(18);
+      MG_RETURN_IF_ERROR(st.run());
+    }
+    return Status::ok();
+  });
+  MG_RETURN_IF_ERROR(s);
+  return experiment_id;
+}
+
+Status Store::insert_individual(std::int64_t ground_id, const Individual& ind, int slot, std::int64_t step) {
+  auto st = db_->prepare(
+      "INSERT INTO individuals (ground_id, individual, genome, parent_a, parent_b, operator, birth_tournament, "
+      "born_step, slot) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
+  MG_RETURN_IF_ERROR(st);
+  sqlite::Stmt& s = **st;
+  const std::vector<std::uint8_t> bytes = proto::encode_genome(ind.genome);
+  s.bind(1, ground_id).bind(2, ind.id).bind(3, std::span<const std::uint8_t>(bytes));
+  if (ind.lineage.parent_a != 0) s.bind(4, ind.lineage.parent_a); else s.bind_null(4);
+  if (ind.lineage.parent_b != 0) s.bind(5, ind.lineage.parent_b); else s.bind_null(5);
+  s.bind(6, operator_name(ind.lineage.op));
+  if (ind.lineage.birth_tournament >= 0) s.bind(7, ind.lineage.birth_tournament); else s.bind_null(7);
+  s.bind(8, step).bind(9, slot);
+  return s.run();
+}
+
+Status Store::write_state(std::int64_t ground_id, std::int64_t step, const GaState& state) {
+  auto st = db_->prepare(
+      "INSERT OR REPLACE INTO ground_states (ground_id, step, rng_key, census_passes, rounds, tournaments, "
+      "next_id, state, state_digest) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
+  MG_RETURN_IF_ERROR(st);
+  sqlite::Stmt& s = **st;
+  const std::vector<std::uint8_t> bytes = encode_state(state);
+  s.bind(1, ground_id).bind(2, step).bind(3, state.ground_key).bind(4, state.census_passes);
+  s.bind(5, state.rounds).bind(6, state.tournaments).bind(7, state.next_id);
+  s.bind(8, std::span<const std::uint8_t>(bytes)).bind(9, population_digest(state).hex());
+  return s.run();
+}
+
+Status Store::start_ground(const GroundStart& start) {
+  MG_ASSERT(start.state != nullptr, "start_ground without a state");
+  return transaction("start_ground", [&]() -> Status {
+    auto up = db_->prepare(with_now(
+        "UPDATE grounds SET status = 'running', seed_promotion_id = ?2, started_at = ",
+        " WHERE id = ?1 AND status = 'waiting'"));
+    MG_RETURN_IF_ERROR(up);
+    (*up)->bind(1, start.ground_id);
+    if (start.seed_promotion) (*up)->bind(2, *start.seed_promotion); else (*up)->bind_null(2);
+    MG_RETURN_IF_ERROR((*up)->run());
+    if (db_->changes() != 1) {
+      return Status::invalid_argument("ground " + std::to_string(start.ground_id) + " is not waiting");
+    }
+    for (std::size_t slot = 0; slot < start.state->population.size(); ++slot) {
+      MG_RETURN_IF_ERROR(insert_individual(start.ground_id, start.state->population[slot], static_cast<int>(slot), 0));
+    }
+    return write_state(start.ground_id, 0, *start.state);
+  });
+}
+
+Status Store::commit_step(const StepRecord& r) {
+  MG_ASSERT(r.plan != nullptr && r.outcome != nullptr && r.state != nullptr, "commit_step: incomplete record");
+  MG_ASSERT(r.results.size() == r.plan->slots.size(), "commit_step: one result per plan item");
+  const RoundPlan& plan = *r.plan;
+  const StepOutcome& out = *r.outcome;
+  return transaction("commit_step", [&]() -> Status {
+    auto ground = db_->prepare(with_now(
+        "UPDATE grounds SET steps = ?2, tournaments_done = ?3, evaluations = evaluations + ?4, "
+        "status = CASE WHEN ?5 THEN 'finished' ELSE status END, "
+        "finished_at = CASE WHEN ?5 THEN ", " ELSE finished_at END "
+        "WHERE id = ?1 AND status = 'running' AND steps = ?2 - 1"));
+    MG_RETURN_IF_ERROR(ground);
+    (*ground)->bind(1, r.ground_id).bind(2, r.step).bind(3, r.state->tournaments);
+    (*ground)->bind(4, static_cast<std::int64_t>(r.results.size())).bind(5, r.finished);
+    MG_RETURN_IF_ERROR((*ground)->run());
+    if (db_->changes() != 1) {
+      return Status::invalid_argument("ground " + std::to_string(r.ground_id) + ": step " +
+                                      std::to_string(r.step) + " does not follow a running ground's last step");
+    }
+
+    auto round = db_->prepare(with_now(
+        "INSERT INTO rounds (ground_id, step, kind, number, evaluations, best, mean, worker, committed_at) "
+        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ", ")"));
+    MG_RETURN_IF_ERROR(round);
+    sqlite::Stmt& rs = **round;
+    rs.bind(1, r.ground_id).bind(2, r.step).bind(3, plan.census ? "census" : "round").bind(4, plan.number);
+    rs.bind(5, static_cast<std::int64_t>(r.results.size()));
+    bind_stat(rs, 6, out.stats, out.stats.best);
+    bind_stat(rs, 7, out.stats, out.stats.mean);
+    if (r.worker.empty()) rs.bind_null(8); else rs.bind(8, r.worker);
+    MG_RETURN_IF_ERROR(rs.run());
+
+    auto eval = db_->prepare(
+        "INSERT INTO evaluations (ground_id, step, item, individual, tournament, rank, env_seed, valid, fitness, "
+        "failure, detail, sim_steps, sim_digest) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)");
+    MG_RETURN_IF_ERROR(eval);
+    std::size_t item = 0;
+    auto write_eval = [&](std::int64_t tournament, const TournamentRecord* rec) -> Status {
+      const proto::EvalResult& res = r.results[item];
+      const bool valid = res.valid && std::isfinite(res.fitness);
+      sqlite::Stmt& es = **eval;
+      es.bind(1, r.ground_id).bind(2, r.step).bind(3, static_cast<std::int64_t>(item)).bind(4, plan.ids[item]);
+      if (rec != nullptr) {
+        es.bind(5, tournament);
+        std::int64_t rank = -1;
+        for (std::size_t k = 0; k < rec->ranked.size(); ++k) {
+          if (rec->ranked[k].id == plan.ids[item]) rank = static_cast<std::int64_t>(k);
+        }
+        if (rank < 0) return Status::internal("tournament " + std::to_string(tournament) + " lacks a participant");
+        es.bind(6, rank);
+      } else {
+        es.bind_null(5).bind_null(6);
+      }
+      es.bind(7, plan.batch.items[item].env_seed).bind(8, valid).bind(9, valid ? res.fitness : 0.0);
+      es.bind(10, proto::failure_name(res.failure)).bind(11, res.detail).bind(12, res.steps);
+      es.bind(13, res.state_digest.hex());
+      ++item;
+      return es.run();
+    };
+    if (plan.census) {
+      while (item < plan.slots.size()) MG_RETURN_IF_ERROR(write_eval(-1, nullptr));
+    } else {
+      if (out.tournaments.size() != plan.tournaments.size()) {
+        return Status::internal("commit_step: outcome and plan disagree on the tournament count");
+      }
+      for (std::size_t t = 0; t < plan.tournaments.size(); ++t) {
+        for (std::size_t m = 0; m < plan.tournaments[t].slots.size(); ++m) {
+          MG_RETURN_IF_ERROR(write_eval(plan.tournaments[t].index, &out.tournaments[t]));
+        }
+      }
+    }
+
+    auto tour = db_->prepare(
+        "INSERT INTO tournaments (ground_id, tournament, round, env_seed, winner, loser, offspring, operator, "
+        "fell_back) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
+    MG_RETURN_IF_ERROR(tour);
+    auto stat = db_->prepare(
+        "INSERT INTO tournament_stats (ground_id, tournaments, evaluated, valid, best, mean) "
+        "VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+    MG_RETURN_IF_ERROR(stat);
+    auto write_stat = [&](std::int64_t tournaments, const PopulationStats& ps) {
+      sqlite::Stmt& ss = **stat;
+      ss.bind(1, r.ground_id).bind(2, tournaments).bind(3, ps.evaluated).bind(4, ps.valid);
+      bind_stat(ss, 5, ps, ps.best);
+      bind_stat(ss, 6, ps, ps.mean);
+      return ss.run();
+    };
+    if (out.census && out.census_done) MG_RETURN_IF_ERROR(write_stat(0, out.stats));
+    for (const TournamentRecord& rec : out.tournaments) {
+      sqlite::Stmt& ts = **tour;
+      ts.bind(1, r.ground_id).bind(2, rec.index).bind(3, rec.round).bind(4, rec.env_seed);
+      ts.bind(5, rec.ranked.front().id).bind(6, rec.loser).bind(7, rec.offspring);
+      ts.bind(8, operator_name(rec.op)).bind(9, rec.fell_back);
+      MG_RETURN_IF_ERROR(ts.run());
+      MG_RETURN_IF_ERROR(write_stat(rec.index + 1, rec.stats));
+    }
+
+    for (const Birth& b : out.births) {
+      const auto slot = static_cast<std::size_t>(b.slot);
+      if (slot >= r.state->population.size() || r.state->population[slot].id != b.id) {
+        return Status::internal("commit_step: birth of individual " + std::to_string(b.id) +
+                                " is not in slot " + std::to_string(b.slot) + " of the state");
+      }
+      MG_RETURN_IF_ERROR(insert_individual(r.ground_id, r.state->population[slot], b.slot, r.step));
+    }
+    MG_RETURN_IF_ERROR(write_state(r.ground_id, r.step, *r.state));
+
+    if (r.finished) {
+      auto promo = db_->prepare(
+          "INSERT INTO promotions (pool_id, ground_id, individual, rank, fitness) VALUES (?1, ?2, ?3, ?4, ?5)");
+      MG_RETURN_IF_ERROR(promo);
+      for (const NewPromotion& p : r.promotions) {
+        (*promo)->bind(1, p.pool_id).bind(2, r.ground_id).bind(3, p.individual).bind(4, p.rank).bind(5, p.fitness);
+        MG_RETURN_IF_ERROR((*promo)->run());
+      }
+    }
+    if (!r.worker.empty()) {
+      auto w = db_->prepare(with_now(
+          "INSERT INTO workers (name, first_seen, last_seen, batches, evaluations) VALUES (?1, " +
+              std::string(kNow) + ", ",
+          ", 1, ?2) ON CONFLICT (name) DO UPDATE SET last_seen = excluded.last_seen, "
+          "batches = batches + 1, evaluations = evaluations + excluded.evaluations"));
+      MG_RETURN_IF_ERROR(w);
+      (*w)->bind(1, r.worker).bind(2, static_cast<std::int64_t>(r.results.size()));
+      MG_RETURN_IF_ERROR((*w)->run());
+    }
+    return Status::ok();
+  });
+}
+
+Status Store::fail_ground(std::int64_t ground_id, std::string_view error) {
+  return transaction("fail_ground", [&]() -> Status {
+    auto st = db_->prepare(with_now("UPDATE grounds SET status = 'failed', error = ?2, finished_at = ",
+                                    " WHERE id = ?1 AND status IN ('waiting', 'running')"));
+    MG_RETURN_IF_ERROR(st);
+    (*st)->bind(1, ground_id).bind(2, error);
+    return (*st)->run();
+  });
+}
+
+Status Store::set_experiment_status(std::int64_t id, ExperimentStage status, std::string_view error) {
+  return transaction("set_experiment_status", [&]() -> Status {
+    auto st = db_->prepare(with_now(
+        "UPDATE experiments SET status = ?2, error = ?3, finished_at = CASE WHEN ?2 = 'running' THEN NULL ELSE ",
+        " END WHERE id = ?1"));
+    MG_RETURN_IF_ERROR(st);
+    (*st)->bind(1, id).bind(2, status_name(status));
+    if (error.empty()) (*st)->bind_null(3); else (*st)->bind(3, error);
+    MG_RETURN_IF_ERROR((*st)->run());
+    if (db_->changes() != 1) return Status::not_found("no experiment with id " + std::to_string(id));
+    return Status::ok();
+  });
+}
+
+Status Store::cancel_experiment(std::int64_t id) {
+  return transaction("cancel_experiment", [&]() -> Status {
+    auto g = db_->prepare(with_now("UPDATE grounds SET status = 'cancelled', finished_at = ",
+                                   " WHERE experiment_id = ?1 AND status IN ('waiting', 'running')"));
+    MG_RETURN_IF_ERROR(g);
+    (*g)->bind(1, id);
+    MG_RETURN_IF_ERROR((*g)->run());
+    auto e = db_->prepare(with_now("UPDATE experiments SET status = 'cancelled', finished_at = ",
+                                   " WHERE id = ?1 AND status = 'running'"));
+    MG_RETURN_IF_ERROR(e);
+    (*e)->bind(1, id);
+    return (*e)->run();
+  });
+}
+
+}  // namespace mg::coordinator

@@ -1,0 +1,3 @@
+# Store tests; they include sqlite3.h themselves to damage databases on purpose.
+find_package(SQLite3 REQUIRED)
+mg_add_test(store_test SOURCES store_test.cc DEPS mg_coordinator SQLite::SQLite3 LABELS unit)

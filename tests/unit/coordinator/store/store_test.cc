@@ -1,0 +1,329 @@
+// The SQLite store: schema and version checks, one writer, commits that
+// read back exactly, rollback of a failed write, corrupt rows named by
+// table and row id, and a digest of the scientific content only.
+#include <sqlite3.h>
+
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "coordinator/evolution/ground.h"
+#include "coordinator/store/store.h"
+#include "coordinator/topology/topology.h"
+#include "tests/unit/coordinator/store/temp_dir.h"
+#include "tests/unit/coordinator/test_util.h"
+
+namespace mg::coordinator {
+namespace {
+
+constexpr const char* kTopology = R"(
+[experiment]
+name = "store"
+seed = 9
+
+[[pools]]
+name = "p"
+
+[[grounds]]
+name = "walk"
+tier = 1
+task = "walk"
+population = 9
+tournaments = 6
+eval_seconds = 1
+promotion = { pool = "p", best = 2 }
+)";
+
+// Runs raw SQL on a database file (to age or damage it on purpose).
+void raw_sql(const std::string& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  char* err = nullptr;
+  const int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err);
+  EXPECT_EQ(rc, SQLITE_OK) << (err != nullptr ? err : "");
+  sqlite3_free(err);
+  sqlite3_close(db);
+}
+
+Topology topology() {
+  auto t = parse_topology(kTopology, "store.toml");
+  EXPECT_TRUE(t.ok()) << t.status().message();
+  return std::move(t).value();
+}
+
+std::unique_ptr<Store> open_rw(const std::string& path) {
+  auto s = Store::open(path, Store::Mode::kReadWrite, Store::Sync::kNormal);
+  EXPECT_TRUE(s.ok()) << s.status().message();
+  return s.ok() ? std::move(s).value() : nullptr;
+}
+
+// An experiment with its ground started and `steps` steps committed.
+struct Fixture {
+  testing::TempDir dir;
+  std::string path = dir.file("s.db");
+  std::unique_ptr<Store> store = open_rw(path);
+  Topology topo = topology();
+  std::int64_t experiment = 0;
+  std::int64_t ground_id = 0;
+  std::optional<Ground> ground;
+
+  void setup(int steps) {
+    auto id = store->create_experiment(topo);
+    ASSERT_TRUE(id.ok()) << id.status().message();
+    experiment = *id;
+    auto rows = store->grounds(experiment);
+    ASSERT_TRUE(rows.ok());
+    ASSERT_EQ(rows->size(), 1u);
+    ground_id = rows->front().id;
+    const auto inst = expand_instances(topo).front();
+    auto g = Ground::create(instance_spec(topo, inst));
+    ASSERT_TRUE(g.ok());
+    ground.emplace(std::move(g).value());
+    ASSERT_TRUE(store->start_ground({ground_id, &ground->state(), std::nullopt}).is_ok());
+    for (int i = 0; i < steps; ++i) ASSERT_TRUE(step(i + 1, "w1").is_ok());
+  }
+
+  Status step(std::int64_t number, std::string_view worker) {
+    testing::FakeEvaluator eval;
+    const RoundPlan plan = ground->plan();
+    auto results = eval.evaluate(plan.batch);
+    auto out = ground->apply(plan, *results);
+    MG_RETURN_IF_ERROR(out);
+    StepRecord r;
+    r.ground_id = ground_id;
+    r.step = number;
+    r.plan = &plan;
+    r.results = *results;
+    r.outcome = &*out;
+    r.state = &ground->state();
+    r.worker = worker;
+    r.finished = ground->finished();
+    return store->commit_step(r);
+  }
+
+  std::int64_t rows(const char* table) {
+    auto n = store->count_rows(table);
+    EXPECT_TRUE(n.ok());
+    return n.ok() ? *n : -1;
+  }
+};
+
+TEST(Store, CreatesTheSchemaAndReopensIt) {
+  testing::TempDir dir;
+  const std::string path = dir.file("a.db");
+  {
+    auto s = open_rw(path);
+    ASSERT_NE(s, nullptr);
+    auto n = s->count_rows("experiments");
+    ASSERT_TRUE(n.ok());
+    EXPECT_EQ(*n, 0);
+  }
+  auto again = Store::open(path, Store::Mode::kReadOnly);
+  ASSERT_TRUE(again.ok()) << again.status().message();
+  auto experiments = (*again)->experiments();
+  ASSERT_TRUE(experiments.ok());
+  EXPECT_TRUE(experiments->empty());
+}
+
+TEST(Store, RefusesAnotherSchemaVersion) {
+  testing::TempDir dir;
+  const std::string path = dir.file("old.db");
+  { ASSERT_NE(open_rw(path), nullptr); }
+  raw_sql(path, "UPDATE meta SET value = '7' WHERE key = 'schema_version'");
+  for (auto mode : {Store::Mode::kReadWrite, Store::Mode::kReadOnly}) {
+    auto s = Store::open(path, mode);
+    ASSERT_FALSE(s.ok());
+    EXPECT_EQ(s.status().code(), Status::Code::kInvalidArgument);
+    EXPECT_NE(s.status().message().find("schema version 7; this build of morphogrid reads version 1"),
+              std::string::npos)
+        << s.status().message();
+  }
+}
+
+TEST(Store, RefusesFilesThatAreNotMorphogridDatabases) {
+  testing::TempDir dir;
+  const std::string text = dir.file("text.db");
+  std::ofstream(text) << "this is not a database, it is a long enough line of text to fill a header\n";
+  auto a = Store::open(text, Store::Mode::kReadWrite);
+  ASSERT_FALSE(a.ok());
+  EXPECT_EQ(a.status().code(), Status::Code::kInvalidArgument) << a.status().message();
+
+  const std::string other = dir.file("other.db");
+  raw_sql(other, "CREATE TABLE t (x)");
+  auto b = Store::open(other, Store::Mode::kReadWrite);
+  ASSERT_FALSE(b.ok());
+  EXPECT_NE(b.status().message().find("not a morphogrid database"), std::string::npos) << b.status().message();
+}
+
+TEST(Store, ReadOnlyOpenOfAMissingFileCreatesNothing) {
+  testing::TempDir dir;
+  const std::string path = dir.file("missing.db");
+  auto s = Store::open(path, Store::Mode::kReadOnly);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.status().code(), Status::Code::kNotFound);
+  EXPECT_FALSE(std::filesystem::exists(path));
+}
+
+TEST(Store, HasOneWriterAtATime) {
+  testing::TempDir dir;
+  const std::string path = dir.file("w.db");
+  auto first = open_rw(path);
+  ASSERT_NE(first, nullptr);
+  auto second = Store::open(path, Store::Mode::kReadWrite);
+  ASSERT_FALSE(second.ok());
+  EXPECT_NE(second.status().message().find("one writer"), std::string::npos);
+  auto reader = Store::open(path, Store::Mode::kReadOnly);
+  EXPECT_TRUE(reader.ok()) << reader.status().message();
+  first.reset();
+  EXPECT_TRUE(Store::open(path, Store::Mode::kReadWrite).ok());
+}
+
+TEST(Store, CommittedStepsReadBackExactly) {
+  Fixture f;
+  f.setup(3);
+  auto stored = f.store->ground_state(f.ground_id);
+  ASSERT_TRUE(stored.ok()) << stored.status().message();
+  ASSERT_TRUE(stored->has_value());
+  EXPECT_EQ((*stored)->step, 3);
+  EXPECT_EQ((*stored)->state, f.ground->state());
+  auto rows = f.store->grounds(f.experiment);
+  ASSERT_TRUE(rows.ok());
+  EXPECT_EQ(rows->front().status, GroundStage::kRunning);
+  EXPECT_EQ(rows->front().steps, 3);
+  EXPECT_EQ(rows->front().tournaments_done, f.ground->state().tournaments);
+  EXPECT_EQ(f.rows("rounds"), 3);
+  EXPECT_EQ(f.rows("evaluations"), rows->front().evaluations);
+  // Every individual ever made has a row: the initial population and each birth.
+  EXPECT_EQ(f.rows("individuals"), static_cast<std::int64_t>(f.ground->state().next_id - 1));
+  EXPECT_EQ(f.rows("tournaments"), f.ground->state().tournaments);
+  for (const Individual& ind : f.ground->state().population) {
+    auto g = f.store->genome(f.ground_id, ind.id);
+    ASSERT_TRUE(g.ok());
+    EXPECT_EQ(*g, ind.genome);
+  }
+  EXPECT_EQ(f.rows("workers"), 1);
+}
+
+TEST(Store, AFailedWriteLeavesTheDatabaseUnchanged) {
+  Fixture f;
+  f.setup(1);
+  const auto before = f.store->digest();
+  ASSERT_TRUE(before.ok());
+  const std::int64_t evaluations = f.rows("evaluations");
+  // Step 5 does not follow step 1: refused, and nothing of it is written.
+  const Status s = f.step(5, "w1");
+  EXPECT_FALSE(s.is_ok());
+  EXPECT_EQ(f.rows("evaluations"), evaluations);
+  EXPECT_EQ(f.rows("rounds"), 1);
+  EXPECT_EQ(f.store->digest()->hex(), before->hex());
+}
+
+TEST(Store, CallsTheCommitHookInsideTheTransaction) {
+  Fixture f;
+  f.setup(0);
+  std::int64_t rounds_seen_by_a_reader = -1;
+  f.store->set_commit_hook([&](std::string_view what) {
+    if (what != "commit_step") return;
+    auto reader = Store::open(f.path, Store::Mode::kReadOnly);
+    ASSERT_TRUE(reader.ok());
+    rounds_seen_by_a_reader = *(*reader)->count_rows("rounds");
+  });
+  ASSERT_TRUE(f.step(1, "w").is_ok());
+  EXPECT_EQ(rounds_seen_by_a_reader, 0);  // not committed yet when the hook ran
+  EXPECT_EQ(f.rows("rounds"), 1);
+}
+
+TEST(Store, CorruptRowsAreNamedByTableAndRowId) {
+  Fixture f;
+  f.setup(1);
+  f.store.reset();
+  raw_sql(f.path, "UPDATE ground_states SET state = x'00112233' WHERE ground_id = " + std::to_string(f.ground_id));
+  raw_sql(f.path, "UPDATE individuals SET genome = x'4d4747' WHERE id = 2");
+  auto s = Store::open(f.path, Store::Mode::kReadOnly);
+  ASSERT_TRUE(s.ok());
+  auto state = (*s)->ground_state(f.ground_id);
+  ASSERT_FALSE(state.ok());
+  EXPECT_EQ(state.status().code(), Status::Code::kCorruption);
+  EXPECT_EQ(state.status().message().rfind("ground_states row " + std::to_string(f.ground_id) + ": state: ", 0), 0u)
+      << state.status().message();
+  auto genome = (*s)->genome(f.ground_id, 2);
+  ASSERT_FALSE(genome.ok());
+  EXPECT_EQ(genome.status().message().rfind("individuals row 2: genome: ", 0), 0u) << genome.status().message();
+  raw_sql(f.path, "PRAGMA ignore_check_constraints = 1; UPDATE grounds SET status = 'lost'");
+  auto grounds = (*s)->grounds(f.experiment);
+  ASSERT_FALSE(grounds.ok());
+  EXPECT_EQ(grounds.status().message(),
+            "grounds row " + std::to_string(f.ground_id) + ": status: unknown value \"lost\"");
+}
+
+TEST(Store, DigestCoversScienceNotMetadata) {
+  Fixture f;
+  f.setup(2);
+  const std::string before = f.store->digest()->hex();
+  EXPECT_EQ(before, f.store->experiment_digest(f.experiment)->hex());  // one experiment: the same
+  f.store.reset();
+  raw_sql(f.path,
+          "UPDATE rounds SET committed_at = '1999-01-01', worker = 'elsewhere';"
+          "UPDATE workers SET name = 'other', first_seen = 'x', last_seen = 'y';"
+          "UPDATE grounds SET started_at = 'z';"
+          "UPDATE experiments SET created_at = 'q', topology_file = 'moved.toml';"
+          "UPDATE evaluations SET sim_steps = 0, sim_digest = '', detail = 'x'");
+  auto s = Store::open(f.path, Store::Mode::kReadOnly);
+  ASSERT_TRUE(s.ok());
+  EXPECT_EQ((*s)->digest()->hex(), before);
+  s->reset();
+  raw_sql(f.path, "UPDATE evaluations SET fitness = fitness + 1e-12 WHERE id = 3");
+  auto t = Store::open(f.path, Store::Mode::kReadOnly);
+  EXPECT_NE((*t)->digest()->hex(), before);
+  t->reset();
+  raw_sql(f.path, "UPDATE evaluations SET fitness = fitness - 1e-12 WHERE id = 3");
+  raw_sql(f.path, "UPDATE individuals SET genome = genome || x'00' WHERE id = 1");
+  auto u = Store::open(f.path, Store::Mode::kReadOnly);
+  EXPECT_NE((*u)->digest()->hex(), before);
+}
+
+TEST(Store, DigestOfAnUnknownExperimentIsNotFound) {
+  Fixture f;
+  f.setup(0);
+  auto d = f.store->experiment_digest(42);
+  ASSERT_FALSE(d.ok());
+  EXPECT_EQ(d.status().code(), Status::Code::kNotFound);
+}
+
+TEST(Store, FinishingCommitsPromotionsWithTheLastStep) {
+  Fixture f;
+  f.setup(0);
+  auto pools = f.store->pools(f.experiment);
+  ASSERT_TRUE(pools.ok());
+  std::int64_t step = 0;
+  while (!f.ground->finished()) {
+    testing::FakeEvaluator eval;
+    const RoundPlan plan = f.ground->plan();
+    auto results = eval.evaluate(plan.batch);
+    auto out = f.ground->apply(plan, *results);
+    ASSERT_TRUE(out.ok());
+    StepRecord r;
+    r.ground_id = f.ground_id;
+    r.step = ++step;
+    r.plan = &plan;
+    r.results = *results;
+    r.outcome = &*out;
+    r.state = &f.ground->state();
+    r.finished = f.ground->finished();
+    if (r.finished) r.promotions = {{pools->front().id, f.ground->state().population[0].id, 0, 1.5}};
+    ASSERT_TRUE(f.store->commit_step(r).is_ok());
+  }
+  auto rows = f.store->grounds(f.experiment);
+  EXPECT_EQ(rows->front().status, GroundStage::kFinished);
+  auto promotions = f.store->promotions(f.experiment);
+  ASSERT_TRUE(promotions.ok());
+  ASSERT_EQ(promotions->size(), 1u);
+  EXPECT_EQ(promotions->front().individual, f.ground->state().population[0].id);
+  EXPECT_DOUBLE_EQ(promotions->front().fitness, 1.5);
+  // A finished ground takes no more steps.
+  EXPECT_FALSE(f.store->start_ground({f.ground_id, &f.ground->state(), std::nullopt}).is_ok());
+}
+
+}  // namespace
+}  // namespace mg::coordinator
