@@ -16,6 +16,8 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadInput = 2;
 
+inline constexpr const char* kVersion = "0.1.0";  // announced by workers
+
 struct Command {
   CLI::App* app = nullptr;
   std::function<int()> run;
@@ -29,5 +31,7 @@ void add_eval_command(CLI::App& app, CommandList& commands);
 void add_evolve_command(CLI::App& app, CommandList& commands);
 void add_run_command(CLI::App& app, CommandList& commands);
 void add_digest_command(CLI::App& app, CommandList& commands);
+void add_worker_command(CLI::App& app, CommandList& commands);
+void add_coordinator_command(CLI::App& app, CommandList& commands);
 
 }  // namespace mg::cli

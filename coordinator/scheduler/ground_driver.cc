@@ -63,7 +63,7 @@ class Driver {
     }
     const Status s = runtime_.scheduler().submit(
         step.job, std::move(work),
-        [this, i](Result<std::vector<proto::EvalResult>> r) { completed(i, std::move(r)); });
+        [this, i](RoundOutcome r) { completed(i, std::move(r.results)); });
     if (!s.is_ok()) fail(i, s.with_context("submit"));
   }
 

@@ -18,7 +18,7 @@ Result<std::vector<proto::EvalResult>> RuntimeEvaluator::evaluate(const EvalBatc
   std::optional<Result<std::vector<proto::EvalResult>>> outcome;
   MG_RETURN_IF_ERROR(runtime_.scheduler().submit(
       job_, std::move(work),
-      [&outcome](Result<std::vector<proto::EvalResult>> r) { outcome.emplace(std::move(r)); }));
+      [&outcome](RoundOutcome r) { outcome.emplace(std::move(r.results)); }));
   const Status s = runtime_.run_until([&] { return outcome.has_value(); }, limits_);
   if (!s.is_ok()) {
     // The callback points at this frame: drop the round before returning.

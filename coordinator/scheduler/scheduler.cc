@@ -271,7 +271,8 @@ void Scheduler::fail_round(std::uint64_t round_id, Status status) {
   for (std::uint64_t id : batch_ids) finish_batch(id, kCancelled);
   ++counters_.rounds_failed;
   log("round failed: " + status.message());
-  completions_.emplace_back(std::move(rit->second.done), std::move(status));
+  completions_.emplace_back(std::move(rit->second.done),
+                            RoundOutcome{std::move(status), {rit->second.workers.begin(), rit->second.workers.end()}});
   rounds_.erase(rit);
 }
 
@@ -348,6 +349,7 @@ void Scheduler::result(const proto::BatchResult& r, SteadyTime now) {
     round.results[b.items[i]] = er;
     counters_.steps_completed += static_cast<std::uint64_t>(std::max<std::int64_t>(er.steps, 0));
   }
+  round.workers.insert(r.worker_id);
   counters_.creatures_completed += b.items.size();
   counters_.eval_ns += r.eval_ns;
   ++counters_.batches_completed;
@@ -355,7 +357,8 @@ void Scheduler::result(const proto::BatchResult& r, SteadyTime now) {
   finish_batch(r.batch_id, r.attempt);
   if (--round.open_batches == 0) {
     ++counters_.rounds_completed;
-    completions_.emplace_back(std::move(round.done), std::move(round.results));
+    completions_.emplace_back(std::move(round.done),
+                              RoundOutcome{std::move(round.results), {round.workers.begin(), round.workers.end()}});
     rounds_.erase(round_id);
   }
   deliver();

@@ -100,7 +100,13 @@ struct SchedulerCounters {
 };
 
 using JobId = std::uint64_t;
-using RoundDone = std::function<void(Result<std::vector<proto::EvalResult>>)>;
+// What a round callback gets: the results in item order, or why the round
+// failed; and the workers whose results it holds (metadata only).
+struct RoundOutcome {
+  Result<std::vector<proto::EvalResult>> results = Status::internal("not evaluated");
+  std::vector<std::string> workers;  // distinct, sorted
+};
+using RoundDone = std::function<void(RoundOutcome)>;
 
 // One round of a job.
 struct RoundWork {
@@ -159,6 +165,7 @@ class Scheduler {
     JobId job = 0;
     RoundDone done;
     std::vector<proto::EvalResult> results;
+    std::set<std::string> workers;
     std::size_t open_batches = 0;
   };
   struct Batch {
@@ -206,7 +213,7 @@ class Scheduler {
   std::map<std::string, Worker, std::less<>> workers_;
   std::set<std::string, std::less<>> ignored_workers_;
   std::vector<std::uint32_t> completed_;
-  std::vector<std::pair<RoundDone, Result<std::vector<proto::EvalResult>>>> completions_;
+  std::vector<std::pair<RoundDone, RoundOutcome>> completions_;
 };
 
 }  // namespace mg::coordinator

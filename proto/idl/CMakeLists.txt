@@ -34,4 +34,4 @@ target_link_libraries(mg_idl_types PUBLIC CycloneDDS::ddsc)
 target_include_directories(mg_idl_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 
 mg_library(mg_messages SOURCES messages.cc DEPS mg_proto)
-mg_library(mg_wire SOURCES wire.cc DEPS mg_messages mg_idl_types)
+mg_library(mg_wire SOURCES wire.cc dds_handle.cc DEPS mg_messages mg_idl_types)

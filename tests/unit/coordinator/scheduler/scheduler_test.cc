@@ -43,8 +43,12 @@ RoundWork round_of(int tournaments, std::uint64_t ground = 0) {
 
 struct Capture {
   std::optional<Result<std::vector<proto::EvalResult>>> outcome;
+  std::vector<std::string> workers;
   RoundDone done() {
-    return [this](Result<std::vector<proto::EvalResult>> r) { outcome.emplace(std::move(r)); };
+    return [this](RoundOutcome r) {
+      outcome.emplace(std::move(r.results));
+      workers = std::move(r.workers);
+    };
   }
 };
 
@@ -124,6 +128,7 @@ TEST(Scheduler, BatchesOfALostWorkerGoToAnotherWorker) {
   ASSERT_TRUE(c.outcome.has_value() && c.outcome->ok());
   EXPECT_EQ(s.counters().batches_reissued, 2u);
   EXPECT_EQ(s.counters().workers_lost, 1u);
+  EXPECT_EQ(c.workers, std::vector<std::string>{"w2"});
 }
 
 TEST(Scheduler, AnExpiredLeaseReissuesAndTheStaleResultIsIgnored) {
@@ -327,8 +332,8 @@ TEST(Scheduler, ACallbackMaySubmitTheNextRound) {
   Scheduler s(settings());
   const JobId job = s.add_job("a");
   int rounds_done = 0;
-  RoundDone next = [&](Result<std::vector<proto::EvalResult>> r) {
-    ASSERT_TRUE(r.ok());
+  RoundDone next = [&](RoundOutcome r) {
+    ASSERT_TRUE(r.results.ok());
     if (++rounds_done < 3) {
       ASSERT_TRUE(s.submit(job, round_of(1), next).is_ok());
     }

@@ -1,0 +1,219 @@
+#include "coordinator/transport/dds_coordinator_transport.h"
+
+#include <map>
+#include <optional>
+#include <string>
+
+#include "proto/idl/dds_handle.h"
+#include "proto/idl/wire.h"
+
+namespace mg::coordinator {
+
+namespace dds = proto::dds;
+
+namespace {
+
+constexpr std::uint32_t kTakeChunk = 64;
+
+struct WorkerLink {
+  dds::Entity publisher;  // in the worker's partition; owns the writer
+  dds_entity_t writer = 0;
+  bool matched = false;   // the writer has matched the worker's reader
+  bool announced = false; // a status was passed on
+  std::optional<proto::WorkerStatus> pending;  // latest status not yet passed on
+};
+
+// Takes everything a reader holds, in chunks, calling fn(sample, info) for
+// each; loans are returned before the next chunk.
+template <typename Sample, typename Fn>
+Status take_all(dds_entity_t reader, const char* what, Fn&& fn) {
+  void* samples[kTakeChunk] = {};
+  dds_sample_info_t infos[kTakeChunk];
+  for (;;) {
+    const dds_return_t n = dds_take(reader, samples, infos, kTakeChunk, kTakeChunk);
+    if (n < 0) return dds::check(n, what);
+    for (dds_return_t i = 0; i < n; ++i) fn(*static_cast<const Sample*>(samples[i]), infos[i]);
+    if (n > 0) MG_RETURN_IF_ERROR(dds::check(dds_return_loan(reader, samples, n), "dds_return_loan"));
+    if (n < static_cast<dds_return_t>(kTakeChunk)) return Status::ok();
+  }
+}
+
+}  // namespace
+
+struct DdsCoordinatorTransport::Impl {
+  dds::EventFd notify;
+  dds::Entity participant;
+  dds_entity_t status_topic = 0;
+  dds_entity_t batch_topic = 0;
+  dds_entity_t result_topic = 0;
+  dds_entity_t ground_topic = 0;
+  dds_entity_t status_reader = 0;
+  dds_entity_t result_reader = 0;
+  dds_entity_t ground_writer = 0;
+  std::map<std::string, WorkerLink, std::less<>> workers;
+  std::map<dds_instance_handle_t, std::string> instances;  // status instance -> worker id
+
+  Status start(std::uint32_t domain);
+  Status open_link(const std::string& worker_id);
+  void status_sample(const mg_idl_WorkerStatus& sample, const dds_sample_info_t& info,
+                     std::vector<TransportEvent>& out);
+};
+
+Status DdsCoordinatorTransport::Impl::start(std::uint32_t domain) {
+  if (!notify.ok()) return Status::internal("eventfd: cannot create");
+  auto p = dds::make_entity(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant");
+  if (!p.ok()) return p.status();
+  participant = std::move(p).value();
+  const dds_entity_t pp = participant.get();
+
+  struct TopicSpec {
+    dds_entity_t* out;
+    const dds_topic_descriptor_t* desc;
+    const char* name;
+  };
+  for (const TopicSpec& t : {TopicSpec{&status_topic, &mg_idl_WorkerStatus_desc, proto::kWorkerStatusTopic},
+                             TopicSpec{&batch_topic, &mg_idl_Batch_desc, proto::kBatchTopic},
+                             TopicSpec{&result_topic, &mg_idl_BatchResult_desc, proto::kBatchResultTopic},
+                             TopicSpec{&ground_topic, &mg_idl_GroundStatus_desc, proto::kGroundStatusTopic}}) {
+    *t.out = dds_create_topic(pp, t.desc, t.name, nullptr, nullptr);
+    MG_RETURN_IF_ERROR(dds::check(*t.out, std::string("dds_create_topic ") + t.name));
+  }
+
+  dds::Listener data_listener(&notify);
+  dds_lset_data_available(data_listener.get(), dds::EventFd::on_data_available);
+
+  dds::Qos status_qos;
+  dds::set_status_qos(status_qos);
+  status_reader = dds_create_reader(pp, status_topic, status_qos.get(), data_listener.get());
+  MG_RETURN_IF_ERROR(dds::check(status_reader, "dds_create_reader mg_worker_status"));
+
+  dds::Qos event_qos;
+  dds::set_event_qos(event_qos);
+  result_reader = dds_create_reader(pp, result_topic, event_qos.get(), data_listener.get());
+  MG_RETURN_IF_ERROR(dds::check(result_reader, "dds_create_reader mg_batch_result"));
+
+  ground_writer = dds_create_writer(pp, ground_topic, status_qos.get(), nullptr);
+  MG_RETURN_IF_ERROR(dds::check(ground_writer, "dds_create_writer mg_ground_status"));
+  return Status::ok();
+}
+
+Status DdsCoordinatorTransport::Impl::open_link(const std::string& worker_id) {
+  WorkerLink link;
+  dds::Qos pub_qos;
+  const std::string partition = proto::worker_partition(worker_id);
+  dds_qset_partition1(pub_qos.get(), partition.c_str());
+  auto pub = dds::make_entity(dds_create_publisher(participant.get(), pub_qos.get(), nullptr),
+                              "dds_create_publisher " + partition);
+  if (!pub.ok()) return pub.status();
+  link.publisher = std::move(pub).value();
+  dds::Qos qos;
+  dds::set_event_qos(qos);
+  dds::Listener listener(&notify);
+  dds_lset_publication_matched(listener.get(), dds::EventFd::on_publication_matched);
+  link.writer = dds_create_writer(link.publisher.get(), batch_topic, qos.get(), listener.get());
+  MG_RETURN_IF_ERROR(dds::check(link.writer, "dds_create_writer mg_batch for " + worker_id));
+  workers[worker_id] = std::move(link);
+  return Status::ok();
+}
+
+void DdsCoordinatorTransport::Impl::status_sample(const mg_idl_WorkerStatus& sample,
+                                                  const dds_sample_info_t& info,
+                                                  std::vector<TransportEvent>& out) {
+  // A withdrawn status (dds_writedispose) arrives as valid data of a
+  // disposed instance: it is a departure, not an update.
+  if (info.valid_data && info.instance_state == DDS_IST_ALIVE) {
+    auto status = proto::wire::from_wire(sample);
+    if (!status.ok()) {
+      out.push_back(TransportProblem{"worker status: " + status.status().message()});
+      return;
+    }
+    const std::string id = status->worker_id;
+    instances[info.instance_handle] = id;
+    auto it = workers.find(id);
+    if (it == workers.end()) {
+      const Status s = open_link(id);
+      if (!s.is_ok()) {
+        out.push_back(TransportProblem{s.message()});
+        return;
+      }
+      it = workers.find(id);
+    }
+    it->second.pending = std::move(status).value();
+    return;
+  }
+  if (info.instance_state == DDS_IST_ALIVE) return;
+  // Disposed (the worker left) or no writers (its lease expired).
+  auto inst = instances.find(info.instance_handle);
+  if (inst == instances.end()) return;
+  const std::string id = inst->second;
+  instances.erase(inst);
+  auto it = workers.find(id);
+  if (it == workers.end()) return;
+  if (it->second.announced) out.push_back(WorkerLost{id});
+  workers.erase(it);  // deletes its publisher and writer
+}
+
+DdsCoordinatorTransport::DdsCoordinatorTransport(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+DdsCoordinatorTransport::~DdsCoordinatorTransport() = default;
+
+Result<std::unique_ptr<DdsCoordinatorTransport>> DdsCoordinatorTransport::create(std::uint32_t domain) {
+  auto impl = std::make_unique<Impl>();
+  MG_RETURN_IF_ERROR(impl->start(domain));
+  return std::unique_ptr<DdsCoordinatorTransport>(new DdsCoordinatorTransport(std::move(impl)));
+}
+
+int DdsCoordinatorTransport::notify_fd() const { return impl_->notify.fd(); }
+
+Status DdsCoordinatorTransport::take_events(std::vector<TransportEvent>& out) {
+  Impl& m = *impl_;
+  m.notify.drain();
+  MG_RETURN_IF_ERROR(take_all<mg_idl_WorkerStatus>(
+      m.status_reader, "dds_take mg_worker_status",
+      [&](const mg_idl_WorkerStatus& s, const dds_sample_info_t& info) { m.status_sample(s, info, out); }));
+  // Pass on statuses of workers whose batch writer has matched.
+  for (auto& [id, link] : m.workers) {
+    if (!link.matched) {
+      dds_publication_matched_status_t st;
+      const Status s = dds::check(dds_get_publication_matched_status(link.writer, &st),
+                                  "dds_get_publication_matched_status " + id);
+      if (!s.is_ok()) {
+        out.push_back(TransportProblem{s.message()});
+        continue;
+      }
+      link.matched = st.current_count > 0;
+    }
+    if (link.matched && link.pending) {
+      out.push_back(std::move(*link.pending));
+      link.pending.reset();
+      link.announced = true;
+    }
+  }
+  return take_all<mg_idl_BatchResult>(
+      m.result_reader, "dds_take mg_batch_result",
+      [&](const mg_idl_BatchResult& sample, const dds_sample_info_t& info) {
+        if (!info.valid_data) return;
+        auto r = proto::wire::from_wire(sample);
+        if (r.ok()) {
+          out.push_back(std::move(r).value());
+        } else {
+          out.push_back(TransportProblem{"batch result: " + r.status().message()});
+        }
+      });
+}
+
+Status DdsCoordinatorTransport::send_batch(const proto::BatchAssignment& batch) {
+  auto it = impl_->workers.find(batch.worker_id);
+  if (it == impl_->workers.end() || !it->second.matched) {
+    return Status::not_found("send_batch: no matched writer for worker " + batch.worker_id);
+  }
+  const proto::wire::BatchView view(batch);
+  return dds::check(dds_write(it->second.writer, view.sample()),
+                    "dds_write mg_batch to " + batch.worker_id);
+}
+
+Status DdsCoordinatorTransport::publish_ground_status(const proto::GroundStatus& status) {
+  const proto::wire::GroundStatusView view(status);
+  return dds::check(dds_write(impl_->ground_writer, view.sample()), "dds_write mg_ground_status");
+}
+
+}  // namespace mg::coordinator

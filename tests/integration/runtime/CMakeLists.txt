@@ -1,0 +1,9 @@
+# The distributed runtime: worker service with forked evaluator processes,
+# and multi-process runs of `morphogrid coordinator` and `worker` over the
+# loopback DDS configuration (deploy/dds/loopback.xml), one domain id per
+# test (151-159 are this folder's).
+mg_add_test(runtime_worker_service_test SOURCES worker_service_test.cc DEPS mg_worker LABELS integration
+            TIMEOUT 120)
+mg_add_test(runtime_processes_test SOURCES runtime_test.cc child_process.cc
+            DEPS mg_coordinator mg_worker nlohmann_json::nlohmann_json LABELS integration TIMEOUT 900)
+add_dependencies(runtime_processes_test morphogrid)

@@ -1,0 +1,325 @@
+// The distributed runtime end to end: `morphogrid coordinator` and
+// `morphogrid worker` processes on the loopback DDS configuration, each test
+// on its own domain id. The run's digest must equal the digest of the same
+// grounds evaluated in this process, whatever the number of workers, a
+// worker killed or stopped in the middle of a batch, or workers that come
+// before the coordinator or in the middle of the run.
+//
+// Synchronisation is by polling the processes' log lines (worker
+// --log-batches, the coordinator's log), never by sleeping; every child is
+// killed when a test fails (child_process.h).
+#include <signal.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "coordinator/scheduler/run_history.h"
+#include "coordinator/scheduler/run_spec.h"
+#include "coordinator/transport/dds_coordinator_transport.h"
+#include "proto/genome/binary_codec.h"
+#include "proto/genome/random_genome.h"
+#include "proto/rng.h"
+#include "tests/integration/runtime/child_process.h"
+#include "worker/eval/evaluate.h"
+
+namespace mg::testing {
+namespace {
+
+constexpr double kRunTimeout = 240.0;  // generous: a loaded 2-core machine
+
+struct Spec {
+  int population = 12;
+  int tournaments = 24;
+  double eval_seconds = 2.0;
+};
+// Longer evaluations (about 25 ms each) for the tests that interrupt a
+// worker in the middle of a batch.
+constexpr Spec kLongSpec{24, 16, 10.0};
+
+coordinator::RunSpec run_spec(const Spec& s) {
+  coordinator::RunSpec spec;
+  spec.seed = 5;
+  spec.tasks = {proto::TaskKind::kWalk, proto::TaskKind::kJump};
+  spec.population = s.population;
+  spec.tournaments = s.tournaments;
+  spec.eval_seconds = s.eval_seconds;
+  return spec;
+}
+
+// The digest of the same grounds evaluated here with worker::evaluate, once
+// per spec.
+std::string reference_digest(const Spec& s) {
+  static std::map<std::tuple<int, int, double>, std::string> cache;
+  const auto key = std::make_tuple(s.population, s.tournaments, s.eval_seconds);
+  if (auto it = cache.find(key); it != cache.end()) return it->second;
+  auto grounds = coordinator::make_grounds(run_spec(s));
+  EXPECT_TRUE(grounds.ok());
+  coordinator::RunHistory history(grounds->size());
+  for (std::size_t i = 0; i < grounds->size(); ++i) {
+    coordinator::GroundRun& run = (*grounds)[i];
+    while (!run.ground.finished()) {
+      const coordinator::RoundPlan plan = run.ground.plan();
+      std::vector<proto::EvalResult> results;
+      for (const coordinator::EvalItem& item : plan.batch.items) {
+        results.push_back(worker::evaluate_encoded(item.genome, plan.batch.task, plan.batch.physics, item.env_seed,
+                                                   plan.batch.budget));
+      }
+      auto out = run.ground.apply(plan, results);
+      EXPECT_TRUE(out.ok());
+      if (!out.ok()) break;
+      history.on_step(i, run, plan, results, *out);
+    }
+    run.state = proto::GroundState::kFinished;
+  }
+  return cache[key] = history.run_digest(*grounds).hex();
+}
+
+std::vector<std::string> coordinator_args(int domain, const Spec& s, int min_workers, int batch_creatures = 3) {
+  return {"coordinator", "--domain", std::to_string(domain), "--seed", "5", "--tasks", "walk,jump",
+          "--population", std::to_string(s.population), "--tournaments", std::to_string(s.tournaments),
+          "--eval-seconds", std::to_string(s.eval_seconds), "--batch-creatures", std::to_string(batch_creatures),
+          "--min-workers", std::to_string(min_workers), "--timeout", std::to_string(kRunTimeout), "--json"};
+}
+
+std::vector<std::string> worker_args(int domain, const std::string& name) {
+  return {"worker", "--domain", std::to_string(domain), "--name", name, "--procs", "1", "--log-batches"};
+}
+
+// The coordinator's JSON summary after it exited 0.
+nlohmann::json finish(Child& coordinator) {
+  const auto status = coordinator.wait(kRunTimeout + 30.0);
+  EXPECT_EQ(status, std::optional<int>(0)) << coordinator.err();
+  auto j = nlohmann::json::parse(coordinator.out(), nullptr, false);
+  EXPECT_FALSE(j.is_discarded()) << coordinator.out() << coordinator.err();
+  return j.is_discarded() ? nlohmann::json::object({{"digest", ""}, {"counters", nlohmann::json::object()}}) : j;
+}
+
+void stop_worker(Child& w) {
+  w.signal(SIGTERM);
+  EXPECT_EQ(w.wait(60.0), std::optional<int>(0)) << w.err();
+}
+
+std::size_t count(const std::string& text, const std::string& needle) { return lines_with(text, needle).size(); }
+
+// "accepted batch 12 attempt 1 (3 creatures)" -> "batch 12 attempt 1".
+std::string batch_of(const std::string& accepted_line) {
+  const std::size_t at = accepted_line.find("batch ");
+  const std::size_t end = accepted_line.find(" (", at);
+  return accepted_line.substr(at, end - at);
+}
+
+// Waits for `w` to accept a batch, then stops it (and its evaluator
+// processes) with SIGSTOP while that batch is still unfinished (not
+// published). Returns the batch ("batch N attempt K"), or "" when no such
+// moment came.
+std::string stop_in_the_middle_of_a_batch(Child& w) {
+  std::size_t seen = 0;
+  for (int tries = 0; tries < 50; ++tries) {
+    if (!wait_for([&] { return count(w.err(), "accepted batch") > seen; }, 60.0)) return "";
+    w.signal_group(SIGSTOP);
+    const std::string log = w.err();
+    const std::vector<std::string> accepted = lines_with(log, "accepted batch");
+    seen = accepted.size();
+    const std::string b = batch_of(accepted.back());
+    if (count(log, "published " + b) == 0) return b;
+    w.signal_group(SIGCONT);
+  }
+  return "";
+}
+
+TEST(Runtime, SameDigestWithOneTwoAndThreeWorkers) {
+  const int domain = 151;
+  const Spec spec;
+  const std::string reference = reference_digest(spec);
+  for (int n = 1; n <= 3; ++n) {
+    SCOPED_TRACE(std::to_string(n) + " workers");
+    const std::string dir = temp_dir(std::to_string(n));
+    std::vector<std::unique_ptr<Child>> workers;
+    for (int i = 0; i < n; ++i) workers.push_back(std::make_unique<Child>(worker_args(domain, "w" + std::to_string(i)), dir, "w" + std::to_string(i)));
+    Child coordinator(coordinator_args(domain, spec, n), dir, "coordinator");
+    const nlohmann::json j = finish(coordinator);
+    EXPECT_EQ(j["digest"], reference);
+    EXPECT_EQ(j["counters"].value("workers_seen", 0), n);
+    EXPECT_EQ(j["counters"].value("rounds_failed", 1), 0);
+    for (auto& w : workers) {
+      EXPECT_GT(count(w->err(), "published batch"), 0u) << "a worker got no work";
+      stop_worker(*w);
+    }
+  }
+}
+
+TEST(Runtime, AWorkerKilledInTheMiddleOfABatchChangesNothing) {
+  const int domain = 152;
+  const Spec spec = kLongSpec;
+  const std::string dir = temp_dir("kill");
+  Child a(worker_args(domain, "a"), dir, "a");
+  Child b(worker_args(domain, "b"), dir, "b");
+  Child coordinator(coordinator_args(domain, spec, 2), dir, "coordinator");
+  const std::string in_hand = stop_in_the_middle_of_a_batch(a);
+  ASSERT_FALSE(in_hand.empty()) << a.err();
+  a.signal(SIGKILL);
+  EXPECT_EQ(a.wait(30.0), std::optional<int>(128 + SIGKILL));
+  const nlohmann::json j = finish(coordinator);
+  EXPECT_EQ(j["digest"], reference_digest(spec));
+  EXPECT_GE(j["counters"].value("batches_reissued", 0), 1);
+  EXPECT_EQ(j["counters"].value("workers_lost", 0), 1);
+  stop_worker(b);
+}
+
+TEST(Runtime, AStoppedWorkerLosesItsBatchAndItsStaleResultIsIgnored) {
+  const int domain = 153;
+  // Census batches of 24 creatures: the stopped worker still has about a
+  // second of work when it is continued, so its stale result is published
+  // after the coordinator has rediscovered it.
+  const Spec spec = kLongSpec;
+  const std::string dir = temp_dir("stop");
+  Child a(worker_args(domain, "a"), dir, "a");
+  Child b(worker_args(domain, "b"), dir, "b");
+  Child coordinator(coordinator_args(domain, spec, 2, 24), dir, "coordinator");
+  const std::string in_hand = stop_in_the_middle_of_a_batch(a);
+  ASSERT_FALSE(in_hand.empty()) << a.err();
+  // Its liveliness lease expires, its batches go back to the queue.
+  ASSERT_TRUE(wait_for([&] { return count(coordinator.err(), " lost; ") > 0; }, 60.0)) << coordinator.err();
+  EXPECT_GE(count(coordinator.err(), "revoked (worker"), 1u) << coordinator.err();
+  a.signal_group(SIGCONT);
+  // It finishes the stale batch and publishes it; the coordinator ignores it.
+  EXPECT_TRUE(wait_for([&] { return count(a.err(), "published " + in_hand) > 0; }, 120.0)) << a.err();
+  const nlohmann::json j = finish(coordinator);
+  EXPECT_EQ(j["digest"], reference_digest(spec));
+  EXPECT_GE(j["counters"].value("batches_reissued", 0), 1);
+  EXPECT_GE(j["counters"].value("results_late", 0), 1) << "the stale result was not seen";
+  EXPECT_EQ(j["counters"].value("results_foreign", 1), 0);
+  stop_worker(a);
+  stop_worker(b);
+}
+
+TEST(Runtime, WorkersStartedBeforeTheCoordinatorAndInTheMiddleGetWork) {
+  const int domain = 154;
+  const Spec spec = kLongSpec;
+  const std::string dir = temp_dir("late");
+  Child early(worker_args(domain, "early"), dir, "early");
+  ASSERT_TRUE(wait_for([&] { return count(early.err(), "serving with") > 0; }, 60.0)) << early.err();
+  Child coordinator(coordinator_args(domain, spec, 1), dir, "coordinator");
+  ASSERT_TRUE(wait_for([&] { return count(early.err(), "published batch") >= 5; }, 120.0)) << early.err();
+  Child late(worker_args(domain, "late"), dir, "late");
+  const nlohmann::json j = finish(coordinator);
+  EXPECT_EQ(j["digest"], reference_digest(spec));
+  EXPECT_EQ(j["counters"].value("workers_seen", 0), 2);
+  EXPECT_GT(count(late.err(), "published batch"), 0u) << "the worker added mid-run got no work";
+  stop_worker(early);
+  stop_worker(late);
+}
+
+// Talks to a worker process directly through the coordinator's transport.
+class Link {
+ public:
+  explicit Link(int domain) {
+    setenv("CYCLONEDDS_URI", loopback_config_uri().c_str(), 1);
+    auto t = coordinator::DdsCoordinatorTransport::create(static_cast<std::uint32_t>(domain));
+    EXPECT_TRUE(t.ok()) << t.status().to_string();
+    if (t.ok()) transport_ = std::move(t).value();
+  }
+  bool ok() const { return transport_ != nullptr; }
+  coordinator::DdsCoordinatorTransport& transport() { return *transport_; }
+
+  // Takes events until one satisfies `pick` (true) or timeout_s passes.
+  bool await(const std::function<bool(const coordinator::TransportEvent&)>& pick, double timeout_s) {
+    return wait_for([&] {
+      std::vector<coordinator::TransportEvent> events;
+      EXPECT_TRUE(transport_->take_events(events).is_ok());
+      bool found = false;
+      for (const auto& e : events) found = pick(e) || found;
+      return found;
+    }, timeout_s);
+  }
+  std::optional<proto::BatchResult> result_of(const proto::BatchAssignment& b) {
+    std::optional<proto::BatchResult> got;
+    await([&](const coordinator::TransportEvent& e) {
+      const auto* r = std::get_if<proto::BatchResult>(&e);
+      if (r != nullptr && r->batch_id == b.batch_id) got = *r;
+      return got.has_value();
+    }, 60.0);
+    return got;
+  }
+
+ private:
+  std::unique_ptr<coordinator::DdsCoordinatorTransport> transport_;
+};
+
+proto::BatchAssignment one_creature(const std::string& worker, std::uint64_t id, std::vector<std::uint8_t> genome) {
+  proto::BatchAssignment b;
+  b.worker_id = worker;
+  b.session = 77;
+  b.batch_id = id;
+  b.attempt = 1;
+  b.settings.task.eval_seconds = 1.0;
+  b.tournaments.push_back({0, 9, {{0, std::move(genome)}}});
+  return b;
+}
+
+TEST(Runtime, AMalformedBatchGetsAnErrorResultAndTheWorkerGoesOn) {
+  const int domain = 155;
+  const std::string dir = temp_dir("malformed");
+  Link link(domain);
+  ASSERT_TRUE(link.ok());
+  Child w(worker_args(domain, "w"), dir, "w");
+  std::string id;
+  ASSERT_TRUE(link.await([&](const coordinator::TransportEvent& e) {
+    if (const auto* s = std::get_if<proto::WorkerStatus>(&e)) id = s->worker_id;
+    return !id.empty();
+  }, 60.0)) << w.err();
+
+  Rng rng(3);
+  const std::vector<std::uint8_t> genome = proto::encode_genome(proto::random_genome(rng));
+
+  proto::BatchAssignment bad_task = one_creature(id, 1, genome);
+  bad_task.settings.task.kind = static_cast<proto::TaskKind>(9);
+  ASSERT_TRUE(link.transport().send_batch(bad_task).is_ok());
+  auto r1 = link.result_of(bad_task);
+  ASSERT_TRUE(r1.has_value());
+  EXPECT_FALSE(r1->ok);
+  EXPECT_NE(r1->error.find("task.kind"), std::string::npos) << r1->error;
+
+  proto::BatchAssignment empty = one_creature(id, 2, genome);
+  empty.tournaments.clear();
+  ASSERT_TRUE(link.transport().send_batch(empty).is_ok());
+  auto r2 = link.result_of(empty);
+  ASSERT_TRUE(r2.has_value());
+  EXPECT_FALSE(r2->ok);
+  EXPECT_NE(r2->error.find("tournaments"), std::string::npos) << r2->error;
+
+  proto::BatchAssignment garbage = one_creature(id, 3, {0x4d, 0x47, 0x47, 1, 0xff, 0xff});
+  ASSERT_TRUE(link.transport().send_batch(garbage).is_ok());
+  auto r3 = link.result_of(garbage);
+  ASSERT_TRUE(r3.has_value());
+  ASSERT_TRUE(r3->ok) << r3->error;
+  ASSERT_EQ(r3->creatures.size(), 1u);
+  EXPECT_FALSE(r3->creatures[0].result.valid);
+  EXPECT_EQ(r3->creatures[0].result.failure, proto::Failure::kInvalidGenome);
+  EXPECT_FALSE(r3->creatures[0].result.detail.empty());
+
+  // Still serving: a good batch is evaluated like in this process.
+  proto::BatchAssignment good = one_creature(id, 4, genome);
+  ASSERT_TRUE(link.transport().send_batch(good).is_ok());
+  auto r4 = link.result_of(good);
+  ASSERT_TRUE(r4.has_value());
+  ASSERT_TRUE(r4->ok) << r4->error;
+  const proto::EvalResult here = worker::evaluate_encoded(genome, good.settings.task, good.settings.physics, 9);
+  EXPECT_EQ(r4->creatures[0].result.state_digest, here.state_digest);
+  EXPECT_EQ(r4->creatures[0].result.fitness, here.fitness);
+
+  // SIGTERM: it withdraws and exits 0; the coordinator side sees it leave.
+  w.signal(SIGTERM);
+  EXPECT_EQ(w.wait(60.0), std::optional<int>(0)) << w.err();
+  EXPECT_TRUE(link.await([&](const coordinator::TransportEvent& e) {
+    const auto* lost = std::get_if<coordinator::WorkerLost>(&e);
+    return lost != nullptr && lost->worker_id == id;
+  }, 30.0));
+}
+
+}  // namespace
+}  // namespace mg::testing

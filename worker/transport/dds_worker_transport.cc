@@ -1,0 +1,116 @@
+#include "worker/transport/dds_worker_transport.h"
+
+#include <string>
+
+#include "proto/idl/dds_handle.h"
+#include "proto/idl/wire.h"
+
+namespace mg::worker {
+
+namespace dds = proto::dds;
+
+namespace {
+constexpr std::uint32_t kTakeChunk = 16;
+}  // namespace
+
+struct DdsWorkerTransport::Impl {
+  dds::EventFd notify;
+  dds::Entity participant;
+  dds_entity_t batch_reader = 0;
+  dds_entity_t result_writer = 0;
+  dds_entity_t status_writer = 0;
+
+  Status start(const std::string& worker_id, std::uint32_t domain);
+};
+
+Status DdsWorkerTransport::Impl::start(const std::string& worker_id, std::uint32_t domain) {
+  if (!notify.ok()) return Status::internal("eventfd: cannot create");
+  auto p = dds::make_entity(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant");
+  if (!p.ok()) return p.status();
+  participant = std::move(p).value();
+  const dds_entity_t pp = participant.get();
+
+  const dds_entity_t status_topic =
+      dds_create_topic(pp, &mg_idl_WorkerStatus_desc, proto::kWorkerStatusTopic, nullptr, nullptr);
+  MG_RETURN_IF_ERROR(dds::check(status_topic, "dds_create_topic mg_worker_status"));
+  const dds_entity_t batch_topic = dds_create_topic(pp, &mg_idl_Batch_desc, proto::kBatchTopic, nullptr, nullptr);
+  MG_RETURN_IF_ERROR(dds::check(batch_topic, "dds_create_topic mg_batch"));
+  const dds_entity_t result_topic =
+      dds_create_topic(pp, &mg_idl_BatchResult_desc, proto::kBatchResultTopic, nullptr, nullptr);
+  MG_RETURN_IF_ERROR(dds::check(result_topic, "dds_create_topic mg_batch_result"));
+
+  // Batches: only this worker's partition.
+  dds::Qos sub_qos;
+  const std::string partition = proto::worker_partition(worker_id);
+  dds_qset_partition1(sub_qos.get(), partition.c_str());
+  const dds_entity_t subscriber = dds_create_subscriber(pp, sub_qos.get(), nullptr);
+  MG_RETURN_IF_ERROR(dds::check(subscriber, "dds_create_subscriber " + partition));
+  dds::Qos event_qos;
+  dds::set_event_qos(event_qos);
+  dds::Listener listener(&notify);
+  dds_lset_data_available(listener.get(), dds::EventFd::on_data_available);
+  batch_reader = dds_create_reader(subscriber, batch_topic, event_qos.get(), listener.get());
+  MG_RETURN_IF_ERROR(dds::check(batch_reader, "dds_create_reader mg_batch"));
+
+  result_writer = dds_create_writer(pp, result_topic, event_qos.get(), nullptr);
+  MG_RETURN_IF_ERROR(dds::check(result_writer, "dds_create_writer mg_batch_result"));
+
+  dds::Qos status_qos;
+  dds::set_status_qos(status_qos);
+  dds_qset_liveliness(status_qos.get(), DDS_LIVELINESS_AUTOMATIC,
+                      static_cast<dds_duration_t>(dds::kWorkerLivelinessLeaseS * 1e9));
+  status_writer = dds_create_writer(pp, status_topic, status_qos.get(), nullptr);
+  MG_RETURN_IF_ERROR(dds::check(status_writer, "dds_create_writer mg_worker_status"));
+  return Status::ok();
+}
+
+DdsWorkerTransport::DdsWorkerTransport(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+DdsWorkerTransport::~DdsWorkerTransport() = default;
+
+Result<std::unique_ptr<DdsWorkerTransport>> DdsWorkerTransport::create(const std::string& worker_id,
+                                                                       std::uint32_t domain) {
+  auto impl = std::make_unique<Impl>();
+  MG_RETURN_IF_ERROR(impl->start(worker_id, domain));
+  return std::unique_ptr<DdsWorkerTransport>(new DdsWorkerTransport(std::move(impl)));
+}
+
+int DdsWorkerTransport::notify_fd() const { return impl_->notify.fd(); }
+
+Status DdsWorkerTransport::take_batches(std::vector<IncomingBatch>& out) {
+  impl_->notify.drain();
+  void* samples[kTakeChunk] = {};
+  dds_sample_info_t infos[kTakeChunk];
+  for (;;) {
+    const dds_return_t n = dds_take(impl_->batch_reader, samples, infos, kTakeChunk, kTakeChunk);
+    MG_RETURN_IF_ERROR(dds::check(n, "dds_take mg_batch"));
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      const auto& sample = *static_cast<const mg_idl_Batch*>(samples[i]);
+      auto batch = proto::wire::from_wire(sample);
+      if (batch.ok()) {
+        out.push_back({std::move(batch).value(), Status::ok()});
+      } else {
+        out.push_back({proto::wire::batch_header(sample), batch.status()});
+      }
+    }
+    if (n > 0) MG_RETURN_IF_ERROR(dds::check(dds_return_loan(impl_->batch_reader, samples, n), "dds_return_loan"));
+    if (n < static_cast<dds_return_t>(kTakeChunk)) return Status::ok();
+  }
+}
+
+Status DdsWorkerTransport::publish_status(const proto::WorkerStatus& status) {
+  const proto::wire::WorkerStatusView view(status);
+  return dds::check(dds_write(impl_->status_writer, view.sample()), "dds_write mg_worker_status");
+}
+
+Status DdsWorkerTransport::publish_result(const proto::BatchResult& result) {
+  const proto::wire::BatchResultView view(result);
+  return dds::check(dds_write(impl_->result_writer, view.sample()), "dds_write mg_batch_result");
+}
+
+Status DdsWorkerTransport::withdraw_status(const proto::WorkerStatus& status) {
+  const proto::wire::WorkerStatusView view(status);
+  return dds::check(dds_writedispose(impl_->status_writer, view.sample()), "dds_writedispose mg_worker_status");
+}
+
+}  // namespace mg::worker
