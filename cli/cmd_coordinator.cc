@@ -1,26 +1,33 @@
-// `morphogrid coordinator [--tasks walk,jump] [--population P]
-//  [--tournaments T] [--round-size R] [--seed S] [--eval-seconds X]
-//  [--domain ID] [--batch-creatures N] [--lease-base S] [--timeout S]
-//  [--min-workers N] [--bench-stand-in] [--json] [--quiet]`: the coordinator of the
-// distributed runtime (docs/runtime.md). It runs one Tier-1 ground per
-// listed task (coordinator/scheduler/run_spec.h) to the end, sending their
-// rounds as batches over DDS to whatever workers announce themselves, and
-// prints the run's digest (coordinator/scheduler/run_history.h): the same
-// for any number of workers, lost or added workers included.
+// `morphogrid coordinator --db FILE [TOPOLOGY...] [--domain ID]
+//  [--batch-creatures N] [--lease-base S] [--min-workers N] [--timeout S]
+//  [--sync full|normal] [--bench-stand-in] [--json] [--quiet]`: the coordinator of the
+// distributed runtime (docs/runtime.md). It runs every experiment of the
+// database that is still running (resuming after a crash), plus the given
+// topologies (submitted, or resumed when their text is already stored, as
+// `morphogrid run` does), with the experiment runner
+// (coordinator/experiment/runner.h) over DDS workers: each ground's steps
+// go out as batches to whatever workers announce themselves, and every
+// applied step is committed to the database. The database then has the
+// same digest (`morphogrid digest`) as after `morphogrid run` of the same
+// topologies, for any number of workers, lost or added ones included.
 //
-// Prints one line per ground and the digest, or with --json one object:
-// digest, grounds (name, state, tournaments, best, mean, digest, message),
-// evaluations, steps, seconds (wall time from the start of scheduling to
-// the last applied step) and the scheduler's counters. Log lines go to standard error.
+// Prints per experiment its status and digest, or with --json one object:
+// digest (of the database), experiments [{id, name, status, digest}],
+// evaluations (results received), seconds (from the first batch sent to
+// the end of the last commit), the scheduler's counters. Log lines go to
+// standard error.
 //
-// Exit: 0 every ground finished; 1 a ground failed, DDS failed or
-// --timeout passed; 2 bad command line; 130 stopped by SIGINT/SIGTERM.
+// Exit: 0 the work is done; 1 DDS or the database failed, an experiment
+// failed, or --timeout passed; 2 bad command line or topology; 130 stopped
+// by SIGINT/SIGTERM (after the commit in progress; run again to resume).
 //
 // --bench-stand-in is a BENCHMARK MODE: only workers in the same mode get
-// work, and their fitness is a stand-in (worker/service/stand_in.h).
+// work and their fitness is a stand-in (worker/service/stand_in.h); never
+// use it on a database you care about.
 #include <sys/signalfd.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdint>
@@ -28,17 +35,20 @@
 #include <ctime>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <random>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
 #include "cli/io.h"
-#include "coordinator/scheduler/ground_driver.h"
-#include "coordinator/scheduler/run_history.h"
-#include "coordinator/scheduler/run_spec.h"
+#include "coordinator/experiment/runner.h"
 #include "coordinator/scheduler/runtime.h"
+#include "coordinator/scheduler/runtime_backend.h"
+#include "coordinator/store/store.h"
+#include "coordinator/topology/topology.h"
 #include "coordinator/transport/dds_coordinator_transport.h"
 
 namespace mg::cli {
@@ -47,17 +57,14 @@ namespace {
 constexpr int kExitStopped = 130;
 
 struct CoordinatorOptions {
-  std::string tasks = "walk,jump";
-  int population = 12;
-  std::int64_t tournaments = 24;
-  int round_size = 0;
-  std::uint64_t seed = 1;
-  double eval_seconds = 2.0;
+  std::string db;
+  std::vector<std::string> topologies;
   std::int64_t domain = -1;
   std::size_t batch_creatures = 24;
   double lease_base_s = 10.0;
-  double timeout_s = 0.0;
   std::size_t min_workers = 0;
+  double timeout_s = 0.0;
+  std::string sync = "full";
   bool stand_in = false;
   bool json = false;
   bool quiet = false;
@@ -88,37 +95,74 @@ nlohmann::json counters_json(const coordinator::SchedulerCounters& c, std::uint6
           {"transport_problems", transport_problems}};
 }
 
-// Records the history and the time of the last applied step.
-class Clock : public coordinator::StepObserver {
+int exit_for(const Status& s) {
+  const auto code = s.code();
+  return code == Status::Code::kInvalidArgument || code == Status::Code::kCorruption ||
+                 code == Status::Code::kNotFound
+             ? kExitBadInput
+             : kExitFailure;
+}
+
+// SIGTERM and SIGINT, blocked and read through a signalfd that the runtime
+// polls. REQUIRES: constructed before any thread (DDS) exists.
+class StopSignals {
  public:
-  explicit Clock(coordinator::RunHistory& history) : history_(history) {}
-  void on_step(std::size_t index, const coordinator::GroundRun& run, const coordinator::RoundPlan& plan,
-               std::span<const proto::EvalResult> results, const coordinator::StepOutcome& outcome) override {
-    history_.on_step(index, run, plan, results, outcome);
-    last_ = std::chrono::steady_clock::now();
+  StopSignals() {
+    sigemptyset(&mask_);
+    sigaddset(&mask_, SIGINT);
+    sigaddset(&mask_, SIGTERM);
+    if (sigprocmask(SIG_BLOCK, &mask_, nullptr) == 0) fd_ = signalfd(-1, &mask_, SFD_NONBLOCK | SFD_CLOEXEC);
   }
-  std::chrono::steady_clock::time_point last() const { return last_; }
+  ~StopSignals() {
+    if (fd_ >= 0) close(fd_);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+  int fd() const { return fd_; }
 
  private:
-  coordinator::RunHistory& history_;
-  std::chrono::steady_clock::time_point last_{};
+  sigset_t mask_{};
+  int fd_ = -1;
 };
 
-int run_coordinator(const CoordinatorOptions& o) {
-  coordinator::RunSpec spec;
-  auto tasks = coordinator::parse_task_list(o.tasks);
-  if (!tasks.ok()) {
-    print_error("coordinator", "--tasks: " + tasks.status().message());
-    return kExitBadInput;
+// Submits each topology, or attaches the stored experiment with the same
+// name and text; then attaches every other stored experiment that is still
+// running. Returns the ids in that order.
+Result<std::vector<std::int64_t>> attach_work(coordinator::Store& store, coordinator::Runner& runner,
+                                              const std::vector<coordinator::Topology>& topologies, bool quiet) {
+  auto existing = store.experiments();
+  if (!existing.ok()) return existing.status();
+  std::vector<std::int64_t> ids;
+  for (const coordinator::Topology& t : topologies) {
+    const std::string hash = coordinator::topology_text_hash(t.text);
+    std::optional<std::int64_t> found;
+    for (const coordinator::ExperimentRow& e : *existing) {
+      if (e.topology_hash == hash && e.name == t.name && !found) found = e.id;
+    }
+    if (found) {
+      MG_RETURN_IF_ERROR(runner.attach(*found));
+      ids.push_back(*found);
+      if (!quiet) log_line("resuming experiment " + std::to_string(*found) + " \"" + t.name + "\"");
+    } else {
+      auto id = runner.submit(t);
+      if (!id.ok()) return id.status();
+      ids.push_back(*id);
+      if (!quiet) log_line("submitted experiment " + std::to_string(*id) + " \"" + t.name + "\"");
+    }
   }
-  spec.tasks = *tasks;
-  spec.seed = o.seed;
-  spec.population = o.population;
-  spec.tournaments = o.tournaments;
-  spec.round_size = o.round_size;
-  spec.eval_seconds = o.eval_seconds;
-  if (o.domain < -1 || o.domain > 232) {
-    print_error("coordinator", "--domain: must be in [0, 232], got " + std::to_string(o.domain));
+  for (const coordinator::ExperimentRow& e : *existing) {
+    if (e.status != coordinator::ExperimentStage::kRunning) continue;
+    if (std::find(ids.begin(), ids.end(), e.id) != ids.end()) continue;
+    MG_RETURN_IF_ERROR(runner.attach(e.id));
+    ids.push_back(e.id);
+    if (!quiet) log_line("resuming experiment " + std::to_string(e.id) + " \"" + e.name + "\"");
+  }
+  return ids;
+}
+
+int run_coordinator(const CoordinatorOptions& o) {
+  if (o.domain < -1 || o.domain > 230) {
+    print_error("coordinator", "--domain: must be in [0, 230], got " + std::to_string(o.domain));
     return kExitBadInput;
   }
   if (o.batch_creatures < 1 || o.batch_creatures > proto::kMaxBatchCreatures) {
@@ -129,29 +173,39 @@ int run_coordinator(const CoordinatorOptions& o) {
     print_error("coordinator", "--lease-base must be positive and --timeout not negative");
     return kExitBadInput;
   }
-  auto grounds = coordinator::make_grounds(spec);
-  if (!grounds.ok()) {
-    print_error("coordinator", grounds.status().message());
-    return kExitBadInput;
+  std::vector<coordinator::Topology> topologies;
+  for (const std::string& path : o.topologies) {
+    auto t = coordinator::load_topology_file(path);
+    if (!t.ok()) {
+      std::cerr << t.status().message() << "\n";
+      return kExitBadInput;
+    }
+    topologies.push_back(std::move(t).value());
   }
-
-  sigset_t mask;
-  sigemptyset(&mask);
-  sigaddset(&mask, SIGTERM);
-  sigaddset(&mask, SIGINT);
-  const int stop_fd = sigprocmask(SIG_BLOCK, &mask, nullptr) == 0 ? signalfd(-1, &mask, SFD_NONBLOCK | SFD_CLOEXEC) : -1;
-  if (stop_fd < 0) {
+  StopSignals signals;
+  if (signals.fd() < 0) {
     print_error("coordinator", "cannot watch SIGTERM/SIGINT (signalfd failed)");
     return kExitFailure;
   }
+  if (o.sync != "full" && o.sync != "normal") {
+    print_error("coordinator", "--sync: full or normal, got \"" + o.sync + "\"");
+    return kExitBadInput;
+  }
+  auto opened = coordinator::Store::open(o.db, coordinator::Store::Mode::kReadWrite,
+                                         o.sync == "full" ? coordinator::Store::Sync::kFull
+                                                          : coordinator::Store::Sync::kNormal);
+  if (!opened.ok()) {
+    print_error("coordinator", opened.status().message());
+    return exit_for(opened.status());
+  }
+  coordinator::Store& store = **opened;
+
   const std::uint32_t domain = o.domain < 0 ? coordinator::kDefaultDomain : static_cast<std::uint32_t>(o.domain);
   auto transport = coordinator::DdsCoordinatorTransport::create(domain);
   if (!transport.ok()) {
     print_error("coordinator", transport.status().message());
-    close(stop_fd);
     return kExitFailure;
   }
-
   coordinator::SchedulerSettings settings;
   std::random_device source;
   settings.session = (static_cast<std::uint64_t>(source()) << 32) ^ source();
@@ -160,92 +214,139 @@ int run_coordinator(const CoordinatorOptions& o) {
   settings.stand_in = o.stand_in;
   if (!o.quiet) settings.log = log_line;
   coordinator::Runtime runtime(**transport, settings);
+  coordinator::RuntimeBackendSettings backend_settings;
+  backend_settings.stop_fd = signals.fd();
+  coordinator::RuntimeBackend backend(runtime, backend_settings);
+
+  coordinator::RunnerOptions options;
+  coordinator::CoordinatorTransport& dds = **transport;
+  options.on_event = [&dds, quiet = o.quiet](const coordinator::RunnerEvent& ev) {
+    using Kind = coordinator::RunnerEvent::Kind;
+    const std::string who = "[" + ev.experiment_name + "] " + ev.ground;
+    if (!quiet) {
+      switch (ev.kind) {
+        case Kind::kGroundStarted: log_line(who + ": started, " + ev.message); break;
+        case Kind::kGroundFinished: log_line(who + ": finished, " + ev.message); break;
+        case Kind::kGroundFailed: log_line(who + ": FAILED: " + ev.message); break;
+        case Kind::kExperimentFinished: log_line("[" + ev.experiment_name + "] experiment " + ev.message); break;
+        case Kind::kStepCommitted: break;
+      }
+    }
+    if (ev.kind == Kind::kExperimentFinished) return;
+    proto::GroundStatus g;
+    g.experiment = ev.experiment;
+    g.ground = ev.ground;
+    g.experiment_name = ev.experiment_name;
+    g.state = ev.kind == Kind::kGroundFinished ? proto::GroundState::kFinished
+              : ev.kind == Kind::kGroundFailed ? proto::GroundState::kFailed
+                                               : proto::GroundState::kRunning;
+    g.tournaments = ev.tournaments;
+    g.tournaments_total = ev.total_tournaments;
+    g.evaluated = ev.stats.evaluated;
+    g.valid = ev.stats.valid;
+    g.best = ev.stats.best;
+    g.mean = ev.stats.mean;
+    g.message = ev.message;
+    const Status published = dds.publish_ground_status(g);
+    if (!published.is_ok() && !quiet) log_line(who + ": status not published: " + published.message());
+  };
+  coordinator::Runner runner(store, backend, options);
+  auto ids = attach_work(store, runner, topologies, o.quiet);
+  if (!ids.ok()) {
+    print_error("coordinator", ids.status().message());
+    return exit_for(ids.status());
+  }
   if (!o.quiet) {
-    log_line(std::string(o.stand_in ? "BENCHMARK STAND-IN MODE (no physics), " : "") + "running " +
-             std::to_string(grounds->size()) + " grounds");
+    log_line(std::string(o.stand_in ? "BENCHMARK STAND-IN MODE (no physics), " : "") + std::to_string(ids->size()) +
+             " experiments, database " + o.db);
   }
 
   Status s = Status::ok();
   if (o.min_workers > 0) {
     s = runtime.run_until([&] { return runtime.scheduler().usable_workers() >= o.min_workers; },
-                          {stop_fd, o.timeout_s});
+                          {signals.fd(), o.timeout_s});
   }
-  coordinator::RunHistory history(grounds->size());
-  Clock clock(history);
   const auto start = std::chrono::steady_clock::now();
-  if (s.is_ok()) s = coordinator::run_grounds(runtime, *grounds, &clock, {stop_fd, o.timeout_s});
-  close(stop_fd);
-  const double seconds = std::chrono::duration<double>(clock.last() - start).count();
+  if (s.is_ok()) {
+    s = runner.run([&] {
+      if (runtime.stopped()) return true;
+      if (o.timeout_s > 0.0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > o.timeout_s) {
+        return true;
+      }
+      return false;
+    });
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const bool timed_out = s.is_ok() && runner.has_work() && !runtime.stopped();
 
   const coordinator::SchedulerCounters& c = runtime.scheduler().counters();
-  const Digest128 digest = history.run_digest(*grounds);
-  bool all_finished = true;
-  nlohmann::json ground_list = nlohmann::json::array();
-  for (std::size_t i = 0; i < grounds->size(); ++i) {
-    const coordinator::GroundRun& run = (*grounds)[i];
-    const coordinator::PopulationStats stats = coordinator::population_stats(run.ground.state());
-    all_finished = all_finished && run.state == proto::GroundState::kFinished;
-    ground_list.push_back({{"name", run.name},
-                           {"state", std::string(proto::ground_state_name(run.state))},
-                           {"tournaments", run.ground.state().tournaments},
-                           {"best", stats.best},
-                           {"mean", stats.mean},
-                           {"digest", history.ground_digest(i).hex()},
-                           {"message", run.message}});
+  nlohmann::json experiments = nlohmann::json::array();
+  bool any_failed = false;
+  for (std::int64_t id : *ids) {
+    auto e = store.experiment(id);
+    auto d = store.experiment_digest(id);
+    if (!e.ok() || !d.ok()) {
+      print_error("coordinator", (!e.ok() ? e.status() : d.status()).message());
+      return kExitFailure;
+    }
+    any_failed = any_failed || e->status == coordinator::ExperimentStage::kFailed;
+    experiments.push_back({{"id", id},
+                           {"name", e->name},
+                           {"status", std::string(coordinator::status_name(e->status))},
+                           {"error", e->error},
+                           {"digest", d->hex()}});
+  }
+  auto digest = store.digest();
+  if (!digest.ok()) {
+    print_error("coordinator", digest.status().message());
+    return kExitFailure;
   }
   if (o.json) {
-    std::cout << nlohmann::json{{"digest", digest.hex()},
+    std::cout << nlohmann::json{{"digest", digest->hex()},
                                 {"stand_in", o.stand_in},
-                                {"grounds", ground_list},
-                                {"evaluations", history.evaluations()},
-                                {"steps", history.steps()},
+                                {"experiments", experiments},
+                                {"evaluations", c.creatures_completed},
                                 {"seconds", seconds},
                                 {"counters", counters_json(c, runtime.transport_problems())}}
                      .dump()
               << "\n";
   } else {
-    for (const auto& g : ground_list) {
-      std::cout << g["name"].get<std::string>() << ": " << g["state"].get<std::string>() << ", "
-                << g["tournaments"].get<std::int64_t>() << " tournaments, best " << g["best"].get<double>()
-                << ", mean " << g["mean"].get<double>() << "\n";
+    for (const auto& e : experiments) {
+      std::cout << "experiment " << e["id"].get<std::int64_t>() << " \"" << e["name"].get<std::string>()
+                << "\": " << e["status"].get<std::string>() << ", digest " << e["digest"].get<std::string>() << "\n";
     }
-    std::cout << "digest " << digest.hex() << " (" << history.evaluations() << " evaluations, "
-              << c.batches_completed << " batches, " << c.batches_reissued << " re-issued, "
+    std::cout << "database " << o.db << ": digest " << digest->hex() << " (" << c.creatures_completed
+              << " evaluations, " << c.batches_completed << " batches, " << c.batches_reissued << " re-issued, "
               << c.results_late + c.results_duplicate + c.results_foreign << " results ignored)\n";
   }
   if (!s.is_ok()) {
-    if (runtime.stopped()) return kExitStopped;
     print_error("coordinator", s.message());
+    return exit_for(s);
+  }
+  if (runtime.stopped() && runner.has_work()) return kExitStopped;
+  if (timed_out) {
+    print_error("coordinator", "timed out after " + std::to_string(o.timeout_s) + " s with work left");
     return kExitFailure;
   }
-  if (!all_finished) {
-    for (const coordinator::GroundRun& run : *grounds) {
-      if (run.state == proto::GroundState::kFailed) print_error("coordinator", run.name + " failed: " + run.message);
-    }
-    return kExitFailure;
-  }
-  return kExitOk;
+  return any_failed ? kExitFailure : kExitOk;
 }
 
 }  // namespace
 
 void add_coordinator_command(CLI::App& app, CommandList& commands) {
   auto opts = std::make_shared<CoordinatorOptions>();
-  CLI::App* sub = app.add_subcommand("coordinator", "Run grounds on DDS workers");
-  sub->add_option("--tasks", opts->tasks, "One Tier-1 ground per task: walk, jump, light")->capture_default_str();
-  sub->add_option("--population", opts->population, "Population of every ground")->capture_default_str();
-  sub->add_option("--tournaments", opts->tournaments, "Tournaments of every ground after the census")
-      ->capture_default_str();
-  sub->add_option("--round-size", opts->round_size, "Tournaments per round (0: population / 6)")->capture_default_str();
-  sub->add_option("--seed", opts->seed, "Experiment seed")->capture_default_str();
-  sub->add_option("--eval-seconds", opts->eval_seconds, "Measured simulated seconds per evaluation")
-      ->capture_default_str();
+  CLI::App* sub = app.add_subcommand("coordinator", "Run the database's experiments on DDS workers");
+  sub->add_option("--db", opts->db, "Database file (created if new)")->required();
+  sub->add_option("topology", opts->topologies, "Topology files to submit (or resume) first");
   sub->add_option("--domain", opts->domain, "DDS domain id (default: the configuration's)");
   sub->add_option("--batch-creatures", opts->batch_creatures, "Most creatures in one batch")->capture_default_str();
   sub->add_option("--lease-base", opts->lease_base_s, "Batch lease: seconds on top of 1 ms per simulated step")
       ->capture_default_str();
-  sub->add_option("--timeout", opts->timeout_s, "Give up after this many seconds (0: never)")->capture_default_str();
   sub->add_option("--min-workers", opts->min_workers, "Wait for this many workers before the first batch")
+      ->capture_default_str();
+  sub->add_option("--timeout", opts->timeout_s, "Give up after this many seconds (0: never)")->capture_default_str();
+  sub->add_option("--sync", opts->sync,
+                  "full: every commit on disk when it returns; normal: survives a killed process, not a power loss")
       ->capture_default_str();
   sub->add_flag("--bench-stand-in", opts->stand_in,
                 "BENCHMARK MODE: use only stand-in workers (no physics); only for bench/bench_runtime");

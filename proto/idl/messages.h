@@ -122,16 +122,12 @@ enum class GroundState : std::uint8_t { kWaiting = 0, kRunning = 1, kFinished = 
 std::string_view ground_state_name(GroundState s);  // "waiting", "running", "finished", "failed"
 
 struct GroundStatus {
-  std::uint64_t experiment = 0;
-  std::uint64_t ground = 0;
-  std::string name;
+  std::int64_t experiment = 0;  // id in the coordinator's database
+  std::string ground;           // instance label
+  std::string experiment_name;
   GroundState state = GroundState::kWaiting;
-  bool census = true;
-  std::int32_t census_passes = 0;
-  std::int64_t rounds = 0;
   std::int64_t tournaments = 0;
   std::int64_t tournaments_total = 0;
-  std::int32_t population = 0;
   std::int32_t evaluated = 0;
   std::int32_t valid = 0;
   double best = 0.0;

@@ -222,15 +222,11 @@ BatchResultView::BatchResultView(const BatchResult& r) {
 
 GroundStatusView::GroundStatusView(const GroundStatus& s) {
   sample_.experiment = s.experiment;
-  sample_.ground = s.ground;
-  sample_.name = c_str(s.name);
+  sample_.ground = c_str(s.ground);
+  sample_.experiment_name = c_str(s.experiment_name);
   sample_.state = static_cast<std::uint8_t>(s.state);
-  sample_.census = s.census;
-  sample_.census_passes = s.census_passes;
-  sample_.rounds = s.rounds;
   sample_.tournaments = s.tournaments;
   sample_.tournaments_total = s.tournaments_total;
-  sample_.population = s.population;
   sample_.evaluated = s.evaluated;
   sample_.valid = s.valid;
   sample_.best = s.best;
@@ -365,15 +361,11 @@ Result<GroundStatus> from_wire(const mg_idl_GroundStatus& w) {
   }
   GroundStatus s;
   s.experiment = w.experiment;
-  s.ground = w.ground;
-  s.name = str(w.name);
+  s.ground = str(w.ground);
+  s.experiment_name = str(w.experiment_name);
   s.state = static_cast<GroundState>(w.state);
-  s.census = w.census;
-  s.census_passes = w.census_passes;
-  s.rounds = w.rounds;
   s.tournaments = w.tournaments;
   s.tournaments_total = w.tournaments_total;
-  s.population = w.population;
   s.evaluated = w.evaluated;
   s.valid = w.valid;
   s.best = w.best;

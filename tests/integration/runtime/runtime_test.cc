@@ -1,15 +1,17 @@
 // The distributed runtime end to end: `morphogrid coordinator` and
 // `morphogrid worker` processes on the loopback DDS configuration, each test
-// on its own domain id. The run's digest must equal the digest of the same
-// grounds evaluated in this process, whatever the number of workers, a
-// worker killed or stopped in the middle of a batch, or workers that come
-// before the coordinator or in the middle of the run.
+// on its own domain id. The database digest must equal the digest of
+// `morphogrid run` (in process) on the same two-ground topology, whatever
+// the number of workers, a worker killed or stopped in the middle of a
+// batch, or workers that come before the coordinator or in the middle of
+// the run.
 //
 // Synchronisation is by polling the processes' log lines (worker
 // --log-batches, the coordinator's log), never by sleeping; every child is
 // killed when a test fails (child_process.h).
 #include <signal.h>
 
+#include <fstream>
 #include <map>
 #include <string>
 #include <vector>
@@ -17,8 +19,6 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "coordinator/scheduler/run_history.h"
-#include "coordinator/scheduler/run_spec.h"
 #include "coordinator/transport/dds_coordinator_transport.h"
 #include "proto/genome/binary_codec.h"
 #include "proto/genome/random_genome.h"
@@ -31,6 +31,7 @@ namespace {
 
 constexpr double kRunTimeout = 240.0;  // generous: a loaded 2-core machine
 
+// A two-ground topology (walk and jump, Tier 1).
 struct Spec {
   int population = 12;
   int tournaments = 24;
@@ -40,49 +41,46 @@ struct Spec {
 // worker in the middle of a batch.
 constexpr Spec kLongSpec{24, 16, 10.0};
 
-coordinator::RunSpec run_spec(const Spec& s) {
-  coordinator::RunSpec spec;
-  spec.seed = 5;
-  spec.tasks = {proto::TaskKind::kWalk, proto::TaskKind::kJump};
-  spec.population = s.population;
-  spec.tournaments = s.tournaments;
-  spec.eval_seconds = s.eval_seconds;
-  return spec;
-}
-
-// The digest of the same grounds evaluated here with worker::evaluate, once
-// per spec.
-std::string reference_digest(const Spec& s) {
-  static std::map<std::tuple<int, int, double>, std::string> cache;
-  const auto key = std::make_tuple(s.population, s.tournaments, s.eval_seconds);
-  if (auto it = cache.find(key); it != cache.end()) return it->second;
-  auto grounds = coordinator::make_grounds(run_spec(s));
-  EXPECT_TRUE(grounds.ok());
-  coordinator::RunHistory history(grounds->size());
-  for (std::size_t i = 0; i < grounds->size(); ++i) {
-    coordinator::GroundRun& run = (*grounds)[i];
-    while (!run.ground.finished()) {
-      const coordinator::RoundPlan plan = run.ground.plan();
-      std::vector<proto::EvalResult> results;
-      for (const coordinator::EvalItem& item : plan.batch.items) {
-        results.push_back(worker::evaluate_encoded(item.genome, plan.batch.task, plan.batch.physics, item.env_seed,
-                                                   plan.batch.budget));
-      }
-      auto out = run.ground.apply(plan, results);
-      EXPECT_TRUE(out.ok());
-      if (!out.ok()) break;
-      history.on_step(i, run, plan, results, *out);
-    }
-    run.state = proto::GroundState::kFinished;
+std::string topology_text(const Spec& s) {
+  std::string grounds;
+  for (const char* task : {"walk", "jump"}) {
+    grounds += std::string("\n[[grounds]]\nname = \"") + task + "\"\ntier = 1\ntask = \"" + task +
+               "\"\nsource = \"random\"\npopulation = " + std::to_string(s.population) +
+               "\ntournaments = " + std::to_string(s.tournaments) + "\neval_seconds = " + std::to_string(s.eval_seconds) +
+               "\n";
   }
-  return cache[key] = history.run_digest(*grounds).hex();
+  return "[experiment]\nname = \"runtime-test\"\nseed = 5\n" + grounds;
 }
 
-std::vector<std::string> coordinator_args(int domain, const Spec& s, int min_workers, int batch_creatures = 3) {
-  return {"coordinator", "--domain", std::to_string(domain), "--seed", "5", "--tasks", "walk,jump",
-          "--population", std::to_string(s.population), "--tournaments", std::to_string(s.tournaments),
-          "--eval-seconds", std::to_string(s.eval_seconds), "--batch-creatures", std::to_string(batch_creatures),
-          "--min-workers", std::to_string(min_workers), "--timeout", std::to_string(kRunTimeout), "--json"};
+std::string write_topology(const std::string& dir, const Spec& s) {
+  const std::string path = dir + "/runtime.toml";
+  std::ofstream(path) << topology_text(s);
+  return path;
+}
+
+// The database digest of `morphogrid run` (in process, no DDS) on the same
+// topology, once per spec.
+std::string reference_digest(const Spec& s) {
+  static std::map<std::string, std::string> cache;
+  const std::string text = topology_text(s);
+  if (auto it = cache.find(text); it != cache.end()) return it->second;
+  const std::string dir = temp_dir("reference");
+  const std::string topo = write_topology(dir, s);
+  Child run({"run", topo, "--db", dir + "/ref.db", "--quiet"}, dir, "run");
+  EXPECT_EQ(run.wait(kRunTimeout), std::optional<int>(0)) << run.err();
+  Child digest({"digest", "--db", dir + "/ref.db"}, dir, "digest");
+  EXPECT_EQ(digest.wait(60.0), std::optional<int>(0)) << digest.err();
+  std::string d = digest.out();
+  while (!d.empty() && (d.back() == '\n' || d.back() == ' ')) d.pop_back();
+  EXPECT_EQ(d.size(), 32u) << d;
+  return cache[text] = d;
+}
+
+std::vector<std::string> coordinator_args(int domain, const std::string& dir, const Spec& s, int min_workers,
+                                          int batch_creatures = 3) {
+  return {"coordinator", "--db", dir + "/run.db", write_topology(dir, s), "--domain", std::to_string(domain),
+          "--batch-creatures", std::to_string(batch_creatures), "--min-workers", std::to_string(min_workers),
+          "--timeout", std::to_string(kRunTimeout), "--sync", "normal", "--json"};
 }
 
 std::vector<std::string> worker_args(int domain, const std::string& name) {
@@ -140,9 +138,12 @@ TEST(Runtime, SameDigestWithOneTwoAndThreeWorkers) {
     const std::string dir = temp_dir(std::to_string(n));
     std::vector<std::unique_ptr<Child>> workers;
     for (int i = 0; i < n; ++i) workers.push_back(std::make_unique<Child>(worker_args(domain, "w" + std::to_string(i)), dir, "w" + std::to_string(i)));
-    Child coordinator(coordinator_args(domain, spec, n), dir, "coordinator");
+    Child coordinator(coordinator_args(domain, dir, spec, n), dir, "coordinator");
     const nlohmann::json j = finish(coordinator);
     EXPECT_EQ(j["digest"], reference);
+    Child digest({"digest", "--db", dir + "/run.db"}, dir, "digest");
+    EXPECT_EQ(digest.wait(60.0), std::optional<int>(0));
+    EXPECT_EQ(digest.out(), reference + "\n");
     EXPECT_EQ(j["counters"].value("workers_seen", 0), n);
     EXPECT_EQ(j["counters"].value("rounds_failed", 1), 0);
     for (auto& w : workers) {
@@ -158,7 +159,7 @@ TEST(Runtime, AWorkerKilledInTheMiddleOfABatchChangesNothing) {
   const std::string dir = temp_dir("kill");
   Child a(worker_args(domain, "a"), dir, "a");
   Child b(worker_args(domain, "b"), dir, "b");
-  Child coordinator(coordinator_args(domain, spec, 2), dir, "coordinator");
+  Child coordinator(coordinator_args(domain, dir, spec, 2), dir, "coordinator");
   const std::string in_hand = stop_in_the_middle_of_a_batch(a);
   ASSERT_FALSE(in_hand.empty()) << a.err();
   a.signal(SIGKILL);
@@ -179,7 +180,7 @@ TEST(Runtime, AStoppedWorkerLosesItsBatchAndItsStaleResultIsIgnored) {
   const std::string dir = temp_dir("stop");
   Child a(worker_args(domain, "a"), dir, "a");
   Child b(worker_args(domain, "b"), dir, "b");
-  Child coordinator(coordinator_args(domain, spec, 2, 24), dir, "coordinator");
+  Child coordinator(coordinator_args(domain, dir, spec, 2, 24), dir, "coordinator");
   const std::string in_hand = stop_in_the_middle_of_a_batch(a);
   ASSERT_FALSE(in_hand.empty()) << a.err();
   // Its liveliness lease expires, its batches go back to the queue.
@@ -203,7 +204,7 @@ TEST(Runtime, WorkersStartedBeforeTheCoordinatorAndInTheMiddleGetWork) {
   const std::string dir = temp_dir("late");
   Child early(worker_args(domain, "early"), dir, "early");
   ASSERT_TRUE(wait_for([&] { return count(early.err(), "serving with") > 0; }, 60.0)) << early.err();
-  Child coordinator(coordinator_args(domain, spec, 1), dir, "coordinator");
+  Child coordinator(coordinator_args(domain, dir, spec, 1), dir, "coordinator");
   ASSERT_TRUE(wait_for([&] { return count(early.err(), "published batch") >= 5; }, 120.0)) << early.err();
   Child late(worker_args(domain, "late"), dir, "late");
   const nlohmann::json j = finish(coordinator);
@@ -212,6 +213,33 @@ TEST(Runtime, WorkersStartedBeforeTheCoordinatorAndInTheMiddleGetWork) {
   EXPECT_GT(count(late.err(), "published batch"), 0u) << "the worker added mid-run got no work";
   stop_worker(early);
   stop_worker(late);
+}
+
+TEST(Runtime, ACoordinatorKilledMidRunResumesFromTheDatabase) {
+  const int domain = 156;
+  const Spec spec = kLongSpec;
+  const std::string dir = temp_dir("restart");
+  Child a(worker_args(domain, "a"), dir, "a");
+  Child b(worker_args(domain, "b"), dir, "b");
+  {
+    Child first(coordinator_args(domain, dir, spec, 2), dir, "first");
+    // Kill it once some steps are committed and batches are out.
+    ASSERT_TRUE(wait_for([&] { return count(a.err(), "published batch") + count(b.err(), "published batch") >= 12; },
+                         120.0));
+    first.signal(SIGKILL);
+    EXPECT_EQ(first.wait(30.0), std::optional<int>(128 + SIGKILL));
+  }
+  // The same database, no topology: it resumes the running experiment.
+  Child second({"coordinator", "--db", dir + "/run.db", "--domain", std::to_string(domain), "--batch-creatures", "3",
+                "--min-workers", "2", "--timeout", std::to_string(kRunTimeout), "--sync", "normal", "--json"},
+               dir, "second");
+  const nlohmann::json j = finish(second);
+  EXPECT_EQ(j["digest"], reference_digest(spec));
+  ASSERT_EQ(j["experiments"].size(), 1u);
+  EXPECT_EQ(j["experiments"][0]["status"], "finished");
+  EXPECT_GE(count(second.err(), "resuming experiment"), 1u) << second.err();
+  stop_worker(a);
+  stop_worker(b);
 }
 
 // Talks to a worker process directly through the coordinator's transport.

@@ -5,8 +5,9 @@
 #include <chrono>
 #include <map>
 
-#include "coordinator/scheduler/run_spec.h"
+#include "coordinator/evolution/ground.h"
 #include "coordinator/scheduler/runtime_backend.h"
+#include "coordinator/scheduler/runtime_evaluator.h"
 #include "tests/unit/coordinator/scheduler/fake_transport.h"
 
 namespace mg::coordinator {
@@ -22,13 +23,26 @@ SchedulerSettings settings() {
   return s;
 }
 
+GroundSpec ground_spec(std::uint64_t ground, proto::TaskKind task) {
+  GroundSpec g;
+  g.experiment_seed = 11;
+  g.ground = ground;
+  g.population = 12;
+  g.tournaments = 30;
+  g.task.kind = task;
+  g.task.eval_seconds = 1.0;
+  return g;
+}
+
+// The census plans of three grounds (12 creatures each).
 std::vector<RoundPlan> first_plans() {
-  RunSpec spec;
-  spec.tasks = {proto::TaskKind::kWalk, proto::TaskKind::kJump, proto::TaskKind::kWalk};
-  auto grounds = make_grounds(spec);
-  EXPECT_TRUE(grounds.ok());
   std::vector<RoundPlan> plans;
-  for (const GroundRun& g : *grounds) plans.push_back(g.ground.plan());
+  const proto::TaskKind tasks[] = {proto::TaskKind::kWalk, proto::TaskKind::kJump, proto::TaskKind::kWalk};
+  for (std::uint64_t i = 0; i < 3; ++i) {
+    auto g = Ground::create(ground_spec(i, tasks[i]));
+    EXPECT_TRUE(g.ok());
+    plans.push_back(g->plan());
+  }
   return plans;
 }
 
@@ -103,6 +117,45 @@ TEST(RuntimeBackend, TakesStepsWhileFewBatchesWait) {
   ASSERT_TRUE(runtime.turn(0.0).is_ok());  // the worker joins and takes 4 batches
   EXPECT_EQ(runtime.scheduler().queued_batches(), 4u);
   EXPECT_EQ(backend.free_slots(), 4u);
+}
+
+TEST(RuntimeEvaluator, StepsAGroundToTheInProcessResult) {
+  FakeTransport transport(9);
+  transport.add_worker("w0", 3);
+  transport.add_worker("w1", 1);
+  Runtime runtime(transport, settings());
+  RuntimeEvaluator evaluator(runtime, "sync", RunLimits{-1, 60.0});
+  auto distributed = Ground::create(ground_spec(0, proto::TaskKind::kJump));
+  auto local = Ground::create(ground_spec(0, proto::TaskKind::kJump));
+  ASSERT_TRUE(distributed.ok() && local.ok());
+  while (!local->finished()) {
+    const RoundPlan plan = local->plan();
+    std::vector<proto::EvalResult> results;
+    for (const EvalItem& item : plan.batch.items) results.push_back(fake_eval(item.genome, item.env_seed));
+    ASSERT_TRUE(local->apply(plan, results).ok());
+  }
+  int steps = 0;
+  while (!distributed->finished()) {
+    auto out = distributed->step(evaluator);
+    ASSERT_TRUE(out.ok()) << out.status().to_string();
+    ++steps;
+  }
+  EXPECT_GT(steps, 5);
+  EXPECT_EQ(distributed->state(), local->state());
+  EXPECT_EQ(population_digest(distributed->state()), population_digest(local->state()));
+}
+
+TEST(RuntimeEvaluator, GivesUpWhenNoWorkerComes) {
+  FakeTransport transport(10);
+  Runtime runtime(transport, settings());
+  RuntimeEvaluator evaluator(runtime, "sync", RunLimits{-1, 0.2});
+  auto g = Ground::create(ground_spec(0, proto::TaskKind::kWalk));
+  ASSERT_TRUE(g.ok());
+  const GaState before = g->state();
+  auto out = g->step(evaluator);
+  EXPECT_FALSE(out.ok());
+  EXPECT_EQ(g->state(), before);  // the GA is unchanged
+  EXPECT_EQ(runtime.scheduler().open_rounds(), 0u);
 }
 
 }  // namespace
