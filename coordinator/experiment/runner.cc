@@ -342,7 +342,12 @@ Status Runner::end_if_done(Experiment& e) {
 }
 
 Status Runner::cancel(std::int64_t id) {
-  MG_RETURN_IF_ERROR(store_.experiment(id));
+  auto row = store_.experiment(id);
+  MG_RETURN_IF_ERROR(row);
+  if (row->status != ExperimentStage::kRunning) {
+    return Status::invalid_argument("experiment " + std::to_string(id) + " has already ended (" +
+                                    std::string(status_name(row->status)) + ")");
+  }
   for (auto k = in_flight_.begin(); k != in_flight_.end();) {
     if (k->second.first->row.id == id) {
       Active& g = k->second.first->grounds[k->second.second];

@@ -98,7 +98,8 @@ class Runner {
   // (kCorruption naming the table and row).
   Status attach(std::int64_t experiment);
   // Cancels an attached or stored experiment: its steps in flight are
-  // discarded and its unfinished grounds marked cancelled.
+  // discarded and its unfinished grounds marked cancelled. Errors: unknown
+  // id (kNotFound), the experiment has already ended (kInvalidArgument).
   Status cancel(std::int64_t experiment);
 
   // One pass: starts grounds that became ready, fills the backend's free

@@ -417,9 +417,9 @@ TEST(Runner, CancelStopsOneExperimentAndTheOtherFinishes) {
                       "WHERE g.experiment_id = " + std::to_string(a)),
             evaluations_at_cancel);
   EXPECT_EQ(env.digest(b), run_alone(text("b", 6)));
-  // Cancelling an unknown id is an error; an ended experiment stays as it is.
+  // Cancelling an unknown id or an ended experiment is an error; it stays as it is.
   EXPECT_EQ(runner.cancel(99).code(), Status::Code::kNotFound);
-  ASSERT_TRUE(runner.cancel(b).is_ok());
+  EXPECT_EQ(runner.cancel(b).message(), "experiment 2 has already ended (finished)");
   EXPECT_EQ(env.store->experiment(b)->status, ExperimentStage::kFinished);
 }
 

@@ -1,0 +1,6 @@
+# `morphogrid run` as a child process: SIGKILL at many moments and restart,
+# SIGINT, bad topologies, several experiments in one run, the digest command.
+find_package(SQLite3 REQUIRED)
+mg_add_test(store_run_cli_test SOURCES run_cli_test.cc run_process.cc DEPS SQLite::SQLite3
+            LABELS integration TIMEOUT 240)
+add_dependencies(store_run_cli_test morphogrid)
