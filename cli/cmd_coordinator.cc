@@ -1,6 +1,6 @@
 // `morphogrid coordinator --db FILE [TOPOLOGY...] [--domain ID]
 //  [--batch-creatures N] [--lease-base S] [--min-workers N] [--timeout S]
-//  [--sync full|normal] [--bench-stand-in] [--json] [--quiet]`: the coordinator of the
+//  [--sync full|normal] [--serve] [--bench-stand-in] [--json] [--quiet]`: the coordinator of the
 // distributed runtime (docs/runtime.md). It runs every experiment of the
 // database that is still running (resuming after a crash), plus the given
 // topologies (submitted, or resumed when their text is already stored, as
@@ -10,6 +10,10 @@
 // applied step is committed to the database. The database then has the
 // same digest (`morphogrid digest`) as after `morphogrid run` of the same
 // topologies, for any number of workers, lost or added ones included.
+//
+// It answers `morphogrid submit` and `morphogrid cancel` between commits
+// (coordinator/transport/dds_submission.h); with --serve it also waits for
+// them when idle, until SIGTERM/SIGINT, instead of exiting.
 //
 // Prints per experiment its status and digest, or with --json one object:
 // digest (of the database), experiments [{id, name, status, digest}],
@@ -45,11 +49,13 @@
 #include "cli/commands.h"
 #include "cli/io.h"
 #include "coordinator/experiment/runner.h"
+#include "coordinator/experiment/submissions.h"
 #include "coordinator/scheduler/runtime.h"
 #include "coordinator/scheduler/runtime_backend.h"
 #include "coordinator/store/store.h"
 #include "coordinator/topology/topology.h"
 #include "coordinator/transport/dds_coordinator_transport.h"
+#include "coordinator/transport/dds_submission.h"
 
 namespace mg::cli {
 namespace {
@@ -68,6 +74,7 @@ struct CoordinatorOptions {
   bool stand_in = false;
   bool json = false;
   bool quiet = false;
+  bool serve = false;
 };
 
 void log_line(const std::string& line) {
@@ -261,6 +268,37 @@ int run_coordinator(const CoordinatorOptions& o) {
              " experiments, database " + o.db);
   }
 
+  // `morphogrid submit` / `cancel` requests, answered between commits
+  // (and, with --serve, while idle).
+  auto submissions = coordinator::DdsSubmissionServer::create(domain);
+  if (!submissions.ok()) {
+    print_error("coordinator", submissions.status().message());
+    return kExitFailure;
+  }
+  coordinator::SubmissionDesk desk(runner);
+  auto serve_requests = [&]() -> Status {
+    std::vector<coordinator::SubmitRequest> submits;
+    std::vector<coordinator::CancelRequest> cancels;
+    MG_RETURN_IF_ERROR((*submissions)->take(submits, cancels));
+    for (const coordinator::SubmitRequest& r : submits) {
+      const coordinator::SubmitReply reply = desk.submit(r);
+      if (reply.accepted && std::find(ids->begin(), ids->end(), static_cast<std::int64_t>(reply.experiment)) == ids->end()) {
+        ids->push_back(static_cast<std::int64_t>(reply.experiment));
+      }
+      if (!o.quiet) {
+        log_line(r.submitter + " submitted " + r.topology_name + ": " +
+                 (reply.accepted ? "experiment " + std::to_string(reply.experiment) : "rejected: " + reply.message));
+      }
+      MG_RETURN_IF_ERROR((*submissions)->reply(reply));
+    }
+    for (const coordinator::CancelRequest& r : cancels) {
+      const coordinator::CancelReply reply = desk.cancel(r);
+      if (!o.quiet) log_line(r.submitter + " cancel " + std::to_string(r.experiment) + ": " + reply.message);
+      MG_RETURN_IF_ERROR((*submissions)->reply(reply));
+    }
+    return Status::ok();
+  };
+
   Status s = Status::ok();
   if (o.min_workers > 0) {
     s = runtime.run_until([&] { return runtime.scheduler().usable_workers() >= o.min_workers; },
@@ -268,13 +306,23 @@ int run_coordinator(const CoordinatorOptions& o) {
   }
   const auto start = std::chrono::steady_clock::now();
   if (s.is_ok()) {
-    s = runner.run([&] {
-      if (runtime.stopped()) return true;
+    Status served = Status::ok();
+    auto stop = [&] {
+      served = serve_requests();
+      if (!served.is_ok() || runtime.stopped()) return true;
       if (o.timeout_s > 0.0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > o.timeout_s) {
         return true;
       }
       return false;
-    });
+    };
+    s = runner.run(stop);
+    // --serve: idle until a request or SIGTERM/SIGINT, then run what came.
+    while (s.is_ok() && served.is_ok() && o.serve && !runtime.stopped()) {
+      s = runtime.turn(0.2, signals.fd());
+      if (s.is_ok()) served = serve_requests();
+      if (s.is_ok() && served.is_ok() && runner.has_work()) s = runner.run(stop);
+    }
+    if (s.is_ok()) s = served;
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const bool timed_out = s.is_ok() && runner.has_work() && !runtime.stopped();
@@ -352,6 +400,8 @@ void add_coordinator_command(CLI::App& app, CommandList& commands) {
                 "BENCHMARK MODE: use only stand-in workers (no physics); only for bench/bench_runtime");
   sub->add_flag("--json", opts->json, "Print one JSON object");
   sub->add_flag("--quiet", opts->quiet, "No log lines on standard error");
+  sub->add_flag("--serve", opts->serve,
+                "Keep running when idle, for `morphogrid submit` and `cancel` (until SIGTERM/SIGINT)");
   commands.push_back({sub, [opts]() { return run_coordinator(*opts); }});
 }
 

@@ -31,6 +31,8 @@ void add_eval_command(CLI::App& app, CommandList& commands);
 void add_evolve_command(CLI::App& app, CommandList& commands);
 void add_run_command(CLI::App& app, CommandList& commands);
 void add_digest_command(CLI::App& app, CommandList& commands);
+void add_submit_command(CLI::App& app, CommandList& commands);
+void add_cancel_command(CLI::App& app, CommandList& commands);
 void add_worker_command(CLI::App& app, CommandList& commands);
 void add_coordinator_command(CLI::App& app, CommandList& commands);
 

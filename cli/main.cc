@@ -15,6 +15,8 @@ int main(int argc, char** argv) {
   mg::cli::add_evolve_command(app, commands);
   mg::cli::add_run_command(app, commands);
   mg::cli::add_digest_command(app, commands);
+  mg::cli::add_submit_command(app, commands);
+  mg::cli::add_cancel_command(app, commands);
   mg::cli::add_worker_command(app, commands);
   mg::cli::add_coordinator_command(app, commands);
 

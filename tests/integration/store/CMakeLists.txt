@@ -4,3 +4,6 @@ find_package(SQLite3 REQUIRED)
 mg_add_test(store_run_cli_test SOURCES run_cli_test.cc run_process.cc DEPS SQLite::SQLite3
             LABELS integration TIMEOUT 240)
 add_dependencies(store_run_cli_test morphogrid)
+mg_add_test(store_submit_cli_test SOURCES submit_cli_test.cc run_process.cc DEPS SQLite::SQLite3
+            LABELS integration TIMEOUT 240)
+add_dependencies(store_submit_cli_test morphogrid)
