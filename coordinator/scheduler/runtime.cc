@@ -17,7 +17,25 @@ void Runtime::log(const std::string& line) const {
   if (log_) log_(line);
 }
 
+void Runtime::send_dispatches() {
+  // Sending can fail (the worker vanished between its last event and now):
+  // such batches are revoked, which may make more dispatches possible.
+  for (int pass = 0; pass < 2; ++pass) {
+    bool failed = false;
+    for (const Dispatch& d : scheduler_.dispatch(SteadyClock::now())) {
+      const Status s = transport_.send_batch(*d.batch);
+      if (!s.is_ok()) {
+        scheduler_.send_failed(d.batch->batch_id, d.batch->attempt, s.message());
+        failed = true;
+      }
+    }
+    if (!failed) break;
+  }
+}
+
 Status Runtime::turn(double max_wait_s, int stop_fd) {
+  // Rounds submitted since the last turn go out before waiting.
+  send_dispatches();
   // Wait no longer than the next lease deadline.
   double wait_s = std::max(0.0, max_wait_s);
   if (const auto deadline = scheduler_.next_deadline()) {
@@ -53,19 +71,7 @@ Status Runtime::turn(double max_wait_s, int stop_fd) {
         event);
   }
   scheduler_.expire(now);
-  // Sending can fail (the worker vanished between its last event and now):
-  // such batches are revoked, which may make more dispatches possible.
-  for (int pass = 0; pass < 2; ++pass) {
-    bool failed = false;
-    for (const Dispatch& d : scheduler_.dispatch(SteadyClock::now())) {
-      const Status s = transport_.send_batch(*d.batch);
-      if (!s.is_ok()) {
-        scheduler_.send_failed(d.batch->batch_id, d.batch->attempt, s.message());
-        failed = true;
-      }
-    }
-    if (!failed) break;
-  }
+  send_dispatches();
   return Status::ok();
 }
 

@@ -1,9 +1,10 @@
 // The coordinator's event loop: a Scheduler driven by a CoordinatorTransport.
-// Each turn waits (poll) for transport events, a stop request or the next
-// lease deadline; feeds statuses, lost workers and results to the scheduler
-// (whose round callbacks run here); expires leases; dispatches batches to
-// workers with credit and sends them. A batch that cannot be sent is
-// revoked and re-queued.
+// Each turn sends what can be dispatched now (rounds submitted since the
+// last turn), then waits (poll) for transport events, a stop request or the
+// next lease deadline; feeds statuses, lost workers and results to the
+// scheduler (whose round callbacks run here); expires leases; and
+// dispatches and sends again. A batch that cannot be sent is revoked and
+// re-queued.
 //
 // Thread rules: one thread runs turns; round callbacks run on it.
 #pragma once
@@ -43,6 +44,8 @@ class Runtime {
   void log(const std::string& line) const;
 
  private:
+  void send_dispatches();
+
   CoordinatorTransport& transport_;
   Scheduler scheduler_;
   std::function<void(const std::string&)> log_;

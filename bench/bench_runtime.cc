@@ -1,0 +1,542 @@
+// The distributed runtime's two benchmarks (docs/performance.md, "Runtime").
+// Loopback only: CYCLONEDDS_URI is set to deploy/dds/loopback.xml with a
+// discovery tag of this process; workers are this program started again
+// (posix_spawn of /proc/self/exe, so nothing is forked from a process that
+// runs DDS threads).
+//
+//   BM_EndToEndEfficiency   the coordinator (experiment runner, store,
+//                           scheduler, DDS) in this process and 2 workers x
+//                           1 evaluator process, on a topology of four
+//                           Tier-1 grounds; then the same evaluations
+//                           (every genome, task and seed that was
+//                           evaluated) by 2 standalone processes calling
+//                           worker::evaluate in a loop. efficiency =
+//                           distributed creature-steps/s / standalone
+//                           creature-steps/s (target >= 0.95).
+//   BM_CoordinatorCapacity/B/F  BENCHMARK MODE workers (stand-in: no
+//                           physics, a stand-in fitness returned at once),
+//                           so the coordinator is the bottleneck: its
+//                           evaluations scheduled, applied and committed
+//                           per second (target >= 100,000/s) with the
+//                           whole experiment runner and store (database in
+//                           TMPDIR; F = 1 synchronous=FULL, 0 NORMAL), at
+//                           most B creatures per batch.
+//   BM_GaCapacity/B         the same grounds without the store: scheduled
+//                           and applied (GA) per second.
+//   BM_SchedulerCapacity/B  fixed rounds without GA or store: what the
+//                           scheduler and the DDS transport alone sustain.
+// Each capacity benchmark also reports cores_fed: its rate divided by the
+// real evaluation rate of one core, measured here on the census genomes of
+// the same task (worker::evaluate, one process).
+//
+// Run: bench_runtime --benchmark_format=json. Each runs once (a run is
+// seconds long and its own repetition). Internal modes (not for people):
+//   bench_runtime --as-worker DOMAIN PROCS|stand-in
+//   bench_runtime --as-standalone FILE INDEX COUNT
+#include <benchmark/benchmark.h>
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/signalfd.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <functional>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "coordinator/experiment/backend.h"
+#include "coordinator/experiment/runner.h"
+#include "coordinator/scheduler/runtime.h"
+#include "coordinator/scheduler/runtime_backend.h"
+#include "coordinator/store/store.h"
+#include "coordinator/topology/topology.h"
+#include "coordinator/transport/dds_coordinator_transport.h"
+#include "proto/genome/binary_codec.h"
+#include "proto/genome/random_genome.h"
+#include "proto/rng.h"
+#include "worker/service/eval_pipe.h"
+#include "worker/service/process_pool.h"
+#include "worker/service/service.h"
+#include "worker/transport/dds_worker_transport.h"
+
+extern char** environ;
+
+namespace mg {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// ---- child processes
+
+class Spawned {
+ public:
+  explicit Spawned(const std::vector<std::string>& args) {
+    std::vector<std::string> a = {"/proc/self/exe"};
+    a.insert(a.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& s : a) argv.push_back(s.data());
+    argv.push_back(nullptr);
+    if (posix_spawn(&pid_, "/proc/self/exe", nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
+  }
+  ~Spawned() {
+    if (pid_ > 0) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  Spawned(const Spawned&) = delete;
+  Spawned& operator=(const Spawned&) = delete;
+  bool ok() const { return pid_ > 0; }
+  // SIGTERM, then waits; the exit status.
+  int stop() {
+    if (pid_ <= 0) return -1;
+    kill(pid_, SIGTERM);
+    return wait();
+  }
+  int wait() {
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    pid_ = -1;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+// A worker process: like `morphogrid worker`, quiet.
+int worker_main(std::uint32_t domain, const std::string& procs) {
+  sigset_t mask;
+  sigemptyset(&mask);
+  sigaddset(&mask, SIGTERM);
+  sigprocmask(SIG_BLOCK, &mask, nullptr);
+  const int stop_fd = signalfd(-1, &mask, SFD_CLOEXEC);
+  worker::WorkerSettings settings;
+  settings.stand_in = procs == "stand-in";
+  settings.name = "bench";
+  settings.host = "localhost";
+  settings.version = "bench";
+  settings.worker_id = worker::make_worker_id(settings.name, settings.host);
+  std::unique_ptr<worker::ProcessPool> pool;
+  if (!settings.stand_in) {
+    auto p = worker::ProcessPool::start(std::atoi(procs.c_str()), worker::evaluate_job);
+    if (!p.ok()) return 1;
+    pool = std::move(p).value();
+  }
+  auto transport = worker::DdsWorkerTransport::create(settings.worker_id, domain);
+  if (!transport.ok()) {
+    std::fprintf(stderr, "bench worker: %s\n", transport.status().message().c_str());
+    return 1;
+  }
+  worker::WorkerService service(**transport, pool.get(), settings);
+  return service.run(stop_fd).is_ok() ? 0 : 1;
+}
+
+// Standalone evaluation of every COUNT-th job of FILE from INDEX: prints
+// "<creature-steps> <evaluations> <nanoseconds>".
+int standalone_main(const std::string& file, int index, int count) {
+  std::ifstream in(file, std::ios::binary);
+  std::vector<worker::EvalJob> jobs;
+  for (int i = 0;; ++i) {
+    std::uint32_t size = 0;
+    if (!in.read(reinterpret_cast<char*>(&size), sizeof size)) break;
+    std::vector<std::uint8_t> payload(size);
+    if (!in.read(reinterpret_cast<char*>(payload.data()), size)) return 1;
+    if (i % count != index) continue;
+    auto job = worker::decode_job(payload);
+    if (!job.ok()) return 1;
+    jobs.push_back(std::move(job).value());
+  }
+  std::int64_t steps = 0;
+  const auto t0 = Clock::now();
+  for (const worker::EvalJob& j : jobs) steps += worker::evaluate_job(j).steps;
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - t0).count();
+  std::printf("%lld %zu %lld\n", static_cast<long long>(steps), jobs.size(), static_cast<long long>(ns));
+  return 0;
+}
+
+// ---- the coordinator side
+
+// Records every evaluation the runner got back, for the standalone replay.
+class RecordingBackend : public coordinator::EvalBackend {
+ public:
+  explicit RecordingBackend(coordinator::EvalBackend& inner) : inner_(inner) {}
+  std::size_t free_slots() const override { return inner_.free_slots(); }
+  Status submit(std::uint64_t key, const coordinator::RoundPlan& plan) override {
+    MG_RETURN_IF_ERROR(inner_.submit(key, plan));
+    pending_[key] = plan.batch;
+    return Status::ok();
+  }
+  Result<std::vector<coordinator::BatchDone>> collect(std::chrono::milliseconds max_wait) override {
+    auto done = inner_.collect(max_wait);
+    if (done.ok()) {
+      for (const coordinator::BatchDone& d : *done) {
+        auto it = pending_.find(d.key);
+        if (it == pending_.end()) continue;
+        if (d.results.ok()) evaluated.push_back(std::move(it->second));
+        pending_.erase(it);
+      }
+    }
+    return done;
+  }
+  void discard(std::uint64_t key) override {
+    pending_.erase(key);
+    inner_.discard(key);
+  }
+  std::vector<coordinator::EvalBatch> evaluated;
+
+ private:
+  coordinator::EvalBackend& inner_;
+  std::map<std::uint64_t, coordinator::EvalBatch> pending_;
+};
+
+struct RunStats {
+  bool ok = false;
+  std::string error;
+  double seconds = 0.0;  // all workers known -> last commit
+  coordinator::SchedulerCounters counters;
+  std::vector<coordinator::EvalBatch> evaluated;
+};
+
+// Runs `topology` through the runner on `workers` spawned workers.
+RunStats run_distributed(const std::string& topology_text, std::uint32_t domain, int workers,
+                         const std::string& procs, bool stand_in, std::size_t batch_creatures, bool record,
+                         coordinator::Store::Sync sync) {
+  RunStats out;
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("mg-bench-runtime-" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::vector<std::unique_ptr<Spawned>> children;
+  for (int i = 0; i < workers; ++i) {
+    children.push_back(std::make_unique<Spawned>(std::vector<std::string>{"--as-worker", std::to_string(domain), procs}));
+  }
+  {
+    auto topo = coordinator::parse_topology(topology_text, "bench.toml");
+    auto store = coordinator::Store::open((dir / "bench.db").string(), coordinator::Store::Mode::kReadWrite, sync);
+    auto transport = coordinator::DdsCoordinatorTransport::create(domain);
+    if (!topo.ok() || !store.ok() || !transport.ok()) {
+      out.error = !topo.ok() ? topo.status().message() : !store.ok() ? store.status().message() : transport.status().message();
+      return out;
+    }
+    coordinator::SchedulerSettings settings;
+    settings.session = static_cast<std::uint64_t>(getpid());
+    settings.limits.max_creatures = batch_creatures;
+    settings.stand_in = stand_in;
+    coordinator::Runtime runtime(**transport, settings);
+    coordinator::RuntimeBackend backend(runtime);
+    RecordingBackend recorder(backend);
+    coordinator::Runner runner(**store, record ? static_cast<coordinator::EvalBackend&>(recorder) : backend);
+    auto id = runner.submit(*topo);
+    const Status ready = runtime.run_until(
+        [&] { return runtime.scheduler().usable_workers() >= static_cast<std::size_t>(workers); }, {-1, 60.0});
+    if (!id.ok() || !ready.is_ok()) {
+      out.error = !id.ok() ? id.status().message() : "workers: " + ready.message();
+      return out;
+    }
+    const auto t0 = Clock::now();
+    const Status s = runner.run();
+    out.seconds = since(t0);
+    out.counters = runtime.scheduler().counters();
+    out.evaluated = std::move(recorder.evaluated);
+    auto e = (*store)->experiment(*id);
+    out.ok = s.is_ok() && e.ok() && e->status == coordinator::ExperimentStage::kFinished;
+    if (!out.ok) out.error = !s.is_ok() ? s.message() : e.ok() ? e->error : e.status().message();
+  }
+  for (auto& c : children) c->stop();
+  std::filesystem::remove_all(dir);
+  return out;
+}
+
+struct Standalone {
+  double steps_per_s = 0.0;
+  double evals_per_s = 0.0;
+  std::int64_t steps = 0;
+};
+
+// The evaluations of `batches` by `processes` standalone processes at once.
+Standalone run_standalone(const std::vector<coordinator::EvalBatch>& batches, int processes) {
+  const std::string file = (std::filesystem::temp_directory_path() / ("mg-bench-jobs-" + std::to_string(getpid()))).string();
+  {
+    std::ofstream outf(file, std::ios::binary);
+    for (const coordinator::EvalBatch& b : batches) {
+      for (const coordinator::EvalItem& item : b.items) {
+        const auto payload = worker::encode_job({{b.task, b.physics, b.budget}, item.env_seed, item.genome});
+        const auto size = static_cast<std::uint32_t>(payload.size());
+        outf.write(reinterpret_cast<const char*>(&size), sizeof size);
+        outf.write(reinterpret_cast<const char*>(payload.data()), static_cast<std::streamsize>(size));
+      }
+    }
+  }
+  std::vector<std::string> outputs(static_cast<std::size_t>(processes));
+  std::vector<FILE*> pipes;
+  for (int i = 0; i < processes; ++i) {
+    const std::string cmd = "/proc/" + std::to_string(getpid()) + "/exe --as-standalone " + file + " " +
+                            std::to_string(i) + " " + std::to_string(processes);
+    pipes.push_back(popen(cmd.c_str(), "r"));
+  }
+  Standalone s;
+  double slowest = 0.0;
+  std::int64_t evals = 0;
+  for (FILE* p : pipes) {
+    long long steps = 0;
+    long long ns = 0;
+    std::size_t n = 0;
+    if (p != nullptr && std::fscanf(p, "%lld %zu %lld", &steps, &n, &ns) == 3) {
+      s.steps += steps;
+      evals += static_cast<std::int64_t>(n);
+      slowest = std::max(slowest, static_cast<double>(ns) * 1e-9);
+    }
+    if (p != nullptr) pclose(p);
+  }
+  std::filesystem::remove(file);
+  if (slowest > 0.0) {
+    s.steps_per_s = static_cast<double>(s.steps) / slowest;
+    s.evals_per_s = static_cast<double>(evals) / slowest;
+  }
+  return s;
+}
+
+std::string tier1_topology(const std::string& name, int replicas, int population, int tournaments, double eval_s) {
+  std::string t = "[experiment]\nname = \"" + name + "\"\nseed = 42\n";
+  for (const char* task : {"walk", "jump"}) {
+    t += std::string("\n[[grounds]]\nname = \"") + task + "\"\ntier = 1\ntask = \"" + task +
+         "\"\nsource = \"random\"\nreplicas = " + std::to_string(replicas) + "\npopulation = " +
+         std::to_string(population) + "\ntournaments = " + std::to_string(tournaments) +
+         "\neval_seconds = " + std::to_string(eval_s) + "\n";
+  }
+  return t;
+}
+
+void BM_EndToEndEfficiency(benchmark::State& state) {
+  const std::string topology = tier1_topology("efficiency", 2, 60, 60, 10.0);
+  for (auto _ : state) {
+    const RunStats run = run_distributed(topology, 201, 2, "1", false, 24, true, coordinator::Store::Sync::kFull);
+    if (!run.ok) {
+      state.SkipWithError(("distributed run failed: " + run.error).c_str());
+      return;
+    }
+    const Standalone alone = run_standalone(run.evaluated, 2);
+    const double distributed = static_cast<double>(run.counters.steps_completed) / run.seconds;
+    state.SetIterationTime(run.seconds);
+    state.counters["distributed_steps_per_s"] = distributed;
+    state.counters["standalone_steps_per_s"] = alone.steps_per_s;
+    state.counters["efficiency"] = alone.steps_per_s > 0.0 ? distributed / alone.steps_per_s : 0.0;
+    state.counters["evaluations"] = static_cast<double>(run.counters.creatures_completed);
+    state.counters["creature_steps"] = static_cast<double>(run.counters.steps_completed);
+    state.counters["standalone_steps"] = static_cast<double>(alone.steps);
+    state.counters["seconds"] = run.seconds;
+    state.counters["batches"] = static_cast<double>(run.counters.batches_completed);
+  }
+}
+BENCHMARK(BM_EndToEndEfficiency)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
+
+// Real evaluations per second of one core on the census genomes of a
+// fresh walk ground of the capacity topology (worker::evaluate, 10 s).
+double real_rate_per_core() {
+  static double rate = 0.0;
+  if (rate > 0.0) return rate;
+  auto topo = coordinator::parse_topology(tier1_topology("rate", 1, 48, 1, 10.0), "rate.toml");
+  if (!topo.ok()) return 0.0;
+  const auto instances = coordinator::expand_instances(*topo);
+  auto ground = coordinator::Ground::create(coordinator::instance_spec(*topo, instances[0]));
+  if (!ground.ok()) return 0.0;
+  rate = run_standalone({ground->plan().batch}, 1).evals_per_s;
+  return rate;
+}
+
+void report_capacity(benchmark::State& state, double evaluations, double seconds, double batches) {
+  const double per_s = evaluations / seconds;
+  const double per_core = real_rate_per_core();
+  state.SetIterationTime(seconds);
+  state.counters["evaluations_per_s"] = per_s;
+  state.counters["evaluations"] = evaluations;
+  state.counters["batches_per_s"] = batches / seconds;
+  state.counters["seconds"] = seconds;
+  state.counters["real_evaluations_per_s_per_core"] = per_core;
+  state.counters["cores_fed"] = per_core > 0.0 ? per_s / per_core : 0.0;
+}
+
+const std::string& capacity_topology() {
+  static const std::string t = tier1_topology("capacity", 4, 300, 3000, 10.0);
+  return t;
+}
+
+void BM_CoordinatorCapacity(benchmark::State& state) {
+  const auto batch_creatures = static_cast<std::size_t>(state.range(0));
+  const auto sync = state.range(1) != 0 ? coordinator::Store::Sync::kFull : coordinator::Store::Sync::kNormal;
+  for (auto _ : state) {
+    const RunStats run = run_distributed(capacity_topology(), 202, 2, "stand-in", true, batch_creatures, false, sync);
+    if (!run.ok) {
+      state.SkipWithError(("stand-in run failed: " + run.error).c_str());
+      return;
+    }
+    report_capacity(state, static_cast<double>(run.counters.creatures_completed), run.seconds,
+                    static_cast<double>(run.counters.batches_completed));
+  }
+}
+// Args: most creatures per batch; 1: synchronous=FULL commits (fsync), 0: NORMAL.
+BENCHMARK(BM_CoordinatorCapacity)
+    ->Args({150, 0})
+    ->Args({150, 1})
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kSecond);
+
+// Stand-in workers plus a coordinator runtime in this process, for the
+// benchmarks below that drive the runtime without the runner.
+struct StandInRig {
+  std::vector<std::unique_ptr<Spawned>> workers;
+  std::unique_ptr<coordinator::DdsCoordinatorTransport> transport;
+  std::unique_ptr<coordinator::Runtime> runtime;
+  std::string error;
+
+  StandInRig(std::uint32_t domain, std::size_t batch_creatures) {
+    for (int i = 0; i < 2; ++i) {
+      workers.push_back(std::make_unique<Spawned>(std::vector<std::string>{"--as-worker", std::to_string(domain), "stand-in"}));
+    }
+    auto t = coordinator::DdsCoordinatorTransport::create(domain);
+    if (!t.ok()) {
+      error = t.status().message();
+      return;
+    }
+    transport = std::move(t).value();
+    coordinator::SchedulerSettings settings;
+    settings.session = static_cast<std::uint64_t>(getpid());
+    settings.limits.max_creatures = batch_creatures;
+    settings.stand_in = true;
+    runtime = std::make_unique<coordinator::Runtime>(*transport, settings);
+    const Status ready =
+        runtime->run_until([&] { return runtime->scheduler().usable_workers() >= 2; }, {-1, 60.0});
+    if (!ready.is_ok()) error = "workers: " + ready.message();
+  }
+  ~StandInRig() {
+    runtime.reset();
+    transport.reset();
+    for (auto& w : workers) w->stop();
+  }
+};
+
+void BM_GaCapacity(benchmark::State& state) {
+  const auto batch_creatures = static_cast<std::size_t>(state.range(0));
+  for (auto _ : state) {
+    StandInRig rig(203, batch_creatures);
+    if (!rig.error.empty()) {
+      state.SkipWithError(rig.error.c_str());
+      return;
+    }
+    auto topo = coordinator::parse_topology(capacity_topology(), "capacity.toml");
+    std::vector<coordinator::Ground> grounds;
+    for (const coordinator::GroundInstance& inst : coordinator::expand_instances(*topo)) {
+      auto g = coordinator::Ground::create(coordinator::instance_spec(*topo, inst));
+      if (!g.ok()) {
+        state.SkipWithError(g.status().message().c_str());
+        return;
+      }
+      grounds.push_back(std::move(g).value());
+    }
+    coordinator::RuntimeBackend backend(*rig.runtime);
+    std::vector<coordinator::RoundPlan> plans(grounds.size());
+    const auto t0 = Clock::now();
+    std::size_t running = 0;
+    for (std::size_t i = 0; i < grounds.size(); ++i) {
+      plans[i] = grounds[i].plan();
+      if (!backend.submit(i, plans[i]).is_ok()) return state.SkipWithError("submit failed");
+      ++running;
+    }
+    double evaluations = 0.0;
+    while (running > 0) {
+      auto done = backend.collect(std::chrono::milliseconds(500));
+      if (!done.ok()) return state.SkipWithError(done.status().message().c_str());
+      for (const coordinator::BatchDone& d : *done) {
+        if (!d.results.ok()) return state.SkipWithError(d.results.status().message().c_str());
+        coordinator::Ground& g = grounds[d.key];
+        if (!g.apply(plans[d.key], *d.results).ok()) return state.SkipWithError("apply failed");
+        evaluations += static_cast<double>(d.results->size());
+        if (g.finished()) {
+          --running;
+        } else {
+          plans[d.key] = g.plan();
+          if (!backend.submit(d.key, plans[d.key]).is_ok()) return state.SkipWithError("submit failed");
+        }
+      }
+    }
+    report_capacity(state, evaluations, since(t0),
+                    static_cast<double>(rig.runtime->scheduler().counters().batches_completed));
+  }
+}
+BENCHMARK(BM_GaCapacity)->Arg(150)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
+
+void BM_SchedulerCapacity(benchmark::State& state) {
+  const auto batch_creatures = static_cast<std::size_t>(state.range(0));
+  constexpr int kJobs = 8;
+  constexpr int kRoundItems = 150;
+  constexpr std::uint64_t kEvaluations = 600000;
+  for (auto _ : state) {
+    StandInRig rig(204, batch_creatures);
+    if (!rig.error.empty()) {
+      state.SkipWithError(rig.error.c_str());
+      return;
+    }
+    // Rounds of 50 tournaments of 3 random genomes, as the GA plans them.
+    coordinator::EvalBatch round;
+    Rng rng(9);
+    for (int t = 0; t < kRoundItems / 3; ++t) {
+      for (int k = 0; k < 3; ++k) {
+        round.items.push_back({proto::encode_genome(proto::random_genome(rng)), static_cast<std::uint64_t>(t)});
+      }
+    }
+    coordinator::Scheduler& scheduler = rig.runtime->scheduler();
+    std::uint64_t submitted = 0;
+    std::uint64_t done = 0;
+    std::function<void(coordinator::JobId)> submit = [&](coordinator::JobId job) {
+      coordinator::RoundWork w;
+      w.batch = round;
+      submitted += round.items.size();
+      (void)scheduler.submit(job, std::move(w), [&, job](coordinator::RoundOutcome o) {
+        if (o.results.ok()) done += o.results->size();
+        if (submitted < kEvaluations) submit(job);
+      });
+    };
+    const auto t0 = Clock::now();
+    for (int j = 0; j < kJobs; ++j) submit(scheduler.add_job("job"));
+    const Status s = rig.runtime->run_until([&] { return done >= submitted; }, {-1, 300.0});
+    if (!s.is_ok()) return state.SkipWithError(s.message().c_str());
+    report_capacity(state, static_cast<double>(done), since(t0),
+                    static_cast<double>(scheduler.counters().batches_completed));
+  }
+}
+BENCHMARK(BM_SchedulerCapacity)->Arg(150)->Arg(50)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
+
+}  // namespace
+}  // namespace mg
+
+int main(int argc, char** argv) {
+  if (argc == 4 && std::strcmp(argv[1], "--as-worker") == 0) {
+    return mg::worker_main(static_cast<std::uint32_t>(std::atoi(argv[2])), argv[3]);
+  }
+  if (argc == 5 && std::strcmp(argv[1], "--as-standalone") == 0) {
+    return mg::standalone_main(argv[2], std::atoi(argv[3]), std::atoi(argv[4]));
+  }
+  // Loopback only, and a discovery tag so no other run on this machine mixes in.
+  const std::string uri = std::string("file://") + MG_SOURCE_DIR + "/deploy/dds/loopback.xml,<Discovery><Tag>mg-bench-" +
+                          std::to_string(getpid()) + "</Tag></Discovery>";
+  setenv("CYCLONEDDS_URI", uri.c_str(), 1);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
