@@ -37,12 +37,13 @@ struct Sample {
 };
 
 // Margins about half of the measured distances (README.md: worm 1.24 / 2.61
-// / 5.17 m, quadruped 2.34 / 4.70 / 9.46 m for 5 / 10 / 20 s; after
-// infusion the quadruped moves 1.6-4.8 m, the worm 0.05-2.2 m, so only the
-// quadruped gets an infused distance margin).
+// / 5.17 m, quadruped 2.34 / 4.70 / 9.46 m for 5 / 10 / 20 s). The four
+// infused quadruped clones below move 4.0-4.6 m; infused worms may nearly
+// stall (0.05-2.2 m over ten weight streams), so the worm gets no infused
+// distance margin, only validity.
 const Sample kSamples[] = {
     {"worm.json", 0.6, 1.3, 2.6, 0.0},
-    {"quadruped.json", 1.2, 2.4, 4.7, 0.8},
+    {"quadruped.json", 1.2, 2.4, 4.7, 2.0},
 };
 
 std::string read_text(const std::string& path) {
@@ -72,7 +73,9 @@ class RootTrack : public EvalObserver {
     forward_axis_ = x.normalized();
   }
   void on_finish(const proto::EvalResult& /*result*/, const World* world) override {
-    if (world != nullptr) end_ = world->position(0);
+    if (world == nullptr) return;
+    end_ = world->position(0);
+    end_x_ = world->rotation(0).col(0);
   }
   double forward() const { return horizontal().dot(forward_axis_); }
   double sideways() const {
@@ -80,6 +83,11 @@ class RootTrack : public EvalObserver {
     return horizontal().dot(across);
   }
   double moved() const { return horizontal().norm(); }
+  // Heading change of the root's x axis about the world z axis [rad], + to the left.
+  double turned() const {
+    const Eigen::Vector3d across(-forward_axis_.y(), forward_axis_.x(), 0.0);
+    return std::atan2(end_x_.dot(across), end_x_.dot(forward_axis_));
+  }
 
  private:
   Eigen::Vector3d horizontal() const {
@@ -90,11 +98,12 @@ class RootTrack : public EvalObserver {
   Eigen::Vector3d start_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d end_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d forward_axis_ = Eigen::Vector3d::UnitX();
+  Eigen::Vector3d end_x_ = Eigen::Vector3d::UnitX();
 };
 
 struct Outcome {
   proto::EvalResult result;
-  double forward = 0.0, sideways = 0.0, moved = 0.0;
+  double forward = 0.0, sideways = 0.0, moved = 0.0, turned = 0.0;
 };
 
 Outcome run_sample(const proto::Genome& g, proto::TaskKind kind, double seconds, std::uint64_t env_seed) {
@@ -107,6 +116,7 @@ Outcome run_sample(const proto::Genome& g, proto::TaskKind kind, double seconds,
   r.forward = track.forward();
   r.sideways = track.sideways();
   r.moved = track.moved();
+  r.turned = track.turned();
   return r;
 }
 
@@ -203,6 +213,31 @@ TEST(SampleGenomeBodies, QuadrupedHasTwoMirroredPairsOfLegs) {
   EXPECT_EQ(mirrored, 2);
   // Front and rear legs are different nodes, driven by different global oscillators.
   EXPECT_EQ(g.global.neurons.size(), 2u);
+}
+
+// The spine hinge steers: a constant bias on its effector (what a vision
+// link can supply) curves the walk, opposite biases opposite ways (measured
+// +1.17 rad for -1.5 and -1.12 rad for +1.5 over 10 s), and it keeps walking.
+TEST(SampleGenomeBodies, QuadrupedSteersWithItsSpine) {
+  proto::Genome g;
+  ASSERT_TRUE(load("quadruped.json", g));
+  constexpr int kPelvis = 2;
+  ASSERT_EQ(g.nodes[kPelvis].joint.axis, proto::Axis::kX);  // the chest's -x face: t1 = world z
+  proto::Neuron* effector = nullptr;
+  for (proto::Neuron& n : g.nodes[kPelvis].brain.neurons) {
+    if (n.kind == proto::NeuronKind::kEffector) effector = &n;
+  }
+  ASSERT_NE(effector, nullptr);
+  effector->bias = -1.5;
+  const Outcome left = run_sample(g, proto::TaskKind::kWalk, 10.0, 0);
+  effector->bias = 1.5;
+  const Outcome right = run_sample(g, proto::TaskKind::kWalk, 10.0, 0);
+  ASSERT_TRUE(left.result.valid) << left.result.detail;
+  ASSERT_TRUE(right.result.valid) << right.result.detail;
+  EXPECT_GT(left.turned, 0.5);
+  EXPECT_LT(right.turned, -0.5);
+  EXPECT_GT(left.moved, 2.0);
+  EXPECT_GT(right.moved, 2.0);
 }
 
 }  // namespace
