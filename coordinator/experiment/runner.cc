@@ -379,10 +379,12 @@ Result<bool> Runner::poll() {
   MG_RETURN_IF_ERROR(fill_backend());
   if (in_flight_.empty()) {
     if (!has_work()) return false;
+    bool runnable = false;  // but the backend has no free slot yet: wait in collect()
     for (const auto& e : experiments_) {
       if (e->dirty) return true;  // something ended just now: look again next pass
+      for (const Active& g : e->grounds) runnable = runnable || (e->running() && g.runnable());
     }
-    return Status::internal("runner: experiments are running but no ground can advance");
+    if (!runnable) return Status::internal("runner: experiments are running but no ground can advance");
   }
   auto done = backend_.collect(options_.collect_wait);
   MG_RETURN_IF_ERROR(done);
