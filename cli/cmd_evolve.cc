@@ -44,6 +44,7 @@ struct EvolveOptions {
   double weight_probability = 0.10;
   double weight_sigma = 0.5;
   double infusion_weight_range = 1.0;
+  double light_relocation_s = 0.0;
   bool json = false;
 };
 
@@ -74,6 +75,7 @@ int run_evolve(const EvolveOptions& o) {
   spec.round_size = o.round_size;
   spec.task.kind = *kind;
   spec.task.eval_seconds = o.eval_seconds;
+  spec.task.light.relocation_period_s = o.light_relocation_s;
   spec.vision = *vision;
   spec.operators.weights.probability = o.weight_probability;
   spec.operators.weights.sigma = o.weight_sigma;
@@ -224,6 +226,9 @@ void add_evolve_command(CLI::App& app, CommandList& commands) {
       ->capture_default_str();
   sub->add_option("--infusion-weight-range", opts->infusion_weight_range,
                   "Vision links get weights uniform in +-this")
+      ->capture_default_str();
+  sub->add_option("--light-relocation", opts->light_relocation_s,
+                  "light: move the light to a new bearing every this many seconds (0: never)")
       ->capture_default_str();
   sub->add_flag("--json", opts->json, "Print one JSON object");
   commands.push_back({sub, [opts]() { return run_evolve(*opts); }});

@@ -1,8 +1,8 @@
 // The "evolution works" acceptance runs (labelled slow, a few minutes):
 // - Tier 1: population 60, 600 tournaments of 5-second walks; the final
 //   best walk fitness must exceed the census best for at least 4 of 5 seeds;
-// - Tier 2: clones of a walker (MG_SEED_WALKER or the stored evolved
-//   walker), svd + svaz infused, 600 tournaments of 10-second light
+// - Tier 2: 60 clones of the sample quadruped (experiments/genomes, or
+//   MG_SEED_WALKER), svd + svaz infused, 600 tournaments of 10-second light
 //   following, same criterion.
 // Per-seed numbers are printed for the record.
 #include <cstdio>
@@ -45,9 +45,8 @@ TEST(EvolutionWorks, WalkersImproveForAtLeastFourOfFiveSeeds) {
 
 TEST(EvolutionWorks, InfusedWalkersLearnToFollowTheLightForAtLeastFourOfFiveSeeds) {
   const char* env = std::getenv("MG_SEED_WALKER");
-  const std::string walker = env != nullptr ? env
-                                            : testing::source_dir() +
-                                                  "/tests/integration/evolve/data/evolved_walker.json";
+  const std::string walker =
+      env != nullptr ? env : testing::source_dir() + "/experiments/genomes/quadruped.json";
   std::printf("seed walker: %s\n", walker.c_str());
   const int improved = count_improved(
       "light", "evolve --task light --population 60 --tournaments 600 --eval-seconds 10 "

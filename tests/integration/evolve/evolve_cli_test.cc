@@ -18,7 +18,7 @@ using testing::run_cli_json;
 
 const std::string kSmallWalk = "evolve --task walk --population 12 --tournaments 30 --eval-seconds 2 --json";
 
-std::string walker_path() { return testing::source_dir() + "/tests/integration/evolve/data/evolved_walker.json"; }
+std::string walker_path() { return testing::source_dir() + "/experiments/genomes/quadruped.json"; }
 
 TEST(EvolveCommand, SameSeedSameDigestTwiceAndInAnotherProcess) {
   ASSERT_FALSE(testing::cli_path().empty()) << "MG_CLI not set";
