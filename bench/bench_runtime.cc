@@ -322,8 +322,10 @@ std::string tier1_topology(const std::string& name, int replicas, int population
 
 void BM_EndToEndEfficiency(benchmark::State& state) {
   const std::string topology = tier1_topology("efficiency", 2, 60, 60, 10.0);
+  const auto batch_creatures = static_cast<std::size_t>(state.range(0));
   for (auto _ : state) {
-    const RunStats run = run_distributed(topology, 201, 2, "1", false, 24, true, coordinator::Store::Sync::kFull);
+    const RunStats run =
+        run_distributed(topology, 201, 2, "1", false, batch_creatures, true, coordinator::Store::Sync::kFull);
     if (!run.ok) {
       state.SkipWithError(("distributed run failed: " + run.error).c_str());
       return;
@@ -341,7 +343,8 @@ void BM_EndToEndEfficiency(benchmark::State& state) {
     state.counters["batches"] = static_cast<double>(run.counters.batches_completed);
   }
 }
-BENCHMARK(BM_EndToEndEfficiency)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
+// Arg: most creatures per batch (24: the coordinator's default).
+BENCHMARK(BM_EndToEndEfficiency)->Arg(24)->Arg(8)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
 
 // Real evaluations per second of one core on the census genomes of a
 // fresh walk ground of the capacity topology (worker::evaluate, 10 s).
