@@ -1,7 +1,7 @@
 // `morphogrid coordinator --db FILE [TOPOLOGY...] [--domain ID]
 //  [--batch-creatures N] [--lease-base S] [--min-workers N] [--timeout S]
-//  [--sync full|normal] [--serve] [--bench-stand-in] [--json] [--quiet]`: the coordinator of the
-// distributed runtime (docs/runtime.md). It runs every experiment of the
+//  [--sync full|normal] [--serve] [--bench-stand-in] [--json] [--quiet]`:
+// the coordinator of the distributed runtime (docs/runtime.md). It runs every experiment of the
 // database that is still running (resuming after a crash), plus the given
 // topologies (submitted, or resumed when their text is already stored, as
 // `morphogrid run` does), with the experiment runner
@@ -17,8 +17,9 @@
 //
 // Prints per experiment its status and digest, or with --json one object:
 // digest (of the database), experiments [{id, name, status, digest}],
-// evaluations (results received), seconds (from the first batch sent to
-// the end of the last commit), the scheduler's counters. Log lines go to
+// evaluations (results received), seconds (from the start of scheduling,
+// after --min-workers, to the end of the last commit), the scheduler's
+// counters. Log lines go to
 // standard error.
 //
 // Exit: 0 the work is done; 1 DDS or the database failed, an experiment

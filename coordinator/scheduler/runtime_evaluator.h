@@ -2,7 +2,8 @@
 // evaluator.h) over the distributed runtime: evaluate() submits the batch
 // as one round of its own job and turns the runtime until the round is
 // back. For code that drives a ground with Ground::step(); the coordinator
-// itself runs many grounds at once through run_grounds() (ground_driver.h).
+// itself runs many grounds at once through the experiment runner and
+// RuntimeBackend (runtime_backend.h).
 //
 // The batch's tournaments are recovered as runs of equal environment seed
 // (batching.h), so work is cut at tournament boundaries as with a plan.

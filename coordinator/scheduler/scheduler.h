@@ -2,10 +2,11 @@
 // by credits, results back into rounds, a callback per finished round. It
 // knows nothing of DDS or of the GA: the runtime (runtime.h) feeds it worker
 // statuses and results from a transport and sends what dispatch() returns;
-// the ground driver (ground_driver.h) turns GA plans into rounds. Time is
+// RuntimeBackend (runtime_backend.h) turns GA plans into rounds. Time is
 // passed in, so every rule here is testable with a fake clock.
 //
-// Jobs: a job is a fairness unit (one ground). Each job has a queue of
+// Jobs: a job is a fairness unit (RuntimeBackend: the step in flight of one
+// ground). Each job has a queue of
 // batches; dispatch() serves the job with the fewest creatures in flight
 // (ties: the one served longest ago), so jobs share the workers evenly.
 //
