@@ -6,9 +6,9 @@
 // passed in, so every rule here is testable with a fake clock.
 //
 // Jobs: a job is a fairness unit (RuntimeBackend: the step in flight of one
-// ground). Each job has a queue of
-// batches; dispatch() serves the job with the fewest creatures in flight
-// (ties: the one served longest ago), so jobs share the workers evenly.
+// ground). Each job has a queue of batches; dispatch() serves the job with
+// the fewest creatures in flight (ties: the one served longest ago), so
+// jobs share the workers evenly.
 //
 // Credits: a worker announces `capacity` batches; its load is the batches
 // assigned to it here plus those it reports in hand (minus those it has
