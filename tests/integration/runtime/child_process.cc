@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -43,14 +44,23 @@ std::string loopback_config_uri() {
          "/deploy/dds/loopback.xml,<Discovery><Tag>mg-test-" + std::to_string(getpid()) + "</Tag></Discovery>";
 }
 
-std::string temp_dir(const std::string& tag) {
+TestDir::TestDir(const std::string& tag) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   const std::string name = std::string(info != nullptr ? info->name() : "test") + "-" + tag;
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("mg-runtime-" + std::to_string(getpid()) + "-" + name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  return dir.string();
+  path_ = dir.string();
+}
+
+TestDir::~TestDir() {
+  if (::testing::Test::HasFailure()) {
+    std::fprintf(stderr, "logs kept in %s\n", path_.c_str());
+    return;
+  }
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
 }
 
 Child::Child(const std::vector<std::string>& args, const std::string& dir, const std::string& name)

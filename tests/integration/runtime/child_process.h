@@ -18,8 +18,20 @@ namespace mg::testing {
 // unique to this test process.
 std::string loopback_config_uri();
 
-// A fresh directory for the calling test's files.
-std::string temp_dir(const std::string& tag);
+// A fresh directory for the calling test's files (logs, databases); removed
+// when it goes out of scope unless the test has failed, so a failure leaves
+// the logs to read. Declare it before the Children that write into it.
+class TestDir {
+ public:
+  explicit TestDir(const std::string& tag);
+  ~TestDir();
+  TestDir(const TestDir&) = delete;
+  TestDir& operator=(const TestDir&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
 
 class Child {
  public:

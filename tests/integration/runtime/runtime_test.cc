@@ -64,7 +64,8 @@ std::string reference_digest(const Spec& s) {
   static std::map<std::string, std::string> cache;
   const std::string text = topology_text(s);
   if (auto it = cache.find(text); it != cache.end()) return it->second;
-  const std::string dir = temp_dir("reference");
+  const TestDir tmp("reference");
+  const std::string& dir = tmp.path();
   const std::string topo = write_topology(dir, s);
   Child run({"run", topo, "--db", dir + "/ref.db", "--quiet"}, dir, "run");
   EXPECT_EQ(run.wait(kRunTimeout), std::optional<int>(0)) << run.err();
@@ -135,9 +136,13 @@ TEST(Runtime, SameDigestWithOneTwoAndThreeWorkers) {
   const std::string reference = reference_digest(spec);
   for (int n = 1; n <= 3; ++n) {
     SCOPED_TRACE(std::to_string(n) + " workers");
-    const std::string dir = temp_dir(std::to_string(n));
+    const TestDir tmp(std::to_string(n));
+    const std::string& dir = tmp.path();
     std::vector<std::unique_ptr<Child>> workers;
-    for (int i = 0; i < n; ++i) workers.push_back(std::make_unique<Child>(worker_args(domain, "w" + std::to_string(i)), dir, "w" + std::to_string(i)));
+    for (int i = 0; i < n; ++i) {
+      const std::string name = "w" + std::to_string(i);
+      workers.push_back(std::make_unique<Child>(worker_args(domain, name), dir, name));
+    }
     Child coordinator(coordinator_args(domain, dir, spec, n), dir, "coordinator");
     const nlohmann::json j = finish(coordinator);
     EXPECT_EQ(j["digest"], reference);
@@ -156,7 +161,8 @@ TEST(Runtime, SameDigestWithOneTwoAndThreeWorkers) {
 TEST(Runtime, AWorkerKilledInTheMiddleOfABatchChangesNothing) {
   const int domain = 152;
   const Spec spec = kLongSpec;
-  const std::string dir = temp_dir("kill");
+  const TestDir tmp("kill");
+  const std::string& dir = tmp.path();
   Child a(worker_args(domain, "a"), dir, "a");
   Child b(worker_args(domain, "b"), dir, "b");
   Child coordinator(coordinator_args(domain, dir, spec, 2), dir, "coordinator");
@@ -177,7 +183,8 @@ TEST(Runtime, AStoppedWorkerLosesItsBatchAndItsStaleResultIsIgnored) {
   // second of work when it is continued, so its stale result is published
   // after the coordinator has rediscovered it.
   const Spec spec = kLongSpec;
-  const std::string dir = temp_dir("stop");
+  const TestDir tmp("stop");
+  const std::string& dir = tmp.path();
   Child a(worker_args(domain, "a"), dir, "a");
   Child b(worker_args(domain, "b"), dir, "b");
   Child coordinator(coordinator_args(domain, dir, spec, 2, 24), dir, "coordinator");
@@ -201,7 +208,8 @@ TEST(Runtime, AStoppedWorkerLosesItsBatchAndItsStaleResultIsIgnored) {
 TEST(Runtime, WorkersStartedBeforeTheCoordinatorAndInTheMiddleGetWork) {
   const int domain = 154;
   const Spec spec = kLongSpec;
-  const std::string dir = temp_dir("late");
+  const TestDir tmp("late");
+  const std::string& dir = tmp.path();
   Child early(worker_args(domain, "early"), dir, "early");
   ASSERT_TRUE(wait_for([&] { return count(early.err(), "serving with") > 0; }, 60.0)) << early.err();
   Child coordinator(coordinator_args(domain, dir, spec, 1), dir, "coordinator");
@@ -218,7 +226,8 @@ TEST(Runtime, WorkersStartedBeforeTheCoordinatorAndInTheMiddleGetWork) {
 TEST(Runtime, ACoordinatorKilledMidRunResumesFromTheDatabase) {
   const int domain = 156;
   const Spec spec = kLongSpec;
-  const std::string dir = temp_dir("restart");
+  const TestDir tmp("restart");
+  const std::string& dir = tmp.path();
   Child a(worker_args(domain, "a"), dir, "a");
   Child b(worker_args(domain, "b"), dir, "b");
   {
@@ -291,7 +300,8 @@ proto::BatchAssignment one_creature(const std::string& worker, std::uint64_t id,
 
 TEST(Runtime, AMalformedBatchGetsAnErrorResultAndTheWorkerGoesOn) {
   const int domain = 155;
-  const std::string dir = temp_dir("malformed");
+  const TestDir tmp("malformed");
+  const std::string& dir = tmp.path();
   Link link(domain);
   ASSERT_TRUE(link.ok());
   Child w(worker_args(domain, "w"), dir, "w");
