@@ -9,6 +9,8 @@
 #include <optional>
 #include <string_view>
 
+#include "proto/status.h"
+
 namespace mg::proto {
 
 enum class TaskKind : std::uint8_t { kWalk = 0, kJump = 1, kLight = 2 };
@@ -68,5 +70,10 @@ struct PhysicsSettings {
   double max_body_angular_speed = 100.0;  // [rad/s] any body
   double max_anchor_separation_m = 0.1;   // hinge anchor drift between the two bodies
 };
+
+// The first field of `settings` out of range, e.g.
+// "physics.dt_s: must be finite, > 0 and <= 0.1, got 0". Every consumer of
+// PhysicsSettings (phenotype, world, evaluation) checks through this one gate.
+Status validate_physics_settings(const PhysicsSettings& settings);
 
 }  // namespace mg::proto

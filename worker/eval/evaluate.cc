@@ -198,7 +198,7 @@ EvalResult evaluate_observed(const proto::Genome& genome, const proto::TaskSpec&
                              const proto::PhysicsSettings& physics, std::uint64_t env_seed,
                              const proto::GenomeBudget& budget, EvalObserver& observer) {
   EvalResult result;
-  if (Status st = validate_physics_settings(physics); !st.is_ok()) {
+  if (Status st = proto::validate_physics_settings(physics); !st.is_ok()) {
     result = failed_before_simulation(Failure::kInvalidSettings, st.message());
   } else if (Status ts = validate_task(task); !ts.is_ok()) {
     result = failed_before_simulation(Failure::kInvalidSettings, ts.message());

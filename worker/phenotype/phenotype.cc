@@ -83,32 +83,13 @@ LocalPlacement place_child(const proto::Link& link, const proto::Joint& joint,
   return p;
 }
 
-Status check_physics(const proto::PhysicsSettings& physics) {
-  const auto bad = [](const char* field, const char* rule, double value) {
-    return Status::invalid_argument(std::string("physics.") + field + ": must be " + rule +
-                                    ", got " + std::to_string(value));
-  };
-  if (!std::isfinite(physics.density) || physics.density <= 0.0) {
-    return bad("density", "finite and > 0", physics.density);
-  }
-  if (!std::isfinite(physics.gravity) || physics.gravity < 0.0) {
-    return bad("gravity", "finite and >= 0", physics.gravity);
-  }
-  if (!std::isfinite(physics.torque_scale) || physics.torque_scale < 0.0) {
-    return bad("torque_scale", "finite and >= 0", physics.torque_scale);
-  }
-  if (!std::isfinite(physics.spawn_clearance_m) || physics.spawn_clearance_m < 0.0) {
-    return bad("spawn_clearance_m", "finite and >= 0", physics.spawn_clearance_m);
-  }
-  return Status::ok();
-}
 
 }  // namespace
 
 Result<Phenotype> build_phenotype(const proto::Genome& genome,
                                   const proto::PhysicsSettings& physics,
                                   const proto::GenomeBudget& budget) {
-  MG_RETURN_IF_ERROR(check_physics(physics));
+  MG_RETURN_IF_ERROR(proto::validate_physics_settings(physics));
   MG_RETURN_IF_ERROR(proto::validate_genome(genome, budget));
   auto unrolled = proto::unroll(genome, budget.max_parts);
   if (!unrolled.ok()) return unrolled.status();

@@ -32,11 +32,6 @@ std::string num(double v) {
 
 bool finite3(const Eigen::Vector3d& v) { return v.allFinite(); }
 
-Status check_settings_field(bool ok, const char* field, const char* rule, double value) {
-  if (ok) return Status::ok();
-  return Status::invalid_argument(std::string("physics.") + field + ": " + rule + ", got " + num(value));
-}
-
 Status validate_phenotype(const Phenotype& ph) {
   if (ph.parts.empty()) return Status::invalid_argument("phenotype.parts: must not be empty");
   for (std::size_t i = 0; i < ph.parts.size(); ++i) {
@@ -86,29 +81,6 @@ const char* stepper_name(StepperKind kind) {
   return kind == StepperKind::kStep ? "step" : "quickstep";
 }
 
-Status validate_physics_settings(const proto::PhysicsSettings& s) {
-  auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
-  auto nonneg = [](double v) { return std::isfinite(v) && v >= 0.0; };
-  MG_RETURN_IF_ERROR(check_settings_field(pos(s.dt_s) && s.dt_s <= 0.1, "dt_s", "must be finite, > 0 and <= 0.1", s.dt_s));
-  MG_RETURN_IF_ERROR(check_settings_field(s.control_period_steps >= 1 && s.control_period_steps <= 1000,
-                                          "control_period_steps", "must lie in [1, 1000]", s.control_period_steps));
-  MG_RETURN_IF_ERROR(check_settings_field(nonneg(s.gravity), "gravity", "must be finite and >= 0", s.gravity));
-  MG_RETURN_IF_ERROR(check_settings_field(pos(s.density), "density", "must be finite and > 0", s.density));
-  MG_RETURN_IF_ERROR(check_settings_field(nonneg(s.friction), "friction", "must be finite and >= 0", s.friction));
-  MG_RETURN_IF_ERROR(check_settings_field(nonneg(s.max_motor_speed), "max_motor_speed", "must be finite and >= 0", s.max_motor_speed));
-  MG_RETURN_IF_ERROR(check_settings_field(nonneg(s.torque_scale), "torque_scale", "must be finite and >= 0", s.torque_scale));
-  MG_RETURN_IF_ERROR(check_settings_field(static_cast<int>(s.stepper) <= 2, "stepper", "must be auto, step or quickstep", static_cast<int>(s.stepper)));
-  MG_RETURN_IF_ERROR(check_settings_field(s.auto_quickstep_bodies >= 0, "auto_quickstep_bodies", "must be >= 0", s.auto_quickstep_bodies));
-  MG_RETURN_IF_ERROR(check_settings_field(s.quickstep_iterations >= 1 && s.quickstep_iterations <= 10000,
-                                          "quickstep_iterations", "must lie in [1, 10000]", s.quickstep_iterations));
-  MG_RETURN_IF_ERROR(check_settings_field(std::isfinite(s.erp) && s.erp >= 0.0 && s.erp <= 1.0, "erp", "must lie in [0, 1]", s.erp));
-  MG_RETURN_IF_ERROR(check_settings_field(nonneg(s.cfm), "cfm", "must be finite and >= 0", s.cfm));
-  MG_RETURN_IF_ERROR(check_settings_field(nonneg(s.spawn_clearance_m), "spawn_clearance_m", "must be finite and >= 0", s.spawn_clearance_m));
-  MG_RETURN_IF_ERROR(check_settings_field(pos(s.max_body_speed), "max_body_speed", "must be finite and > 0", s.max_body_speed));
-  MG_RETURN_IF_ERROR(check_settings_field(pos(s.max_body_angular_speed), "max_body_angular_speed", "must be finite and > 0", s.max_body_angular_speed));
-  MG_RETURN_IF_ERROR(check_settings_field(pos(s.max_anchor_separation_m), "max_anchor_separation_m", "must be finite and > 0", s.max_anchor_separation_m));
-  return Status::ok();
-}
 
 struct World::Impl {
   proto::PhysicsSettings settings;
@@ -221,7 +193,7 @@ World& World::operator=(World&&) noexcept = default;
 World::~World() = default;
 
 Result<World> World::create(const Phenotype& phenotype, const proto::PhysicsSettings& settings) {
-  MG_RETURN_IF_ERROR(validate_physics_settings(settings));
+  MG_RETURN_IF_ERROR(proto::validate_physics_settings(settings));
   MG_RETURN_IF_ERROR(validate_phenotype(phenotype));
   if (!physics_detail::ensure_ode_ready()) {
     return Status::internal("ODE: could not allocate its per-thread data");

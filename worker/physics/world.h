@@ -65,9 +65,6 @@ enum class StepperKind : std::uint8_t { kStep, kQuickStep };
 StepperKind choose_stepper(const proto::PhysicsSettings& settings, int bodies);
 const char* stepper_name(StepperKind kind);  // "step", "quickstep"
 
-// The first field out of range, e.g. "physics.dt_s: must be finite and > 0, got 0".
-Status validate_physics_settings(const proto::PhysicsSettings& settings);
-
 class World {
  public:
   // REQUIRES nothing of the inputs: a phenotype with no parts, a parent

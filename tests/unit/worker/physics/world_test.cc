@@ -250,16 +250,16 @@ TEST(PhysicsWorld, RejectsInconsistentPhenotypeNamingTheField) {
 TEST(PhysicsWorld, RejectsBadSettingsNamingTheField) {
   proto::PhysicsSettings s;
   s.dt_s = 0.0;
-  Status st = validate_physics_settings(s);
+  Status st = proto::validate_physics_settings(s);
   EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
   EXPECT_NE(st.message().find("physics.dt_s"), std::string::npos) << st.message();
   s = {};
   s.erp = std::nan("");
-  EXPECT_NE(validate_physics_settings(s).message().find("physics.erp"), std::string::npos);
+  EXPECT_NE(proto::validate_physics_settings(s).message().find("physics.erp"), std::string::npos);
   s = {};
   s.control_period_steps = 0;
-  EXPECT_FALSE(validate_physics_settings(s).is_ok());
-  EXPECT_TRUE(validate_physics_settings({}).is_ok());
+  EXPECT_FALSE(proto::validate_physics_settings(s).is_ok());
+  EXPECT_TRUE(proto::validate_physics_settings({}).is_ok());
 }
 
 TEST(PhysicsWorld, OdeErrorBecomesStatusAndProcessSurvives) {
