@@ -5,6 +5,11 @@ function(mg_target_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow
     -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Wunused -Woverloaded-virtual
     -Wconversion -Wno-sign-conversion -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+  # GCC 12 at -O3 reports -Wrestrict on ordinary std::string concatenation
+  # (GCC bug 105329, a false positive inside libstdc++'s char_traits).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
   if(MG_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

@@ -33,12 +33,7 @@ template <typename Enum, std::size_t N>
 std::string describe_of(Enum value, const std::array<std::string_view, N>& names) {
   const std::string_view name = name_of(value, names);
   if (!name.empty()) return std::string(name);
-  // Appended piecewise: GCC 12 at -O3 warns falsely (-Wrestrict) on
-  // "<" + std::string + ">".
-  std::string out = "<";
-  out += std::to_string(static_cast<unsigned>(value));
-  out += '>';
-  return out;
+  return "<" + std::to_string(static_cast<unsigned>(value)) + ">";
 }
 
 }  // namespace
