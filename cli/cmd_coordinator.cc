@@ -142,15 +142,10 @@ Result<std::vector<std::int64_t>> attach_work(coordinator::Store& store, coordin
   if (!existing.ok()) return existing.status();
   std::vector<std::int64_t> ids;
   for (const coordinator::Topology& t : topologies) {
-    const std::string hash = coordinator::topology_text_hash(t.text);
-    std::optional<std::int64_t> found;
-    for (const coordinator::ExperimentRow& e : *existing) {
-      if (e.topology_hash == hash && e.name == t.name && !found) found = e.id;
-    }
-    if (found) {
-      MG_RETURN_IF_ERROR(runner.attach(*found));
-      ids.push_back(*found);
-      if (!quiet) log_line("resuming experiment " + std::to_string(*found) + " \"" + t.name + "\"");
+    if (const coordinator::ExperimentRow* stored = coordinator::find_stored_experiment(*existing, t.name, t.text)) {
+      MG_RETURN_IF_ERROR(runner.attach(stored->id));
+      ids.push_back(stored->id);
+      if (!quiet) log_line("resuming experiment " + std::to_string(stored->id) + " \"" + t.name + "\"");
     } else {
       auto id = runner.submit(t);
       if (!id.ok()) return id.status();

@@ -211,23 +211,16 @@ int run_run(const RunOptions& o) {
   }
   std::vector<std::int64_t> ids;
   for (const coordinator::Topology& t : topologies) {
-    const std::string hash = coordinator::topology_text_hash(t.text);
-    std::optional<std::int64_t> found;
-    bool running = false;
-    for (const coordinator::ExperimentRow& e : *existing) {
-      if (e.topology_hash == hash && e.name == t.name && (!found || !running)) {
-        found = e.id;
-        running = e.status == coordinator::ExperimentStage::kRunning;
-      }
-    }
+    const coordinator::ExperimentRow* stored = coordinator::find_stored_experiment(*existing, t.name, t.text);
     Status s;
-    if (found) {
+    if (stored != nullptr) {
+      const bool running = stored->status == coordinator::ExperimentStage::kRunning;
       if (!o.quiet) {
         std::cout << "[" << t.name << "] " << (running ? "resuming" : "already ended:") << " experiment "
-                  << *found << " in " << db_path << "\n";
+                  << stored->id << " in " << db_path << "\n";
       }
-      s = runner.attach(*found);
-      ids.push_back(*found);
+      s = runner.attach(stored->id);
+      ids.push_back(stored->id);
     } else {
       auto id = runner.submit(t);
       s = id.ok() ? Status::ok() : id.status();

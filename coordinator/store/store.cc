@@ -43,6 +43,17 @@ std::string topology_text_hash(std::string_view text) {
   return d.finish().hex();
 }
 
+const ExperimentRow* find_stored_experiment(const std::vector<ExperimentRow>& rows,
+                                            std::string_view name, std::string_view text) {
+  const std::string hash = topology_text_hash(text);
+  const ExperimentRow* found = nullptr;
+  for (const ExperimentRow& e : rows) {  // in id order
+    if (e.name != name || e.topology_hash != hash) continue;
+    if (found == nullptr || found->status != ExperimentStage::kRunning) found = &e;
+  }
+  return found;
+}
+
 Store::Store(std::unique_ptr<sqlite::Db> db, std::string path, int lock_fd, bool read_only)
     : db_(std::move(db)), path_(std::move(path)), lock_fd_(lock_fd), read_only_(read_only) {}
 

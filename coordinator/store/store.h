@@ -58,6 +58,12 @@ struct ExperimentRow {
   std::string error;
 };
 
+// The stored experiment that a topology resumes: the same name and the same
+// text (topology_text_hash). Of several, the running one if any, else the
+// most recent. nullptr when none matches.
+const ExperimentRow* find_stored_experiment(const std::vector<ExperimentRow>& rows,
+                                            std::string_view name, std::string_view text);
+
 struct GroundRow {
   std::int64_t id = 0;
   std::int64_t experiment_id = 0;
