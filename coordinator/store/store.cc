@@ -189,7 +189,8 @@ Result<ExperimentRow> Store::experiment(std::int64_t id) const {
 Result<std::vector<GroundRow>> Store::grounds(std::int64_t experiment) const {
   auto st = db_->prepare(
       "SELECT id, experiment_id, ground_index, replica, label, tier, seed, status, coalesce(error, ''), "
-      "seed_promotion_id, steps, tournaments_done, evaluations FROM grounds WHERE experiment_id = ?1 "
+      "seed_promotion_id, steps, tournaments_done, evaluations, name, task, vision, tournaments, source_pool_id, "
+      "promotion_pool_id FROM grounds WHERE experiment_id = ?1 "
       "ORDER BY ground_index, replica");
   MG_RETURN_IF_ERROR(st);
   sqlite::Stmt& s = **st;
@@ -215,6 +216,12 @@ Result<std::vector<GroundRow>> Store::grounds(std::int64_t experiment) const {
     g.steps = s.col_int(10);
     g.tournaments_done = s.col_int(11);
     g.evaluations = s.col_int(12);
+    g.name = s.col_text(13);
+    g.task = s.col_text(14);
+    g.vision = s.col_text(15);
+    g.tournaments_total = s.col_int(16);
+    if (!s.is_null(17)) g.source_pool_id = s.col_int(17);
+    if (!s.is_null(18)) g.promotion_pool_id = s.col_int(18);
     out.push_back(std::move(g));
   }
   s.reset();
@@ -343,6 +350,72 @@ Result<std::vector<GroundSummary>> Store::summary(std::int64_t experiment) const
   }
   s.reset();
   return out;
+}
+
+Result<std::vector<CurvePoint>> Store::fitness_curve(std::int64_t ground_id) const {
+  auto st = db_->prepare(
+      "SELECT tournaments, evaluated, valid, best, mean FROM tournament_stats WHERE ground_id = ?1 "
+      "ORDER BY tournaments");
+  MG_RETURN_IF_ERROR(st);
+  sqlite::Stmt& s = **st;
+  s.bind(1, ground_id);
+  std::vector<CurvePoint> out;
+  for (;;) {
+    auto row = s.step();
+    MG_RETURN_IF_ERROR(row);
+    if (!*row) break;
+    CurvePoint p;
+    p.tournaments = s.col_int(0);
+    p.evaluated = static_cast<int>(s.col_int(1));
+    p.valid = static_cast<int>(s.col_int(2));
+    if (!s.is_null(3)) p.best = s.col_double(3);
+    if (!s.is_null(4)) p.mean = s.col_double(4);
+    out.push_back(p);
+  }
+  s.reset();
+  return out;
+}
+
+Result<std::vector<WorkerRow>> Store::workers() const {
+  auto st = db_->prepare("SELECT name, first_seen, last_seen, batches, evaluations FROM workers ORDER BY name");
+  MG_RETURN_IF_ERROR(st);
+  sqlite::Stmt& s = **st;
+  std::vector<WorkerRow> out;
+  for (;;) {
+    auto row = s.step();
+    MG_RETURN_IF_ERROR(row);
+    if (!*row) break;
+    out.push_back({s.col_text(0), s.col_text(1), s.col_text(2), s.col_int(3), s.col_int(4)});
+  }
+  s.reset();
+  return out;
+}
+
+Result<std::optional<BestEvaluation>> Store::best_evaluation(std::int64_t ground_id) const {
+  auto st = db_->prepare(
+      "SELECT individual, fitness, step FROM evaluations WHERE ground_id = ?1 AND valid = 1 "
+      "ORDER BY fitness DESC, step, item LIMIT 1");
+  MG_RETURN_IF_ERROR(st);
+  sqlite::Stmt& s = **st;
+  s.bind(1, ground_id);
+  auto row = s.step();
+  MG_RETURN_IF_ERROR(row);
+  std::optional<BestEvaluation> out;
+  if (*row) out = BestEvaluation{s.col_u64(0), s.col_double(1), s.col_int(2)};
+  s.reset();
+  return out;
+}
+
+Result<bool> Store::has_individual(std::int64_t ground_id, std::uint64_t individual) const {
+  auto st = db_->prepare("SELECT 1 FROM individuals WHERE ground_id = ?1 AND individual = ?2");
+  MG_RETURN_IF_ERROR(st);
+  sqlite::Stmt& s = **st;
+  s.bind(1, ground_id).bind(2, individual);
+  auto row = s.step();
+  MG_RETURN_IF_ERROR(row);
+  const bool found = *row;
+  s.reset();
+  return found;
 }
 
 }  // namespace mg::coordinator

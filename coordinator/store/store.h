@@ -78,6 +78,38 @@ struct GroundRow {
   std::int64_t steps = 0;
   std::int64_t tournaments_done = 0;
   std::int64_t evaluations = 0;
+  std::string name;                      // ground name (label without "#replica")
+  std::string task;                      // "walk", "jump", "light"
+  std::string vision;                    // e.g. "svd,svaz"; empty: none
+  std::int64_t tournaments_total = 0;    // the ground's target
+  std::optional<std::int64_t> source_pool_id;     // pools.id it draws its seed from
+  std::optional<std::int64_t> promotion_pool_id;  // pools.id it promotes into
+};
+
+// One point of a ground's fitness curve (tournament_stats): the population
+// after `tournaments` tournaments were applied (0: after the census).
+struct CurvePoint {
+  std::int64_t tournaments = 0;
+  int evaluated = 0;
+  int valid = 0;
+  std::optional<double> best;  // over valid individuals; empty when none
+  std::optional<double> mean;
+};
+
+// A row of `workers`: a worker seen by the coordinator (metadata).
+struct WorkerRow {
+  std::string name;
+  std::string first_seen;  // ISO-8601 UTC
+  std::string last_seen;
+  std::int64_t batches = 0;
+  std::int64_t evaluations = 0;
+};
+
+// The best valid evaluation of a ground: who, how fit, in which step.
+struct BestEvaluation {
+  std::uint64_t individual = 0;
+  double fitness = 0.0;
+  std::int64_t step = 0;
 };
 
 struct PoolRow {
@@ -171,6 +203,15 @@ class Store {
   Result<std::optional<StoredState>> ground_state(std::int64_t ground_id) const;
   Result<std::int64_t> count_rows(std::string_view table) const;  // for tests and summaries
   Result<std::vector<GroundSummary>> summary(std::int64_t experiment) const;  // by (ground_index, replica)
+  // A ground's fitness curve, by tournaments (empty for an unknown id).
+  Result<std::vector<CurvePoint>> fitness_curve(std::int64_t ground_id) const;
+  // Every worker seen, by name.
+  Result<std::vector<WorkerRow>> workers() const;
+  // The ground's best valid evaluation ever (ties: the earliest); empty
+  // when it has none.
+  Result<std::optional<BestEvaluation>> best_evaluation(std::int64_t ground_id) const;
+  // Whether the file holds an individual (for "unknown id" errors).
+  Result<bool> has_individual(std::int64_t ground_id, std::uint64_t individual) const;
   // Digest128 of an experiment's scientific content (docs/schema.md
   // "Digest"): independent of ids, timestamps, worker names and of other
   // experiments in the file.

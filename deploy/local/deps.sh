@@ -15,6 +15,12 @@ PACKAGES=(
   nlohmann-json3-dev         # genome JSON form, --json output
   libtomlplusplus-dev        # topology files
   libxxhash-dev              # content digests (XXH3-128)
+  libcairo2-dev              # plot: one drawing for SVG and PNG figures
+  libcpp-httplib-dev         # the dashboard's HTTP server
+  libjs-three                # 3-D replay viewer (inlined into pages)
+  libjs-chart.js             # dashboard fitness curves
+  fonts-dejavu-core          # text in PNG figures
+  chromium                   # dashboard tests (headless)
 )
 
 missing=()

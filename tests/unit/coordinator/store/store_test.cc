@@ -325,5 +325,72 @@ TEST(Store, FinishingCommitsPromotionsWithTheLastStep) {
   EXPECT_FALSE(f.store->start_ground({f.ground_id, &f.ground->state(), std::nullopt}).is_ok());
 }
 
+// The max of a column by plain SQL, to check the store's reads against.
+double sql_max_fitness(const std::string& path, std::int64_t ground_id) {
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  const std::string sql = "SELECT max(fitness) FROM evaluations WHERE valid = 1 AND ground_id = " +
+                          std::to_string(ground_id);
+  EXPECT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr), SQLITE_OK);
+  EXPECT_EQ(sqlite3_step(st), SQLITE_ROW);
+  const double v = sqlite3_column_double(st, 0);
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  return v;
+}
+
+TEST(Store, ReadsGroundSettingsCurvesWorkersAndTheBestEvaluation) {
+  Fixture f;
+  f.setup(3);
+  auto rows = f.store->grounds(f.experiment);
+  ASSERT_TRUE(rows.ok());
+  const GroundRow& g = rows->front();
+  EXPECT_EQ(g.name, "walk");
+  EXPECT_EQ(g.task, "walk");
+  EXPECT_EQ(g.vision, "");
+  EXPECT_EQ(g.tournaments_total, 6);
+  auto pools = f.store->pools(f.experiment);
+  ASSERT_TRUE(pools.ok());
+  ASSERT_TRUE(g.promotion_pool_id.has_value());
+  EXPECT_EQ(*g.promotion_pool_id, pools->front().id);
+  EXPECT_FALSE(g.source_pool_id.has_value());
+
+  auto curve = f.store->fitness_curve(f.ground_id);
+  ASSERT_TRUE(curve.ok()) << curve.status().message();
+  ASSERT_EQ(static_cast<std::int64_t>(curve->size()), f.rows("tournament_stats"));
+  ASSERT_FALSE(curve->empty());
+  for (std::size_t i = 1; i < curve->size(); ++i) EXPECT_LT((*curve)[i - 1].tournaments, (*curve)[i].tournaments);
+  EXPECT_EQ(curve->back().tournaments, f.ground->state().tournaments);
+  auto summary = f.store->summary(f.experiment);
+  ASSERT_TRUE(summary.ok());
+  EXPECT_EQ(curve->back().best, summary->front().best);
+  EXPECT_EQ(curve->back().mean, summary->front().mean);
+  auto unknown_curve = f.store->fitness_curve(f.ground_id + 100);
+  ASSERT_TRUE(unknown_curve.ok());
+  EXPECT_TRUE(unknown_curve->empty());
+
+  auto workers = f.store->workers();
+  ASSERT_TRUE(workers.ok());
+  ASSERT_EQ(workers->size(), 1u);
+  EXPECT_EQ(workers->front().name, "w1");
+  EXPECT_EQ(workers->front().batches, 3);
+  EXPECT_EQ(workers->front().evaluations, g.evaluations);
+
+  auto best = f.store->best_evaluation(f.ground_id);
+  ASSERT_TRUE(best.ok());
+  ASSERT_TRUE(best->has_value());
+  EXPECT_DOUBLE_EQ((*best)->fitness, sql_max_fitness(f.path, f.ground_id));
+  auto has = f.store->has_individual(f.ground_id, (*best)->individual);
+  ASSERT_TRUE(has.ok());
+  EXPECT_TRUE(*has);
+  auto missing = f.store->has_individual(f.ground_id, 1u << 30);
+  ASSERT_TRUE(missing.ok());
+  EXPECT_FALSE(*missing);
+  auto none = f.store->best_evaluation(f.ground_id + 100);
+  ASSERT_TRUE(none.ok());
+  EXPECT_FALSE(none->has_value());
+}
+
 }  // namespace
 }  // namespace mg::coordinator
