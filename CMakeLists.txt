@@ -40,6 +40,7 @@ add_subdirectory(proto)
 add_subdirectory(proto/idl)
 add_subdirectory(worker)
 add_subdirectory(coordinator)
+add_subdirectory(web)
 add_subdirectory(cli)
 
 if(MG_BUILD_TESTS)

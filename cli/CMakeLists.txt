@@ -2,6 +2,6 @@
 file(GLOB MG_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_executable(morphogrid ${MG_CLI_SOURCES})
 target_include_directories(morphogrid PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(morphogrid PRIVATE mg_coordinator mg_worker mg_proto
+target_link_libraries(morphogrid PRIVATE mg_coordinator mg_worker mg_proto mg_web
                       CLI11::CLI11 nlohmann_json::nlohmann_json)
 mg_target_warnings(morphogrid)
