@@ -418,4 +418,33 @@ Result<bool> Store::has_individual(std::int64_t ground_id, std::uint64_t individ
   return found;
 }
 
+Result<IndividualRef> Store::individual_by_id(std::int64_t id) const {
+  auto st = db_->prepare("SELECT ground_id, individual FROM individuals WHERE id = ?1");
+  MG_RETURN_IF_ERROR(st);
+  sqlite::Stmt& s = **st;
+  s.bind(1, id);
+  auto row = s.step();
+  MG_RETURN_IF_ERROR(row);
+  if (!*row) return Status::not_found(path_ + ": no individual with id " + std::to_string(id));
+  IndividualRef ref{id, s.col_int(0), s.col_u64(1)};
+  s.reset();
+  return ref;
+}
+
+Result<IndividualRef> Store::individual_ref(std::int64_t ground_id, std::uint64_t number) const {
+  auto st = db_->prepare("SELECT id FROM individuals WHERE ground_id = ?1 AND individual = ?2");
+  MG_RETURN_IF_ERROR(st);
+  sqlite::Stmt& s = **st;
+  s.bind(1, ground_id).bind(2, number);
+  auto row = s.step();
+  MG_RETURN_IF_ERROR(row);
+  if (!*row) {
+    return Status::not_found(path_ + ": no individual " + std::to_string(number) + " in ground " +
+                             std::to_string(ground_id));
+  }
+  IndividualRef ref{s.col_int(0), ground_id, number};
+  s.reset();
+  return ref;
+}
+
 }  // namespace mg::coordinator

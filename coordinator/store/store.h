@@ -105,6 +105,16 @@ struct WorkerRow {
   std::int64_t evaluations = 0;
 };
 
+// An individual as users name it: `id` is its individuals row id, unique in
+// the file (what `status`, `export --individual` and `replay --individual`
+// print and accept); `ground_id` and `number` (the GA id within its
+// ground, from 1) are what the other tables refer to.
+struct IndividualRef {
+  std::int64_t id = 0;
+  std::int64_t ground_id = 0;
+  std::uint64_t number = 0;
+};
+
 // The best valid evaluation of a ground: who, how fit, in which step.
 struct BestEvaluation {
   std::uint64_t individual = 0;
@@ -212,6 +222,10 @@ class Store {
   Result<std::optional<BestEvaluation>> best_evaluation(std::int64_t ground_id) const;
   // Whether the file holds an individual (for "unknown id" errors).
   Result<bool> has_individual(std::int64_t ground_id, std::uint64_t individual) const;
+  // By the user-facing id, or by ground and number. kNotFound (naming the
+  // id) when there is no such individual.
+  Result<IndividualRef> individual_by_id(std::int64_t id) const;
+  Result<IndividualRef> individual_ref(std::int64_t ground_id, std::uint64_t number) const;
   // Digest128 of an experiment's scientific content (docs/schema.md
   // "Digest"): independent of ids, timestamps, worker names and of other
   // experiments in the file.

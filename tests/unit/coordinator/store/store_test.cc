@@ -384,6 +384,14 @@ TEST(Store, ReadsGroundSettingsCurvesWorkersAndTheBestEvaluation) {
   auto has = f.store->has_individual(f.ground_id, (*best)->individual);
   ASSERT_TRUE(has.ok());
   EXPECT_TRUE(*has);
+  auto ref = f.store->individual_ref(f.ground_id, (*best)->individual);
+  ASSERT_TRUE(ref.ok()) << ref.status().message();
+  auto back = f.store->individual_by_id(ref->id);
+  ASSERT_TRUE(back.ok());
+  EXPECT_EQ(back->ground_id, f.ground_id);
+  EXPECT_EQ(back->number, (*best)->individual);
+  EXPECT_EQ(f.store->individual_by_id(ref->id + 100000).status().code(), Status::Code::kNotFound);
+  EXPECT_EQ(f.store->individual_ref(f.ground_id, 1u << 30).status().code(), Status::Code::kNotFound);
   auto missing = f.store->has_individual(f.ground_id, 1u << 30);
   ASSERT_TRUE(missing.ok());
   EXPECT_FALSE(*missing);
