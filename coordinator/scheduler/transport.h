@@ -1,5 +1,6 @@
 // What the coordinator's runtime needs from a transport: worker statuses,
-// lost workers and batch results in, batches and ground statuses out. The
+// lost workers and batch results in, batches, ground statuses and promotion
+// events out. The
 // DDS implementation is coordinator/transport/dds_coordinator_transport.h;
 // tests use an in-memory one. No DDS types appear here.
 //
@@ -45,6 +46,9 @@ class CoordinatorTransport {
   // worker is unknown to the transport, or the write failed.
   virtual Status send_batch(const proto::BatchAssignment& batch) = 0;
   virtual Status publish_ground_status(const proto::GroundStatus& status) = 0;
+  // Publishes a finished ground's promotion into one seed pool (topic
+  // proto::kPromotionTopic). Errors: the write failed.
+  virtual Status publish_promotion(const proto::PromotionEvent& event) = 0;
 };
 
 }  // namespace mg::coordinator

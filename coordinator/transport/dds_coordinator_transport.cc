@@ -50,6 +50,8 @@ struct DdsCoordinatorTransport::Impl {
   dds_entity_t status_reader = 0;
   dds_entity_t result_reader = 0;
   dds_entity_t ground_writer = 0;
+  dds_entity_t promotion_topic = 0;
+  dds_entity_t promotion_writer = 0;
   std::map<std::string, WorkerLink, std::less<>> workers;
   std::map<dds_instance_handle_t, std::string> instances;  // status instance -> worker id
 
@@ -74,7 +76,8 @@ Status DdsCoordinatorTransport::Impl::start(std::uint32_t domain) {
   for (const TopicSpec& t : {TopicSpec{&status_topic, &mg_idl_WorkerStatus_desc, proto::kWorkerStatusTopic},
                              TopicSpec{&batch_topic, &mg_idl_Batch_desc, proto::kBatchTopic},
                              TopicSpec{&result_topic, &mg_idl_BatchResult_desc, proto::kBatchResultTopic},
-                             TopicSpec{&ground_topic, &mg_idl_GroundStatus_desc, proto::kGroundStatusTopic}}) {
+                             TopicSpec{&ground_topic, &mg_idl_GroundStatus_desc, proto::kGroundStatusTopic},
+                             TopicSpec{&promotion_topic, &mg_idl_PromotionEvent_desc, proto::kPromotionTopic}}) {
     *t.out = dds_create_topic(pp, t.desc, t.name, nullptr, nullptr);
     MG_RETURN_IF_ERROR(dds::check(*t.out, std::string("dds_create_topic ") + t.name));
   }
@@ -94,6 +97,8 @@ Status DdsCoordinatorTransport::Impl::start(std::uint32_t domain) {
 
   ground_writer = dds_create_writer(pp, ground_topic, status_qos.get(), nullptr);
   MG_RETURN_IF_ERROR(dds::check(ground_writer, "dds_create_writer mg_ground_status"));
+  promotion_writer = dds_create_writer(pp, promotion_topic, status_qos.get(), nullptr);
+  MG_RETURN_IF_ERROR(dds::check(promotion_writer, "dds_create_writer mg_promotion"));
   return Status::ok();
 }
 
@@ -214,6 +219,11 @@ Status DdsCoordinatorTransport::send_batch(const proto::BatchAssignment& batch) 
 Status DdsCoordinatorTransport::publish_ground_status(const proto::GroundStatus& status) {
   const proto::wire::GroundStatusView view(status);
   return dds::check(dds_write(impl_->ground_writer, view.sample()), "dds_write mg_ground_status");
+}
+
+Status DdsCoordinatorTransport::publish_promotion(const proto::PromotionEvent& event) {
+  const proto::wire::PromotionEventView view(event);
+  return dds::check(dds_write(impl_->promotion_writer, view.sample()), "dds_write mg_promotion");
 }
 
 }  // namespace mg::coordinator

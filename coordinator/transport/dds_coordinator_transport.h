@@ -1,6 +1,6 @@
 // The coordinator's side of the runtime over Cyclone DDS (docs/runtime.md):
 // reads worker statuses and batch results, writes batches into each
-// worker's own partition and ground statuses. Configuration (interfaces,
+// worker's own partition, ground statuses and promotion events. Configuration (interfaces,
 // leases, peers) comes from CYCLONEDDS_URI, e.g. deploy/dds/loopback.xml.
 //
 // Workers: a worker's first status creates a writer in its partition
@@ -35,6 +35,9 @@ class DdsCoordinatorTransport : public CoordinatorTransport {
   Status take_events(std::vector<TransportEvent>& out) override;
   Status send_batch(const proto::BatchAssignment& batch) override;
   Status publish_ground_status(const proto::GroundStatus& status) override;
+  // RELIABLE, KEEP_LAST(1) per (experiment, pool), TRANSIENT_LOCAL
+  // (ground.idl), so a watcher started later sees each pool's latest.
+  Status publish_promotion(const proto::PromotionEvent& event) override;
 
  private:
   struct Impl;

@@ -37,6 +37,7 @@ inline constexpr const char* kWorkerStatusTopic = "mg_worker_status";
 inline constexpr const char* kBatchTopic = "mg_batch";
 inline constexpr const char* kBatchResultTopic = "mg_batch_result";
 inline constexpr const char* kGroundStatusTopic = "mg_ground_status";
+inline constexpr const char* kPromotionTopic = "mg_promotion";
 // The partition a worker's batches are published in.
 std::string worker_partition(std::string_view worker_id);
 
@@ -133,6 +134,29 @@ struct GroundStatus {
   double best = 0.0;
   double mean = 0.0;
   std::string message;
+};
+
+// A finished ground's elites promoted into a seed pool (ground.idl
+// "PromotionEvent"): published by the coordinator when the commit that
+// finishes the ground (and holds its promotions) is done. A receiver
+// rejects an event with more than kMaxPromotedCreatures creatures or a
+// genome over kMaxWireGenomeBytes.
+inline constexpr std::size_t kMaxPromotedCreatures = 1024;
+
+struct PromotedCreature {
+  // The user-facing individual id: the individuals row id in the
+  // coordinator's database (coordinator::IndividualRef::id), which
+  // `morphogrid status` prints and `export`/`replay --individual` accept.
+  std::uint64_t id = 0;
+  double fitness = 0.0;
+  std::vector<std::uint8_t> genome;  // encode_genome bytes
+};
+
+struct PromotionEvent {
+  std::int64_t experiment = 0;  // id in the coordinator's database
+  std::string pool;             // seed pool name
+  std::string ground;           // instance label the elites come from
+  std::vector<PromotedCreature> creatures;  // best first
 };
 
 // `text` cut to at most `max_chars` bytes (on a UTF-8 boundary).

@@ -1,5 +1,6 @@
 #include "proto/idl/wire.h"
 
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -234,6 +235,27 @@ GroundStatusView::GroundStatusView(const GroundStatus& s) {
   sample_.message = c_str(s.message);
 }
 
+PromotionEventView::PromotionEventView(const PromotionEvent& e) {
+  sample_.experiment = e.experiment;
+  sample_.pool = c_str(e.pool);
+  sample_.ground = c_str(e.ground);
+  creatures_.reserve(e.creatures.size());
+  for (const PromotedCreature& c : e.creatures) {
+    mg_idl_PromotedCreature w{};
+    w.id = c.id;
+    w.fitness = c.fitness;
+    w.genome._length = static_cast<std::uint32_t>(c.genome.size());
+    w.genome._maximum = w.genome._length;
+    w.genome._buffer = const_cast<std::uint8_t*>(c.genome.data());
+    w.genome._release = false;
+    creatures_.push_back(w);
+  }
+  sample_.creatures._length = static_cast<std::uint32_t>(creatures_.size());
+  sample_.creatures._maximum = sample_.creatures._length;
+  sample_.creatures._buffer = creatures_.data();
+  sample_.creatures._release = false;
+}
+
 Result<WorkerStatus> from_wire(const mg_idl_WorkerStatus& w) {
   if (w.state > static_cast<std::uint8_t>(WorkerState::kDraining)) {
     return corrupt("state", "unknown worker state " + std::to_string(w.state));
@@ -372,6 +394,34 @@ Result<GroundStatus> from_wire(const mg_idl_GroundStatus& w) {
   s.mean = w.mean;
   s.message = str(w.message);
   return s;
+}
+
+Result<PromotionEvent> from_wire(const mg_idl_PromotionEvent& w) {
+  PromotionEvent e;
+  e.experiment = w.experiment;
+  e.pool = str(w.pool);
+  if (e.pool.empty()) return corrupt("pool", "empty");
+  e.ground = str(w.ground);
+  if (e.ground.empty()) return corrupt("ground", "empty");
+  if (!seq_ok(w.creatures)) return corrupt("creatures", "null buffer");
+  if (w.creatures._length > kMaxPromotedCreatures) {
+    return Status::invalid_argument("creatures: " + std::to_string(w.creatures._length) +
+                                    " creatures, more than " + std::to_string(kMaxPromotedCreatures));
+  }
+  e.creatures.reserve(w.creatures._length);
+  for (std::uint32_t i = 0; i < w.creatures._length; ++i) {
+    const mg_idl_PromotedCreature& c = w.creatures._buffer[i];
+    const std::string path = "creatures[" + std::to_string(i) + "]";
+    if (!std::isfinite(c.fitness)) return corrupt(path + ".fitness", "not finite");
+    if (!seq_ok(c.genome)) return corrupt(path + ".genome", "null buffer");
+    if (c.genome._length == 0) return corrupt(path + ".genome", "empty");
+    if (c.genome._length > kMaxWireGenomeBytes) {
+      return Status::invalid_argument(path + ".genome: " + std::to_string(c.genome._length) +
+                                      " bytes, more than " + std::to_string(kMaxWireGenomeBytes));
+    }
+    e.creatures.push_back({c.id, c.fitness, std::vector<std::uint8_t>(c.genome._buffer, c.genome._buffer + c.genome._length)});
+  }
+  return e;
 }
 
 }  // namespace mg::proto::wire

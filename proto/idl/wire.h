@@ -71,10 +71,26 @@ class GroundStatusView {
   mg_idl_GroundStatus sample_{};
 };
 
+class PromotionEventView {
+ public:
+  explicit PromotionEventView(const PromotionEvent& event);
+  PromotionEventView(const PromotionEventView&) = delete;
+  PromotionEventView& operator=(const PromotionEventView&) = delete;
+  const mg_idl_PromotionEvent* sample() const { return &sample_; }
+
+ private:
+  mg_idl_PromotionEvent sample_{};
+  std::vector<mg_idl_PromotedCreature> creatures_;
+};
+
 Result<WorkerStatus> from_wire(const mg_idl_WorkerStatus& sample);
 Result<BatchAssignment> from_wire(const mg_idl_Batch& sample);
 Result<BatchResult> from_wire(const mg_idl_BatchResult& sample);
 Result<GroundStatus> from_wire(const mg_idl_GroundStatus& sample);
+// Checks: pool and ground not empty, at most kMaxPromotedCreatures
+// creatures, each genome at most kMaxWireGenomeBytes and not empty, finite
+// fitness.
+Result<PromotionEvent> from_wire(const mg_idl_PromotionEvent& sample);
 
 // The identifying fields of a batch (worker, session, batch id, attempt,
 // ground, round; no settings or creatures), readable even when from_wire()

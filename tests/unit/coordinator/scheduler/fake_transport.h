@@ -116,6 +116,11 @@ class FakeTransport : public CoordinatorTransport {
     ++ground_statuses_;
     return Status::ok();
   }
+  Status publish_promotion(const proto::PromotionEvent& event) override {
+    promotions_.push_back(event);
+    return Status::ok();
+  }
+  const std::vector<proto::PromotionEvent>& promotions() const { return promotions_; }
 
  private:
   struct FakeWorker {
@@ -128,6 +133,7 @@ class FakeTransport : public CoordinatorTransport {
   std::vector<TransportEvent> events_;
   std::uint64_t sent_ = 0;
   std::map<std::string, std::uint64_t> sent_to_;
+  std::vector<proto::PromotionEvent> promotions_;
   std::size_t ground_statuses_ = 0;
 };
 
