@@ -296,9 +296,46 @@ Result<std::optional<StoredState>> Store::ground_state(std::int64_t ground_id) c
   out.step = s.col_int(0);
   const std::vector<std::uint8_t> bytes = s.col_blob(1);
   s.reset();
-  Result<GaState> state = decode_state(bytes);
+  Result<GaState> state = decode_snapshot(bytes);
   if (!state.ok()) return corrupt("ground_states", ground_id, "state: " + state.status().message());
   out.state = std::move(state).value();
+  // Genomes and lineages from `individuals` (the snapshot holds ids only).
+  auto ind = db_->prepare(
+      "SELECT id, genome, parent_a, parent_b, operator, birth_tournament FROM individuals "
+      "WHERE ground_id = ?1 AND individual = ?2");
+  MG_RETURN_IF_ERROR(ind);
+  sqlite::Stmt& is = **ind;
+  for (std::size_t slot = 0; slot < out.state.population.size(); ++slot) {
+    Individual& member = out.state.population[slot];
+    is.bind(1, ground_id).bind(2, member.id);
+    auto found = is.step();
+    MG_RETURN_IF_ERROR(found);
+    if (!*found) {
+      is.reset();
+      return corrupt("ground_states", ground_id, "state: slot " + std::to_string(slot) + " holds individual " +
+                                                     std::to_string(member.id) + ", which individuals lacks");
+    }
+    const std::int64_t row_id = is.col_int(0);
+    Result<proto::Genome> genome = proto::decode_genome(is.col_blob(1));
+    if (!genome.ok()) {
+      is.reset();
+      return corrupt("individuals", row_id, "genome: " + genome.status().message());
+    }
+    member.genome = std::move(genome).value();
+    member.lineage.parent_a = is.is_null(2) ? 0 : is.col_u64(2);
+    member.lineage.parent_b = is.is_null(3) ? 0 : is.col_u64(3);
+    const std::string op = is.col_text(4);
+    bool known = false;
+    for (int k = 0; k < kOperatorCount && !known; ++k) {
+      if (operator_name(static_cast<Operator>(k)) == op) {
+        member.lineage.op = static_cast<Operator>(k);
+        known = true;
+      }
+    }
+    member.lineage.birth_tournament = is.is_null(5) ? -1 : is.col_int(5);
+    is.reset();
+    if (!known) return corrupt("individuals", row_id, "operator: unknown value \"" + op + "\"");
+  }
   return std::optional<StoredState>(std::move(out));
 }
 
@@ -445,6 +482,35 @@ Result<IndividualRef> Store::individual_ref(std::int64_t ground_id, std::uint64_
   IndividualRef ref{s.col_int(0), ground_id, number};
   s.reset();
   return ref;
+}
+
+// ---- reads for export and replay
+
+Result<std::vector<EvaluationRow>> Store::evaluations_of(std::int64_t ground_id,
+                                                         std::uint64_t individual) const {
+  auto st = db_->prepare(
+      "SELECT step, item, tournament, env_seed, valid, fitness, failure FROM evaluations "
+      "WHERE ground_id = ?1 AND individual = ?2 ORDER BY step, item");
+  MG_RETURN_IF_ERROR(st);
+  sqlite::Stmt& s = **st;
+  s.bind(1, ground_id).bind(2, individual);
+  std::vector<EvaluationRow> out;
+  for (;;) {
+    auto row = s.step();
+    MG_RETURN_IF_ERROR(row);
+    if (!*row) break;
+    EvaluationRow e;
+    e.step = s.col_int(0);
+    e.item = static_cast<int>(s.col_int(1));
+    if (!s.is_null(2)) e.tournament = s.col_int(2);
+    e.env_seed = s.col_u64(3);
+    e.valid = s.col_int(4) != 0;
+    e.fitness = s.col_double(5);
+    e.failure = s.col_text(6);
+    out.push_back(std::move(e));
+  }
+  s.reset();
+  return out;
 }
 
 }  // namespace mg::coordinator

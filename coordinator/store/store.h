@@ -122,6 +122,18 @@ struct BestEvaluation {
   std::int64_t step = 0;
 };
 
+// One row of `evaluations` (for export and replay): an individual's
+// evaluation in step `step`, item `item` of that step's batch.
+struct EvaluationRow {
+  std::int64_t step = 0;
+  int item = 0;
+  std::optional<std::int64_t> tournament;  // empty: census
+  std::uint64_t env_seed = 0;
+  bool valid = false;
+  double fitness = 0.0;
+  std::string failure;  // failure_name text
+};
+
 struct PoolRow {
   std::int64_t id = 0;
   int pool_index = 0;
@@ -210,6 +222,8 @@ class Store {
   // By pool_index, then the ground's (ground_index, replica), then rank.
   Result<std::vector<PromotionRow>> promotions(std::int64_t experiment) const;
   Result<proto::Genome> genome(std::int64_t ground_id, std::uint64_t individual) const;
+  // The latest snapshot with every genome and lineage read back from
+  // `individuals`; a slot whose individual is missing is kCorruption.
   Result<std::optional<StoredState>> ground_state(std::int64_t ground_id) const;
   Result<std::int64_t> count_rows(std::string_view table) const;  // for tests and summaries
   Result<std::vector<GroundSummary>> summary(std::int64_t experiment) const;  // by (ground_index, replica)
@@ -226,6 +240,10 @@ class Store {
   // id) when there is no such individual.
   Result<IndividualRef> individual_by_id(std::int64_t id) const;
   Result<IndividualRef> individual_ref(std::int64_t ground_id, std::uint64_t number) const;
+  // ---- reads for export and replay
+  // Every evaluation of one individual, by (step, item); empty when it was
+  // never evaluated (or there is no such individual).
+  Result<std::vector<EvaluationRow>> evaluations_of(std::int64_t ground_id, std::uint64_t individual) const;
   // Digest128 of an experiment's scientific content (docs/schema.md
   // "Digest"): independent of ids, timestamps, worker names and of other
   // experiments in the file.
@@ -254,7 +272,7 @@ class Store {
   Status check_schema(bool read_only);
   Status transaction(std::string_view what, const std::function<Status()>& body);
   Status insert_individual(std::int64_t ground_id, const Individual& ind, int slot, std::int64_t step);
-  Status write_state(std::int64_t ground_id, std::int64_t step, const GaState& state);
+  Status write_state(std::int64_t ground_id, std::int64_t step, const GaState& state, bool finished);
 
   std::unique_ptr<sqlite::Db> db_;
   std::string path_;
