@@ -35,5 +35,10 @@ void add_submit_command(CLI::App& app, CommandList& commands);
 void add_cancel_command(CLI::App& app, CommandList& commands);
 void add_worker_command(CLI::App& app, CommandList& commands);
 void add_coordinator_command(CLI::App& app, CommandList& commands);
+void add_status_command(CLI::App& app, CommandList& commands);
+void add_watch_command(CLI::App& app, CommandList& commands);
+void add_export_command(CLI::App& app, CommandList& commands);
+void add_replay_command(CLI::App& app, CommandList& commands);
+void add_plot_command(CLI::App& app, CommandList& commands);
 
 }  // namespace mg::cli

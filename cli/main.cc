@@ -19,6 +19,11 @@ int main(int argc, char** argv) {
   mg::cli::add_cancel_command(app, commands);
   mg::cli::add_worker_command(app, commands);
   mg::cli::add_coordinator_command(app, commands);
+  mg::cli::add_status_command(app, commands);
+  mg::cli::add_watch_command(app, commands);
+  mg::cli::add_export_command(app, commands);
+  mg::cli::add_replay_command(app, commands);
+  mg::cli::add_plot_command(app, commands);
 
   try {
     app.parse(argc, argv);

@@ -72,7 +72,7 @@ Result<ExperimentStatus> experiment_status(const Store& store, const ExperimentR
     PoolStatus pool;
     pool.name = p.name;
     for (const PromotionStatus& ps : e.promotions) {
-      if (ps.pool == p.name) pool.members.push_back({ps.individual.value_or(0), ps.from_ground, ps.rank, ps.fitness});
+      if (ps.pool == p.name) pool.members.push_back({ps.individual, ps.from_ground, ps.rank, ps.fitness});
     }
     e.pools.push_back(std::move(pool));
   }
@@ -105,7 +105,7 @@ Result<ExperimentStatus> experiment_status(const Store& store, const ExperimentR
                                   std::to_string(row.id));
       }
       const PromotionStatus& seed = e.promotions[it->second];
-      r.seed_individual = SeedIndividual{seed.individual.value_or(0), seed.from_ground, seed.pool};
+      r.seed_individual = SeedIndividual{seed.individual, seed.from_ground, seed.pool};
     }
     e.grounds.push_back(std::move(r));
   }
@@ -226,8 +226,8 @@ nlohmann::json status_json(const StatusReport& report) {
     }
     json promotions = json::array();
     for (const PromotionStatus& p : e.promotions) {
-      promotions.push_back({{"individual", or_null(p.individual)},
-                            {"number", p.number},
+      promotions.push_back({{"individual", p.individual},
+                            {"number", or_null(p.number)},
                             {"from_ground", p.from_ground},
                             {"pool", p.pool},
                             {"rank", p.rank},

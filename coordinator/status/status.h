@@ -11,8 +11,9 @@
 //
 // What a source cannot know is empty (std::nullopt, JSON null): from a
 // database a worker's `alive` and `busy`; from the cluster a ground's row
-// id, tier, task, vision, pools and seed individual, and an experiment's
-// seed (the DDS topics do not carry them).
+// id, tier, task, vision, source pool, evaluations and seed individual, a
+// promotion's GA number and an experiment's seed (the DDS topics do not
+// carry them; coordinator/transport/dds_status_reader.h).
 //
 // Thread rules: plain values; status_from_store() uses the store on the
 // calling thread only.
@@ -70,8 +71,8 @@ struct PoolStatus {
 };
 
 struct PromotionStatus {
-  std::optional<std::int64_t> individual;  // user-facing id; cluster: empty (the event names the GA number)
-  std::uint64_t number = 0;                // GA id within its ground
+  std::int64_t individual = 0;          // user-facing id
+  std::optional<std::uint64_t> number;  // GA id within its ground (database only)
   std::string from_ground;                 // label
   std::string pool;
   int rank = 0;
