@@ -37,6 +37,7 @@
 
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/signalfd.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -77,6 +78,15 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// CPU seconds (user + system) of this process, all its threads: the
+// coordinator's main thread and the DDS threads; the workers are children.
+double process_cpu_seconds() {
+  rusage u {};
+  getrusage(RUSAGE_SELF, &u);
+  auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return s(u.ru_utime) + s(u.ru_stime);
+}
 
 // ---- child processes
 
@@ -205,7 +215,9 @@ class RecordingBackend : public coordinator::EvalBackend {
 struct RunStats {
   bool ok = false;
   std::string error;
-  double seconds = 0.0;  // all workers known -> last commit
+  double seconds = 0.0;      // all workers known -> last commit
+  double cpu_seconds = 0.0;  // of the coordinator process over the same span
+  double db_bytes = 0.0;     // database and WAL file at the end
   coordinator::SchedulerCounters counters;
   std::vector<coordinator::EvalBatch> evaluated;
 };
@@ -247,8 +259,15 @@ RunStats run_distributed(const std::string& topology_text, std::uint32_t domain,
       return out;
     }
     const auto t0 = Clock::now();
+    const double cpu0 = process_cpu_seconds();
     const Status s = runner.run();
     out.seconds = since(t0);
+    out.cpu_seconds = process_cpu_seconds() - cpu0;
+    std::error_code ec;
+    for (const char* f : {"bench.db", "bench.db-wal"}) {
+      const auto size = std::filesystem::file_size(dir / f, ec);
+      if (!ec) out.db_bytes += static_cast<double>(size);
+    }
     out.counters = runtime.scheduler().counters();
     out.evaluated = std::move(recorder.evaluated);
     auto e = (*store)->experiment(*id);
@@ -360,11 +379,17 @@ double real_rate_per_core() {
   return rate;
 }
 
-void report_capacity(benchmark::State& state, double evaluations, double seconds, double batches) {
+// evaluations_per_s is the figure of merit (wall time); on a shared
+// machine it drops with other load, so evaluations_per_cpu_s (per CPU
+// second of the coordinator process, all its threads) is reported too.
+void report_capacity(benchmark::State& state, double evaluations, double seconds, double batches,
+                     double cpu_seconds) {
   const double per_s = evaluations / seconds;
   const double per_core = real_rate_per_core();
   state.SetIterationTime(seconds);
   state.counters["evaluations_per_s"] = per_s;
+  state.counters["cpu_seconds"] = cpu_seconds;
+  state.counters["evaluations_per_cpu_s"] = cpu_seconds > 0.0 ? evaluations / cpu_seconds : 0.0;
   state.counters["evaluations"] = evaluations;
   state.counters["batches_per_s"] = batches / seconds;
   state.counters["seconds"] = seconds;
@@ -387,7 +412,8 @@ void BM_CoordinatorCapacity(benchmark::State& state) {
       return;
     }
     report_capacity(state, static_cast<double>(run.counters.creatures_completed), run.seconds,
-                    static_cast<double>(run.counters.batches_completed));
+                    static_cast<double>(run.counters.batches_completed), run.cpu_seconds);
+    state.counters["db_bytes_per_evaluation"] = run.db_bytes / static_cast<double>(run.counters.creatures_completed);
   }
 }
 // Args: most creatures per batch; 1: synchronous=FULL commits (fsync), 0: NORMAL.
@@ -453,6 +479,7 @@ void BM_GaCapacity(benchmark::State& state) {
     coordinator::RuntimeBackend backend(*rig.runtime);
     std::vector<coordinator::RoundPlan> plans(grounds.size());
     const auto t0 = Clock::now();
+    const double cpu0 = process_cpu_seconds();
     std::size_t running = 0;
     for (std::size_t i = 0; i < grounds.size(); ++i) {
       plans[i] = grounds[i].plan();
@@ -477,7 +504,8 @@ void BM_GaCapacity(benchmark::State& state) {
       }
     }
     report_capacity(state, evaluations, since(t0),
-                    static_cast<double>(rig.runtime->scheduler().counters().batches_completed));
+                    static_cast<double>(rig.runtime->scheduler().counters().batches_completed),
+                    process_cpu_seconds() - cpu0);
   }
 }
 BENCHMARK(BM_GaCapacity)->Arg(150)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
@@ -514,11 +542,12 @@ void BM_SchedulerCapacity(benchmark::State& state) {
       });
     };
     const auto t0 = Clock::now();
+    const double cpu0 = process_cpu_seconds();
     for (int j = 0; j < kJobs; ++j) submit(scheduler.add_job("job"));
     const Status s = rig.runtime->run_until([&] { return done >= submitted; }, {-1, 300.0});
     if (!s.is_ok()) return state.SkipWithError(s.message().c_str());
     report_capacity(state, static_cast<double>(done), since(t0),
-                    static_cast<double>(scheduler.counters().batches_completed));
+                    static_cast<double>(scheduler.counters().batches_completed), process_cpu_seconds() - cpu0);
   }
 }
 BENCHMARK(BM_SchedulerCapacity)->Arg(150)->Arg(50)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);

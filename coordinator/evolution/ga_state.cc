@@ -11,9 +11,13 @@ namespace mg::coordinator {
 namespace {
 
 constexpr char kMagic[4] = {'M', 'G', 'G', 'A'};
+constexpr char kSnapshotMagic[4] = {'M', 'G', 'G', 'S'};
+constexpr std::size_t kSnapshotHeaderBytes = 4 + 1 + 8 + 1 + 1 + 4 + 8 + 8 + 8 + 4;
+constexpr std::size_t kSnapshotSlotBytes = 8 + 1 + 1 + 8 + 8;
 
 class Writer {
  public:
+  void reserve(std::size_t n) { out_.reserve(n); }
   void u8(std::uint8_t v) { out_.push_back(v); }
   void u32(std::uint32_t v) {
     for (int i = 0; i < 4; ++i) out_.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
@@ -81,12 +85,11 @@ class Reader {
     out = static_cast<decltype(out)>(*mg_v_);                                    \
   } while (false)
 
-}  // namespace
-
-std::vector<std::uint8_t> encode_state(const GaState& s) {
-  Writer w;
-  for (char c : kMagic) w.u8(static_cast<std::uint8_t>(c));
-  w.u8(kGaStateFormatVersion);
+// Magic, version, the counters and the population size: the head of both
+// encodings.
+void write_head(Writer& w, const char (&magic)[4], std::uint8_t version, const GaState& s) {
+  for (char c : magic) w.u8(static_cast<std::uint8_t>(c));
+  w.u8(version);
   w.u64(s.ground_key);
   w.u8(static_cast<std::uint8_t>(s.tier));
   w.u8(static_cast<std::uint8_t>(s.phase));
@@ -95,6 +98,38 @@ std::vector<std::uint8_t> encode_state(const GaState& s) {
   w.i64(s.tournaments);
   w.u64(s.next_id);
   w.u32(static_cast<std::uint32_t>(s.population.size()));
+}
+
+// Reads what write_head() wrote; returns the population size, bounded by
+// the input at `min_slot_bytes` per individual.
+Result<std::size_t> read_head(Reader& r, std::span<const std::uint8_t> bytes, const char (&magic)[4],
+                              std::uint8_t version, std::size_t min_slot_bytes, GaState& s) {
+  MG_RETURN_IF_ERROR(r.need(5, "magic"));
+  if (std::memcmp(bytes.data(), magic, 4) != 0) return r.error("bad magic");
+  if (bytes[4] != version) {
+    return r.error("format version " + std::to_string(bytes[4]) + ", expected " + std::to_string(version));
+  }
+  (void)r.uint(5, "magic");
+  constexpr std::uint64_t kAny = ~std::uint64_t{0};
+  MG_READ(s.ground_key, 8, kAny, "ground_key");
+  MG_READ(s.tier, 1, 2, "tier");
+  if (s.tier < 1) return r.error("bad value of tier");
+  MG_READ(s.phase, 1, 1, "phase");
+  MG_READ(s.census_passes, 4, 0x7fffffffu, "census_passes");
+  MG_READ(s.rounds, 8, kAny >> 1, "rounds");
+  MG_READ(s.tournaments, 8, kAny >> 1, "tournaments");
+  MG_READ(s.next_id, 8, kAny, "next_id");
+  std::size_t count = 0;
+  MG_READ(count, 4, 0xffffffffu, "population size");
+  if (count > bytes.size() / min_slot_bytes) return r.error("population size larger than the input");
+  return count;
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> encode_state(const GaState& s) {
+  Writer w;
+  write_head(w, kMagic, kGaStateFormatVersion, s);
   for (const Individual& ind : s.population) {
     w.u64(ind.id);
     w.bytes(proto::encode_genome(ind.genome));
@@ -112,27 +147,12 @@ std::vector<std::uint8_t> encode_state(const GaState& s) {
 
 Result<GaState> decode_state(std::span<const std::uint8_t> bytes) {
   Reader r(bytes);
-  MG_RETURN_IF_ERROR(r.need(5, "magic"));
-  if (std::memcmp(bytes.data(), kMagic, 4) != 0) return Status::corruption("ga state: bad magic");
-  if (bytes[4] != kGaStateFormatVersion) {
-    return Status::corruption("ga state: format version " + std::to_string(bytes[4]) +
-                              ", expected " + std::to_string(kGaStateFormatVersion));
-  }
-  (void)r.uint(5, "magic");
   GaState s;
   constexpr std::uint64_t kAny = ~std::uint64_t{0};
-  MG_READ(s.ground_key, 8, kAny, "ground_key");
-  MG_READ(s.tier, 1, 2, "tier");
-  if (s.tier < 1) return r.error("bad value of tier");
-  MG_READ(s.phase, 1, 1, "phase");
-  MG_READ(s.census_passes, 4, 0x7fffffffu, "census_passes");
-  MG_READ(s.rounds, 8, kAny >> 1, "rounds");
-  MG_READ(s.tournaments, 8, kAny >> 1, "tournaments");
-  MG_READ(s.next_id, 8, kAny, "next_id");
-  std::size_t count = 0;
-  MG_READ(count, 4, 0xffffffffu, "population size");
   // Each individual takes at least 58 bytes: bound the allocation by the input.
-  if (count > bytes.size() / 58) return r.error("population size larger than the input");
+  Result<std::size_t> head = read_head(r, bytes, kMagic, kGaStateFormatVersion, 58, s);
+  if (!head.ok()) return head.status();
+  const std::size_t count = *head;
   s.population.reserve(count);
   for (std::size_t i = 0; i < count; ++i) {
     Individual ind;
@@ -156,6 +176,40 @@ Result<GaState> decode_state(std::span<const std::uint8_t> bytes) {
     MG_READ(ind.lineage.op, 1, static_cast<std::uint64_t>(kOperatorCount - 1), "operator");
     MG_READ(ind.lineage.birth_tournament, 8, kAny, "birth_tournament");
     s.population.push_back(std::move(ind));
+  }
+  if (!r.done()) return r.error("trailing bytes");
+  return s;
+}
+
+std::vector<std::uint8_t> encode_snapshot(const GaState& s) {
+  Writer w;
+  w.reserve(kSnapshotHeaderBytes + s.population.size() * kSnapshotSlotBytes);
+  write_head(w, kSnapshotMagic, kGaSnapshotFormatVersion, s);
+  for (const Individual& ind : s.population) {
+    w.u64(ind.id);
+    w.u8(ind.evaluated ? 1 : 0);
+    w.u8(ind.valid ? 1 : 0);
+    w.f64(ind.fitness);
+    w.i64(ind.evaluated_in);
+  }
+  return w.take();
+}
+
+Result<GaState> decode_snapshot(std::span<const std::uint8_t> bytes) {
+  Reader r(bytes);
+  GaState s;
+  constexpr std::uint64_t kAny = ~std::uint64_t{0};
+  Result<std::size_t> head = read_head(r, bytes, kSnapshotMagic, kGaSnapshotFormatVersion, kSnapshotSlotBytes, s);
+  if (!head.ok()) return head.status();
+  s.population.resize(*head);
+  for (Individual& ind : s.population) {
+    MG_READ(ind.id, 8, kAny, "id");
+    MG_READ(ind.evaluated, 1, 1, "evaluated");
+    MG_READ(ind.valid, 1, 1, "valid");
+    Result<double> f = r.f64("fitness");
+    if (!f.ok()) return f.status();
+    ind.fitness = *f;
+    MG_READ(ind.evaluated_in, 8, kAny, "evaluated_in");
   }
   if (!r.done()) return r.error("trailing bytes");
   return s;

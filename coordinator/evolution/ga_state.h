@@ -66,6 +66,24 @@ struct GaState {
 std::vector<std::uint8_t> encode_state(const GaState& state);
 Result<GaState> decode_state(std::span<const std::uint8_t> bytes);
 
+// The per-step snapshot the store keeps (docs/schema.md, ground_states):
+// the GaState without genomes and lineages, which the store holds once per
+// individual (its individuals table), so a step's snapshot costs 26 bytes
+// per slot instead of a genome each.
+//
+// Layout (little-endian): magic "MGGS", format version u8
+// (kGaSnapshotFormatVersion), ground_key u64, tier u8, phase u8,
+// census_passes u32, rounds i64, tournaments i64, next_id u64, population
+// size u32, then per slot: id u64, evaluated u8, valid u8, fitness (IEEE-754
+// bits) u64, evaluated_in i64.
+//
+// decode_snapshot() returns a GaState whose individuals have empty genomes
+// and default lineages, for the caller to fill in; its errors are those of
+// decode_state() (kCorruption with the byte offset).
+inline constexpr std::uint8_t kGaSnapshotFormatVersion = 1;
+std::vector<std::uint8_t> encode_snapshot(const GaState& state);
+Result<GaState> decode_snapshot(std::span<const std::uint8_t> bytes);
+
 // Digest128 over the population in id order: per individual its id,
 // encoded genome, evaluated and valid flags and the fitness bits.
 Digest128 population_digest(const GaState& state);

@@ -8,13 +8,13 @@ namespace mg::coordinator {
 std::string_view schema_sql() {
   return R"sql(
 PRAGMA application_id = 1296519748;
-PRAGMA user_version = 1;
+PRAGMA user_version = 2;
 
 CREATE TABLE meta (
   key   TEXT PRIMARY KEY,
   value TEXT NOT NULL
 );
-INSERT INTO meta (key, value) VALUES ('schema_version', '1'), ('application', 'morphogrid');
+INSERT INTO meta (key, value) VALUES ('schema_version', '2'), ('application', 'morphogrid');
 
 CREATE TABLE experiments (
   id            INTEGER PRIMARY KEY,
@@ -80,7 +80,7 @@ CREATE TABLE ground_states (
   tournaments   INTEGER NOT NULL,
   next_id       INTEGER NOT NULL,
   state         BLOB NOT NULL,
-  state_digest  TEXT NOT NULL
+  state_digest  TEXT
 );
 
 CREATE TABLE rounds (

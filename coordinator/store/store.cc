@@ -91,6 +91,11 @@ Result<std::unique_ptr<Store>> Store::open(const std::string& path, Mode mode, S
   if (!read_only) {
     MG_RETURN_IF_ERROR(store->db_->exec(sync == Sync::kFull ? "PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL;"
                                                             : "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL;"));
+    // The writer's page cache holds the indices that every step inserts
+    // into (64 MiB), and the WAL is copied back every 8,000 pages (32 MiB)
+    // rather than 1,000, so pages that many steps rewrite are copied once
+    // (docs/performance.md, "Runtime").
+    MG_RETURN_IF_ERROR(store->db_->exec("PRAGMA cache_size = -65536; PRAGMA wal_autocheckpoint = 8000;"));
   }
   MG_RETURN_IF_ERROR(store->db_->exec("PRAGMA foreign_keys = ON;"));
   return store;

@@ -96,16 +96,23 @@ Status Store::insert_individual(std::int64_t ground_id, const Individual& ind, i
   return s.run();
 }
 
-Status Store::write_state(std::int64_t ground_id, std::int64_t step, const GaState& state) {
+// The snapshot only (ga_state.h encode_snapshot): genomes and lineages are
+// in `individuals`, written once at birth. The population digest, which
+// needs every genome, is written with the finishing step only.
+Status Store::write_state(std::int64_t ground_id, std::int64_t step, const GaState& state, bool finished) {
   auto st = db_->prepare(
-      "INSERT OR REPLACE INTO ground_states (ground_id, step, rng_key, census_passes, rounds, tournaments, "
-      "next_id, state, state_digest) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
+      "INSERT INTO ground_states (ground_id, step, rng_key, census_passes, rounds, tournaments, next_id, state, "
+      "state_digest) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9) ON CONFLICT (ground_id) DO UPDATE SET "
+      "step = excluded.step, rng_key = excluded.rng_key, census_passes = excluded.census_passes, "
+      "rounds = excluded.rounds, tournaments = excluded.tournaments, next_id = excluded.next_id, "
+      "state = excluded.state, state_digest = excluded.state_digest");
   MG_RETURN_IF_ERROR(st);
   sqlite::Stmt& s = **st;
-  const std::vector<std::uint8_t> bytes = encode_state(state);
+  const std::vector<std::uint8_t> bytes = encode_snapshot(state);
   s.bind(1, ground_id).bind(2, step).bind(3, state.ground_key).bind(4, state.census_passes);
   s.bind(5, state.rounds).bind(6, state.tournaments).bind(7, state.next_id);
-  s.bind(8, std::span<const std::uint8_t>(bytes)).bind(9, population_digest(state).hex());
+  s.bind(8, std::span<const std::uint8_t>(bytes));
+  if (finished) s.bind(9, population_digest(state).hex()); else s.bind_null(9);
   return s.run();
 }
 
@@ -125,7 +132,7 @@ Status Store::start_ground(const GroundStart& start) {
     for (std::size_t slot = 0; slot < start.state->population.size(); ++slot) {
       MG_RETURN_IF_ERROR(insert_individual(start.ground_id, start.state->population[slot], static_cast<int>(slot), 0));
     }
-    return write_state(start.ground_id, 0, *start.state);
+    return write_state(start.ground_id, 0, *start.state, false);
   });
 }
 
@@ -234,7 +241,7 @@ Status Store::commit_step(const StepRecord& r) {
       }
       MG_RETURN_IF_ERROR(insert_individual(r.ground_id, r.state->population[slot], b.slot, r.step));
     }
-    MG_RETURN_IF_ERROR(write_state(r.ground_id, r.step, *r.state));
+    MG_RETURN_IF_ERROR(write_state(r.ground_id, r.step, *r.state, r.finished));
 
     if (r.finished) {
       auto promo = db_->prepare(

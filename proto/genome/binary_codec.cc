@@ -2,6 +2,7 @@
 
 #include <bit>
 #include <cstddef>
+#include <cstring>
 #include <string>
 #include <utility>
 
@@ -15,23 +16,52 @@ constexpr std::uint8_t kMagic[3] = {'M', 'G', 'G'};
 
 // --- encoding -------------------------------------------------------------------
 
+// The encoder first computes the exact size (encoded_size), allocates the
+// output once, then stores every field at a moving pointer: no per-byte
+// vector growth. The byte layout is the one the decoder reads.
+constexpr std::size_t kNeuronBytes = 1 + 4 * 8;               // kind, bias, frequency, phase, amplitude
+constexpr std::size_t kNeuralLinkBytes = 1 + 2 + 2 + 2 + 8;   // scope, index, neuron, target, weight
+constexpr std::size_t kLinkBytes = 2 + 1 + 6 * 8 + 1 + 1;     // child, face, u..scale, reflect, terminal_only
+constexpr std::size_t kNodeFixedBytes = 3 * 8 + 1 + 3 * 8 + 4;  // size, joint, recursion_limit
+constexpr std::size_t kHeaderBytes = sizeof kMagic + 1;
+
+std::size_t subnetwork_size(const Subnetwork& net) {
+  return 2 + net.neurons.size() * kNeuronBytes + 2 + net.links.size() * kNeuralLinkBytes;
+}
+
+std::size_t encoded_size(const Genome& genome) {
+  std::size_t n = kHeaderBytes + 2;
+  for (const Node& node : genome.nodes) {
+    n += kNodeFixedBytes + 2 + node.links.size() * kLinkBytes + subnetwork_size(node.brain);
+  }
+  return n + subnetwork_size(genome.global);
+}
+
 class Writer {
  public:
-  void u8(std::uint8_t v) { out_.push_back(v); }
-  void u16(std::uint16_t v) { uint(v, 2); }
-  void i32(std::int32_t v) { uint(static_cast<std::uint32_t>(v), 4); }
-  void f64(double v) { uint(std::bit_cast<std::uint64_t>(v), 8); }
+  explicit Writer(std::uint8_t* out) : p_(out) {}
+  void u8(std::uint8_t v) { *p_++ = v; }
+  void u16(std::uint16_t v) { store(v); }
+  void i32(std::int32_t v) { store(static_cast<std::uint32_t>(v)); }
+  void f64(double v) { store(std::bit_cast<std::uint64_t>(v)); }
   void count(std::size_t n) {
     MG_ASSERT(n <= kMaxWireCount, "encode_genome: a count exceeds kMaxWireCount");
     u16(static_cast<std::uint16_t>(n));
   }
-  std::vector<std::uint8_t> take() { return std::move(out_); }
+  const std::uint8_t* position() const { return p_; }
 
  private:
-  void uint(std::uint64_t v, int bytes) {
-    for (int i = 0; i < bytes; ++i) out_.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  // Little-endian whatever the host: a plain copy on little-endian hosts.
+  template <typename U>
+  void store(U v) {
+    if constexpr (std::endian::native == std::endian::little) {
+      std::memcpy(p_, &v, sizeof v);
+    } else {
+      for (std::size_t i = 0; i < sizeof v; ++i) p_[i] = static_cast<std::uint8_t>(v >> (8 * i));
+    }
+    p_ += sizeof v;
   }
-  std::vector<std::uint8_t> out_;
+  std::uint8_t* p_;
 };
 
 void write_subnetwork(Writer& w, const Subnetwork& net) {
@@ -219,13 +249,15 @@ void read_node(Reader& r, const std::string& path, Node& n) {
 }  // namespace
 
 std::vector<std::uint8_t> encode_genome(const Genome& genome) {
-  Writer w;
+  std::vector<std::uint8_t> out(encoded_size(genome));
+  Writer w(out.data());
   for (std::uint8_t c : kMagic) w.u8(c);
   w.u8(kGenomeFormatVersion);
   w.count(genome.nodes.size());
   for (const Node& n : genome.nodes) write_node(w, n);
   write_subnetwork(w, genome.global);
-  return w.take();
+  MG_ASSERT(w.position() == out.data() + out.size(), "encode_genome: size and layout disagree");
+  return out;
 }
 
 Result<Genome> decode_genome(std::span<const std::uint8_t> bytes) {

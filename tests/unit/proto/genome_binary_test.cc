@@ -84,6 +84,68 @@ TEST(GenomeBinary, RoundTripsRandomGenomesExactly) {
   }
 }
 
+// The layout of docs/genome.md, one field at a time: what the encoder's
+// single-allocation writer must reproduce byte for byte.
+class ReferenceWriter {
+ public:
+  void u8(std::uint8_t v) { out.push_back(v); }
+  void u16(std::uint16_t v) { put(v, 2); }
+  void i32(std::int32_t v) { put(static_cast<std::uint32_t>(v), 4); }
+  void f64(double v) { put(std::bit_cast<std::uint64_t>(v), 8); }
+  void net(const Subnetwork& n) {
+    u16(static_cast<std::uint16_t>(n.neurons.size()));
+    for (const Neuron& x : n.neurons) {
+      u8(static_cast<std::uint8_t>(x.kind));
+      f64(x.bias), f64(x.frequency), f64(x.phase), f64(x.amplitude);
+    }
+    u16(static_cast<std::uint16_t>(n.links.size()));
+    for (const NeuralLink& l : n.links) {
+      u8(static_cast<std::uint8_t>(l.source.scope));
+      u16(l.source.index), u16(l.source.neuron), u16(l.target), f64(l.weight);
+    }
+  }
+  Bytes genome(const Genome& g) {
+    out = {'M', 'G', 'G', kGenomeFormatVersion};
+    u16(static_cast<std::uint16_t>(g.nodes.size()));
+    for (const Node& n : g.nodes) {
+      for (double s : n.size) f64(s);
+      u8(static_cast<std::uint8_t>(n.joint.axis));
+      f64(n.joint.limit_lo), f64(n.joint.limit_hi), f64(n.joint.strength);
+      i32(n.recursion_limit);
+      u16(static_cast<std::uint16_t>(n.links.size()));
+      for (const Link& l : n.links) {
+        u16(l.child);
+        u8(static_cast<std::uint8_t>(l.face));
+        f64(l.u), f64(l.v), f64(l.roll), f64(l.pitch), f64(l.yaw), f64(l.scale);
+        u8(l.reflect ? 1 : 0), u8(l.terminal_only ? 1 : 0);
+      }
+      net(n.brain);
+    }
+    net(g.global);
+    return out;
+  }
+  Bytes out;
+
+ private:
+  void put(std::uint64_t v, int bytes) {
+    for (int i = 0; i < bytes; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  }
+};
+
+TEST(GenomeBinary, EncoderMatchesAFieldByFieldReference) {
+  Rng rng(Rng::derive(11, "binary-reference"));
+  ReferenceWriter ref;
+  for (int i = 0; i < 500; ++i) {
+    Genome g = random_genome(rng);
+    // Arbitrary bit patterns and extreme integers too, not only legal values.
+    g.nodes[0].recursion_limit = i % 2 == 0 ? -1 : std::numeric_limits<std::int32_t>::max();
+    g.nodes[0].joint.limit_lo = std::bit_cast<double>(rng.next_u64());
+    if (!g.nodes[0].brain.links.empty()) g.nodes[0].brain.links[0].source.index = 0xFFFF;
+    ASSERT_EQ(encode_genome(g), ref.genome(g)) << "genome " << i;
+  }
+  ASSERT_EQ(encode_genome(Genome{}), ref.genome(Genome{}));
+}
+
 TEST(GenomeBinary, RoundTripsEveryDoubleBitPattern) {
   Genome g = small_genome();
   const double values[] = {-0.0, std::numeric_limits<double>::quiet_NaN(),

@@ -1,3 +1,4 @@
 # Store tests; they include sqlite3.h themselves to damage databases on purpose.
 find_package(SQLite3 REQUIRED)
 mg_add_test(store_test SOURCES store_test.cc DEPS mg_coordinator SQLite::SQLite3 LABELS unit)
+mg_add_test(ga_snapshot_test SOURCES snapshot_test.cc DEPS mg_coordinator LABELS unit)

@@ -135,7 +135,7 @@ TEST(Store, RefusesAnotherSchemaVersion) {
     auto s = Store::open(path, mode);
     ASSERT_FALSE(s.ok());
     EXPECT_EQ(s.status().code(), Status::Code::kInvalidArgument);
-    EXPECT_NE(s.status().message().find("schema version 7; this build of morphogrid reads version 1"),
+    EXPECT_NE(s.status().message().find("schema version 7; this build of morphogrid reads version 2"),
               std::string::npos)
         << s.status().message();
   }
@@ -203,6 +203,63 @@ TEST(Store, CommittedStepsReadBackExactly) {
     EXPECT_EQ(*g, ind.genome);
   }
   EXPECT_EQ(f.rows("workers"), 1);
+}
+
+// A query's single value by plain SQL (NULL reads as "NULL").
+std::string sql_value(const std::string& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr), SQLITE_OK) << sql;
+  std::string v = "(no row)";
+  if (sqlite3_step(st) == SQLITE_ROW) {
+    const auto* text = sqlite3_column_text(st, 0);
+    v = text != nullptr ? reinterpret_cast<const char*>(text) : "NULL";
+  }
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  return v;
+}
+
+TEST(Store, StepSnapshotsHoldIdsNotGenomes) {
+  Fixture f;
+  f.setup(2);
+  const std::string where = " FROM ground_states WHERE ground_id = " + std::to_string(f.ground_id);
+  // 47 bytes of counters, 26 per slot: the genomes are in `individuals` only.
+  EXPECT_EQ(sql_value(f.path, "SELECT length(state)" + where),
+            std::to_string(47 + 26 * f.ground->state().population.size()));
+  EXPECT_EQ(sql_value(f.path, "SELECT state_digest" + where), "NULL");
+  while (!f.ground->finished()) {
+    const std::int64_t next = f.ground->state().census_passes + f.ground->state().rounds + 1;
+    ASSERT_TRUE(f.step(next, "w").is_ok());
+  }
+  // The finishing step records the final population's digest.
+  EXPECT_EQ(sql_value(f.path, "SELECT state_digest" + where), population_digest(f.ground->state()).hex());
+  auto stored = f.store->ground_state(f.ground_id);
+  ASSERT_TRUE(stored.ok()) << stored.status().message();
+  EXPECT_EQ((*stored)->state, f.ground->state());
+}
+
+TEST(Store, AStateWhoseIndividualIsMissingIsCorrupt) {
+  Fixture f;
+  f.setup(2);
+  const Individual& member = f.ground->state().population[4];
+  f.store.reset();
+  raw_sql(f.path, "UPDATE individuals SET genome = x'4d4747' WHERE ground_id = " + std::to_string(f.ground_id) +
+                      " AND individual = " + std::to_string(member.id));
+  auto s = Store::open(f.path, Store::Mode::kReadOnly);
+  ASSERT_TRUE(s.ok());
+  auto bad_genome = (*s)->ground_state(f.ground_id);
+  ASSERT_FALSE(bad_genome.ok());
+  EXPECT_EQ(bad_genome.status().code(), Status::Code::kCorruption);
+  EXPECT_NE(bad_genome.status().message().find("genome: "), std::string::npos) << bad_genome.status().message();
+  raw_sql(f.path, "PRAGMA foreign_keys = OFF; DELETE FROM individuals WHERE ground_id = " +
+                      std::to_string(f.ground_id) + " AND individual = " + std::to_string(member.id));
+  auto missing = (*s)->ground_state(f.ground_id);
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.status().message(), "ground_states row " + std::to_string(f.ground_id) +
+                                            ": state: slot 4 holds individual " + std::to_string(member.id) +
+                                            ", which individuals lacks");
 }
 
 TEST(Store, AFailedWriteLeavesTheDatabaseUnchanged) {
