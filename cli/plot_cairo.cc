@@ -1,0 +1,247 @@
+#include "cli/plot_cairo.h"
+
+#include <cairo-svg.h>
+#include <cairo.h>
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include "cli/plot_panel.h"
+
+namespace mg::cli {
+namespace {
+
+using coordinator::FitnessFigure;
+
+constexpr double kMargin = 16.0;
+constexpr int kPanelWidth = 470;
+constexpr int kPanelHeight = 340;
+constexpr double kMinPanelWidth = 220.0;
+constexpr double kMinPanelHeight = 160.0;
+
+int columns_for(int panels) {
+  if (panels <= 1) return 1;
+  if (panels == 2 || panels == 4) return 2;
+  if (panels <= 9) return 3;
+  return 4;
+}
+
+struct Cell {
+  double x, y, w, h;
+};
+
+// The panels' boxes: a grid below the header, filled row by row.
+std::vector<Cell> layout(int panels, const PlotSize& size) {
+  const int cols = columns_for(panels);
+  const int rows = (panels + cols - 1) / cols;
+  const double cw = (size.width - 2.0 * kMargin) / cols;
+  const double ch = (size.height - kHeaderHeight - kMargin) / std::max(rows, 1);
+  std::vector<Cell> cells;
+  for (int i = 0; i < panels; ++i) {
+    cells.push_back({kMargin + (i % cols) * cw, kHeaderHeight + (i / cols) * ch, cw, ch});
+  }
+  return cells;
+}
+
+Status check_size(const PlotSize& size, int panels) {
+  for (const auto& [name, value] : {std::pair<const char*, int>{"width", size.width}, {"height", size.height}}) {
+    if (value < kMinPlotSide || value > kMaxPlotSide) {
+      return Status::invalid_argument(std::string("--") + name + ": must be in [" + std::to_string(kMinPlotSide) +
+                                      ", " + std::to_string(kMaxPlotSide) + "] px, got " + std::to_string(value));
+    }
+  }
+  const Cell c = layout(panels, size).front();
+  if (c.w < kMinPanelWidth || c.h < kMinPanelHeight) {
+    return Status::invalid_argument("--width/--height: " + std::to_string(size.width) + "x" +
+                                    std::to_string(size.height) + " px is too small for " + std::to_string(panels) +
+                                    " panels (each needs at least 220x160 px)");
+  }
+  return Status::ok();
+}
+
+Status cairo_error(const std::string& what, cairo_status_t s) {
+  return Status::internal(what + ": cairo: " + cairo_status_to_string(s));
+}
+
+struct SurfaceCloser {
+  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
+};
+struct ContextCloser {
+  void operator()(cairo_t* c) const { cairo_destroy(c); }
+};
+using SurfacePtr = std::unique_ptr<cairo_surface_t, SurfaceCloser>;
+using ContextPtr = std::unique_ptr<cairo_t, ContextCloser>;
+
+void draw_panel_at(cairo_t* cr, const FitnessFigure& figure, std::size_t i, const Cell& cell) {
+  const auto& panel = figure.panels[i];
+  const auto y = shared_y_ticks(figure, std::string(coordinator::fitness_unit(panel.task)));
+  draw_fitness_panel(cr, panel, y, cell.w, cell.h);
+}
+
+Status write_png(const FitnessFigure& figure, const std::string& path, const PlotSize& size) {
+  SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, size.width, size.height));
+  ContextPtr cr(cairo_create(surface.get()));
+  draw_figure_header(cr.get(), figure, size.width, size.height);
+  const auto cells = layout(static_cast<int>(figure.panels.size()), size);
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    cairo_save(cr.get());
+    cairo_translate(cr.get(), cells[i].x, cells[i].y);
+    draw_panel_at(cr.get(), figure, i, cells[i]);
+    cairo_restore(cr.get());
+  }
+  if (cairo_status(cr.get()) != CAIRO_STATUS_SUCCESS) return cairo_error(path, cairo_status(cr.get()));
+  cairo_surface_flush(surface.get());
+  const cairo_status_t s = cairo_surface_write_to_png(surface.get(), path.c_str());
+  if (s == CAIRO_STATUS_WRITE_ERROR || s == CAIRO_STATUS_FILE_NOT_FOUND) {
+    return Status::io_error(path + ": cannot write the PNG file (" + cairo_status_to_string(s) + ")");
+  }
+  if (s != CAIRO_STATUS_SUCCESS) return cairo_error(path, s);
+  return Status::ok();
+}
+
+cairo_status_t append_to_string(void* closure, const unsigned char* data, unsigned int length) {
+  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
+  return CAIRO_STATUS_SUCCESS;
+}
+
+// Renders one part into its own SVG document, returned as text.
+template <typename Draw>
+Result<std::string> render_svg_part(double width, double height, const Draw& draw) {
+  std::string svg;
+  {
+    SurfacePtr surface(cairo_svg_surface_create_for_stream(append_to_string, &svg, width, height));
+    ContextPtr cr(cairo_create(surface.get()));
+    draw(cr.get());
+    if (cairo_status(cr.get()) != CAIRO_STATUS_SUCCESS) return cairo_error("SVG", cairo_status(cr.get()));
+    cr.reset();
+    cairo_surface_finish(surface.get());
+    const cairo_status_t s = cairo_surface_status(surface.get());
+    if (s != CAIRO_STATUS_SUCCESS) return cairo_error("SVG", s);
+  }
+  return svg;
+}
+
+void replace_all(std::string& s, std::string_view from, std::string_view to) {
+  for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) {
+    s.replace(at, from.size(), to);
+  }
+}
+
+// The children of a cairo SVG document's root element, every id in it
+// (glyphs, clip paths, surfaces) and every reference to one prefixed so
+// that several parts can live in one document.
+Result<std::string> svg_body(const std::string& svg, const std::string& prefix) {
+  const std::size_t root = svg.find("<svg");
+  const std::size_t open_end = root == std::string::npos ? root : svg.find('>', root);
+  const std::size_t close = svg.rfind("</svg>");
+  if (open_end == std::string::npos || close == std::string::npos || close < open_end) {
+    return Status::internal("cairo wrote an SVG document without a root element");
+  }
+  std::string body = svg.substr(open_end + 1, close - open_end - 1);
+  replace_all(body, "id=\"", "id=\"" + prefix);
+  replace_all(body, "href=\"#", "href=\"#" + prefix);
+  replace_all(body, "url(#", "url(#" + prefix);
+  return body;
+}
+
+std::string xml_escape(std::string_view text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+Status write_svg(const FitnessFigure& figure, const std::string& path, const PlotSize& size) {
+  const double w = size.width;
+  const double h = size.height;
+  std::string doc = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  doc += "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" version=\"1.1\" ";
+  doc += "width=\"" + std::to_string(size.width) + "px\" height=\"" + std::to_string(size.height) + "px\" ";
+  doc += "viewBox=\"0 0 " + std::to_string(size.width) + " " + std::to_string(size.height) + "\">\n";
+  doc += "<title>" + xml_escape(figure.experiment_name) + " (experiment " + std::to_string(figure.experiment_id) +
+         "): fitness against tournaments</title>\n";
+
+  auto header = render_svg_part(w, h, [&](cairo_t* cr) { draw_figure_header(cr, figure, w, h); });
+  MG_RETURN_IF_ERROR(header);
+  auto header_body = svg_body(*header, "header-");
+  MG_RETURN_IF_ERROR(header_body);
+  doc += "<g id=\"figure-header\">" + *header_body + "</g>\n";
+
+  const auto cells = layout(static_cast<int>(figure.panels.size()), size);
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const Cell& c = cells[i];
+    auto part = render_svg_part(c.w, c.h, [&](cairo_t* cr) { draw_panel_at(cr, figure, i, c); });
+    MG_RETURN_IF_ERROR(part);
+    const std::string id = "panel-" + std::to_string(i + 1);
+    auto body = svg_body(*part, id + "-");
+    MG_RETURN_IF_ERROR(body);
+    char translate[96];
+    std::snprintf(translate, sizeof translate, "translate(%.2f %.2f)", c.x, c.y);
+    doc += "<g class=\"panel\" id=\"" + id + "\" transform=\"" + translate + "\">\n<title>" +
+           xml_escape(panel_heading(figure.panels[i])) + "</title>" + *body + "</g>\n";
+  }
+  doc += "</svg>\n";
+
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) return Status::io_error(path + ": cannot open for writing");
+  out << doc;
+  out.close();
+  if (!out) return Status::io_error(path + ": write failed");
+  return Status::ok();
+}
+
+}  // namespace
+
+Result<PlotFormat> plot_format(const std::string& out_path) {
+  const std::size_t dot = out_path.rfind('.');
+  const std::size_t slash = out_path.rfind('/');
+  std::string ext;
+  if (dot != std::string::npos && (slash == std::string::npos || dot > slash)) ext = out_path.substr(dot);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == ".svg") return PlotFormat::kSvg;
+  if (ext == ".png") return PlotFormat::kPng;
+  return Status::invalid_argument("--out: \"" + out_path + "\" must end in .svg or .png" +
+                                  (ext.empty() ? std::string(" (it has no extension)") : ", not " + ext));
+}
+
+PlotSize default_plot_size(int panels) {
+  const int n = std::max(panels, 1);
+  const int cols = columns_for(n);
+  const int rows = (n + cols - 1) / cols;
+  return {static_cast<int>(2.0 * kMargin) + cols * kPanelWidth,
+          static_cast<int>(kHeaderHeight + kMargin) + rows * kPanelHeight};
+}
+
+Status draw_fitness_figure(const FitnessFigure& figure, const std::string& out_path, PlotSize size) {
+  MG_ASSERT(figure.grouping != coordinator::PlotGrouping::kAuto, "draw_fitness_figure: unresolved grouping");
+  auto format = plot_format(out_path);
+  MG_RETURN_IF_ERROR(format);
+  if (figure.panels.empty()) return Status::invalid_argument("the figure has no panels");
+  const int panels = static_cast<int>(figure.panels.size());
+  const PlotSize chosen = default_plot_size(panels);
+  if (size.width == 0) size.width = chosen.width;
+  if (size.height == 0) size.height = chosen.height;
+  MG_RETURN_IF_ERROR(check_size(size, panels));
+  return *format == PlotFormat::kSvg ? write_svg(figure, out_path, size) : write_png(figure, out_path, size);
+}
+
+Status write_fitness_plot(const coordinator::Store& store, std::optional<std::int64_t> experiment,
+                          const std::string& out_path, coordinator::PlotGrouping by, PlotSize size) {
+  MG_RETURN_IF_ERROR(plot_format(out_path));
+  auto figure = coordinator::load_fitness_figure(store, experiment, by);
+  MG_RETURN_IF_ERROR(figure);
+  return draw_fitness_figure(*figure, out_path, size);
+}
+
+}  // namespace mg::cli

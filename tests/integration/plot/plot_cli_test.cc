@@ -1,0 +1,193 @@
+// `morphogrid plot` end to end on a miniature two-tier study
+// (study_small.toml: two walking replicas, two vision settings with three
+// replicas each, run once per test process with `morphogrid run`): SVG and
+// PNG figures with one panel per setting, the requested PNG size, exit
+// status 2 for bad input, and the database untouched by plotting. The
+// figures are kept as test artifacts (fitness.svg, fitness.png,
+// fitness_by_ground.svg) in $MG_ARTIFACT_DIR, else <build>/test-artifacts.
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "tests/integration/cli/cli_test_util.h"
+#include "tests/integration/plot/xml_check.h"
+
+namespace mg::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string artifact_dir() {
+  const char* env = std::getenv("MG_ARTIFACT_DIR");
+  const std::string dir = env != nullptr && *env != '\0' ? env : std::string(MG_BINARY_DIR) + "/test-artifacts";
+  fs::create_directories(dir);
+  return dir;
+}
+
+int count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
+  return n;
+}
+
+std::uint32_t be32(const std::string& s, std::size_t at) {
+  return (static_cast<std::uint32_t>(static_cast<unsigned char>(s[at])) << 24) |
+         (static_cast<std::uint32_t>(static_cast<unsigned char>(s[at + 1])) << 16) |
+         (static_cast<std::uint32_t>(static_cast<unsigned char>(s[at + 2])) << 8) |
+         static_cast<std::uint32_t>(static_cast<unsigned char>(s[at + 3]));
+}
+
+class PlotCli : public ::testing::Test {
+ protected:
+  // One study run per test process.
+  static void SetUpTestSuite() {
+    dir_ = new std::string(make_temp_dir());
+    db_ = new std::string(*dir_ + "/study.db");
+    const std::string topology = std::string(MG_SOURCE_DIR) + "/tests/integration/plot/study_small.toml";
+    // In this process when `run` has --workers (0: no worker processes).
+    const bool has_workers = run_cli("run --help").out.find("--workers") != std::string::npos;
+    const CommandResult r =
+        run_cli("run " + topology + " --db " + *db_ + " --quiet" + (has_workers ? " --workers 0" : ""));
+    run_status_ = r.exit_status;
+    run_err_ = new std::string(r.err + r.out);
+  }
+  static void TearDownTestSuite() {
+    std::error_code ec;
+    fs::remove_all(*dir_, ec);
+    delete dir_;
+    delete db_;
+    delete run_err_;
+  }
+  void SetUp() override { ASSERT_EQ(run_status_, 0) << "morphogrid run failed:\n" << *run_err_; }
+
+  static std::string* dir_;
+  static std::string* db_;
+  static std::string* run_err_;
+  static int run_status_;
+};
+std::string* PlotCli::dir_ = nullptr;
+std::string* PlotCli::db_ = nullptr;
+std::string* PlotCli::run_err_ = nullptr;
+int PlotCli::run_status_ = -1;
+
+TEST_F(PlotCli, SvgHasOnePanelPerVisionSettingAndIsWellFormed) {
+  const std::string out = artifact_dir() + "/fitness.svg";
+  const CommandResult r = run_cli("plot --db " + *db_ + " --out " + out);
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_NE(r.out.find("2 panels by vision"), std::string::npos) << r.out;
+  const std::string svg = slurp(out);
+  EXPECT_EQ(xml_problem(svg), "");
+  EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
+  EXPECT_EQ(count(svg, "<g class=\"panel\""), 2);
+  EXPECT_EQ(count(svg, "id=\"panel-1\""), 1);
+  EXPECT_EQ(count(svg, "id=\"panel-2\""), 1);
+  // Titles name the settings (in stored order) and count the runs.
+  EXPECT_NE(svg.find("<title>alpha + signed distance \u00b7 3 runs</title>"), std::string::npos);
+  EXPECT_NE(svg.find("<title>alpha + beta \u00b7 3 runs</title>"), std::string::npos);
+  // Something is drawn in every panel (cairo paths).
+  const std::size_t second = svg.find("id=\"panel-2\"");
+  EXPECT_GT(count(svg.substr(0, second), "<path"), 10);
+  EXPECT_GT(count(svg.substr(second), "<path"), 10);
+}
+
+TEST_F(PlotCli, ByGroundHasOnePanelPerGroundName) {
+  const std::string out = artifact_dir() + "/fitness_by_ground.svg";
+  const CommandResult r = run_cli("plot --db " + *db_ + " --experiment 1 --by ground --out " + out);
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const std::string svg = slurp(out);
+  EXPECT_EQ(xml_problem(svg), "");
+  EXPECT_EQ(count(svg, "<g class=\"panel\""), 3);
+  EXPECT_NE(svg.find("<title>walk (tier 1, walk) \u00b7 2 runs</title>"), std::string::npos);
+  EXPECT_NE(svg.find("<title>dist-alpha (tier 2, light) \u00b7 3 runs</title>"), std::string::npos);
+}
+
+TEST_F(PlotCli, PngHasTheSignatureAndTheRequestedSize) {
+  const std::string out = artifact_dir() + "/fitness.png";
+  const CommandResult r = run_cli("plot --db " + *db_ + " --out " + out);
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex("(\\d+)x(\\d+) px"))) << r.out;
+  const std::string png = slurp(out);
+  ASSERT_GT(png.size(), 24u);
+  EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_EQ(png.substr(12, 4), "IHDR");
+  EXPECT_EQ(be32(png, 16), std::stoul(m[1].str()));
+  EXPECT_EQ(be32(png, 20), std::stoul(m[2].str()));
+
+  const std::string sized = *dir_ + "/sized.PNG";
+  const CommandResult s = run_cli("plot --db " + *db_ + " --out " + sized + " --width 1200 --height 500");
+  ASSERT_EQ(s.exit_status, 0) << s.err;
+  const std::string png2 = slurp(sized);
+  ASSERT_GT(png2.size(), 24u);
+  EXPECT_EQ(png2.substr(1, 3), "PNG");
+  EXPECT_EQ(be32(png2, 16), 1200u);
+  EXPECT_EQ(be32(png2, 20), 500u);
+}
+
+TEST_F(PlotCli, BadInputExitsTwoNamingIt) {
+  const CommandResult ext = run_cli("plot --db " + *db_ + " --out " + *dir_ + "/fitness.pdf");
+  EXPECT_EQ(ext.exit_status, 2);
+  EXPECT_NE(ext.err.find(".pdf"), std::string::npos) << ext.err;
+  EXPECT_FALSE(fs::exists(*dir_ + "/fitness.pdf"));
+  const CommandResult none = run_cli("plot --db " + *db_ + " --out " + *dir_ + "/fitness");
+  EXPECT_EQ(none.exit_status, 2);
+  const CommandResult unknown = run_cli("plot --db " + *db_ + " --experiment 99 --out " + *dir_ + "/x.svg");
+  EXPECT_EQ(unknown.exit_status, 2);
+  EXPECT_NE(unknown.err.find("99"), std::string::npos) << unknown.err;
+  EXPECT_FALSE(fs::exists(*dir_ + "/x.svg"));
+  const CommandResult missing = run_cli("plot --db " + *dir_ + "/no-such.db --out " + *dir_ + "/x.svg");
+  EXPECT_EQ(missing.exit_status, 2);
+  EXPECT_NE(missing.err.find("no-such.db"), std::string::npos) << missing.err;
+  EXPECT_FALSE(fs::exists(*dir_ + "/no-such.db"));
+  write_file(*dir_ + "/not-a.db", "this is not a database\n");
+  const CommandResult garbage = run_cli("plot --db " + *dir_ + "/not-a.db --out " + *dir_ + "/x.svg");
+  EXPECT_EQ(garbage.exit_status, 2) << garbage.err;
+  const CommandResult by = run_cli("plot --db " + *db_ + " --by tier --out " + *dir_ + "/x.svg");
+  EXPECT_EQ(by.exit_status, 2);
+  const CommandResult small = run_cli("plot --db " + *db_ + " --width 200 --height 200 --out " + *dir_ + "/x.svg");
+  EXPECT_EQ(small.exit_status, 2);
+  EXPECT_NE(small.err.find("too small"), std::string::npos) << small.err;
+}
+
+TEST_F(PlotCli, PlottingLeavesTheDatabaseUnchanged) {
+  // The main file and the write-ahead log (the -shm index is shared memory
+  // that SQLite readers may touch by design).
+  const std::string wal = *db_ + "-wal";
+  const std::string before = slurp(*db_);
+  const std::string wal_before = fs::exists(wal) ? slurp(wal) : "";
+  const auto mtime = fs::last_write_time(*db_);
+  ASSERT_FALSE(before.empty());
+  for (const char* out : {"/a.svg", "/a.png"}) {
+    const CommandResult r = run_cli("plot --db " + *db_ + " --out " + *dir_ + out);
+    ASSERT_EQ(r.exit_status, 0) << r.err;
+  }
+  EXPECT_TRUE(slurp(*db_) == before);
+  EXPECT_TRUE((fs::exists(wal) ? slurp(wal) : "") == wal_before);
+  EXPECT_EQ(fs::last_write_time(*db_), mtime);
+}
+
+TEST(XmlCheck, AcceptsWellFormedAndRejectsBrokenDocuments) {
+  EXPECT_EQ(xml_problem("<?xml version=\"1.0\"?>\n<svg a=\"1\"><g><path d='M0 0'/></g>&amp;<!-- c --></svg>\n"), "");
+  EXPECT_NE(xml_problem("<svg><g></svg>"), "");
+  EXPECT_NE(xml_problem("<svg a=1></svg>"), "");
+  EXPECT_NE(xml_problem("<svg>&nope;</svg>"), "");
+  EXPECT_NE(xml_problem("<svg></svg><svg></svg>"), "");
+  EXPECT_NE(xml_problem("<svg><g>"), "");
+  EXPECT_NE(xml_problem(""), "");
+}
+
+}  // namespace
+}  // namespace mg::testing
