@@ -119,14 +119,17 @@ std::vector<std::optional<double>> envelope_means(const Envelope& e) {
   return out;
 }
 
-void stroke_run(cairo_t* cr, const Frame& f, const FitnessRun& run, FitnessMeasure m) {
+// A run's own line; fainter the more runs share the panel, so that the
+// envelope and the mean stay readable with a study's hundred runs.
+void stroke_run(cairo_t* cr, const Frame& f, const FitnessRun& run, FitnessMeasure m, std::size_t runs) {
   std::vector<std::int64_t> t;
   std::vector<std::optional<double>> v;
   for (const auto& p : run.points) {
     t.push_back(p.tournaments);
-    v.push_back(m == FitnessMeasure::kBest ? p.best : p.mean);
+    v.push_back(coordinator::stored_value(p, m));
   }
-  stroke_series(cr, f, t, v, colour_of(m), 0.45, 0.8);
+  const double alpha = std::clamp(0.9 / std::sqrt(static_cast<double>(std::max<std::size_t>(runs, 1))), 0.08, 0.5);
+  stroke_series(cr, f, t, v, colour_of(m), alpha, 0.8);
 }
 
 void draw_axes(cairo_t* cr, const Frame& f, const AxisTicks& x, const AxisTicks& y, const std::string& y_label) {
@@ -192,7 +195,8 @@ void draw_legend(cairo_t* cr, const Frame& f, const FitnessPanel& panel) {
     for (const FitnessRun& run : panel.runs) {
       for (const auto& p : run.points) {
         const double x = f.px(static_cast<double>(p.tournaments));
-        for (const auto& v : {p.best, p.mean}) {
+        for (const auto& v : {coordinator::stored_value(p, FitnessMeasure::kBest),
+                              coordinator::stored_value(p, FitnessMeasure::kMean)}) {
           if (!v) continue;
           const double y = f.py(*v);
           if (x >= corners[c][0] && x <= corners[c][0] + w && y >= corners[c][1] && y <= corners[c][1] + h) {
@@ -282,7 +286,7 @@ void draw_fitness_panel(cairo_t* cr, const FitnessPanel& panel, const AxisTicks&
                                        coordinator::envelope(panel.runs, measures[1])};
   for (std::size_t i = 0; i < measures.size(); ++i) fill_band(cr, f, envelopes[i], colour_of(measures[i]));
   for (FitnessMeasure m : measures) {
-    for (const FitnessRun& run : panel.runs) stroke_run(cr, f, run, m);
+    for (const FitnessRun& run : panel.runs) stroke_run(cr, f, run, m, panel.runs.size());
   }
   for (std::size_t i = 0; i < measures.size(); ++i) {
     stroke_series(cr, f, envelopes[i].tournaments, envelope_means(envelopes[i]), colour_of(measures[i]), 1.0, 2.4);

@@ -1,15 +1,12 @@
 #include "coordinator/figures/fitness_series.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <utility>
 
 namespace mg::coordinator {
 namespace {
-
-std::optional<double> measure_of(const CurvePoint& p, FitnessMeasure m) {
-  return m == FitnessMeasure::kBest ? p.best : p.mean;
-}
 
 std::string_view vision_word(std::string_view name) {
   if (name == "svd") return "signed distance";
@@ -93,13 +90,19 @@ Result<std::vector<FitnessPanel>> group_grounds(const std::vector<GroundRow>& gr
   return panels;
 }
 
+std::optional<double> stored_value(const CurvePoint& p, FitnessMeasure measure) {
+  const std::optional<double>& v = measure == FitnessMeasure::kBest ? p.best : p.mean;
+  if (!v || !std::isfinite(*v)) return std::nullopt;
+  return v;
+}
+
 std::optional<double> value_at(const FitnessRun& run, FitnessMeasure measure, std::int64_t t) {
   const auto& pts = run.points;
   if (pts.empty() || t < pts.front().tournaments || t > pts.back().tournaments) return std::nullopt;
   // The last point with tournaments <= t.
   auto after = std::upper_bound(pts.begin(), pts.end(), t,
                                 [](std::int64_t v, const CurvePoint& p) { return v < p.tournaments; });
-  return measure_of(*(after - 1), measure);
+  return stored_value(*(after - 1), measure);
 }
 
 std::vector<std::int64_t> common_grid(const std::vector<FitnessRun>& runs) {
@@ -155,8 +158,8 @@ std::optional<ValueRange> value_range(const std::vector<FitnessPanel>& panels, s
     if (fitness_unit(panel.task) != unit) continue;
     for (const FitnessRun& r : panel.runs) {
       for (const CurvePoint& p : r.points) {
-        take(p.best);
-        take(p.mean);
+        take(stored_value(p, FitnessMeasure::kBest));
+        take(stored_value(p, FitnessMeasure::kMean));
       }
     }
   }

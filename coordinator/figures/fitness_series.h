@@ -19,7 +19,8 @@
 // point at or before t, for t from its first to its last stored point;
 // outside that range (a ground still running, or not started) it has no
 // value and takes no part in the envelope and mean at t. A point whose
-// population had no valid individual has no value either.
+// population had no valid individual has no value either, nor has a stored
+// value that is not finite (so a damaged row cannot break a figure).
 #pragma once
 
 #include <cstdint>
@@ -74,6 +75,9 @@ std::string vision_title(std::string_view vision);
 
 // The task's fitness unit: walk and jump "m", light "m/s", else "".
 std::string_view fitness_unit(std::string_view task);
+
+// A stored point's value of one measure: empty when absent or not finite.
+std::optional<double> stored_value(const CurvePoint& p, FitnessMeasure measure);
 
 // One run's value at tournament count t, step-wise (see the top).
 std::optional<double> value_at(const FitnessRun& run, FitnessMeasure measure, std::int64_t t);

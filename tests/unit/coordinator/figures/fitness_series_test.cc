@@ -2,6 +2,9 @@
 // envelope and mean over runs, on hand-made grounds and curves.
 #include "coordinator/figures/fitness_series.h"
 
+#include <cmath>
+#include <limits>
+
 #include <gtest/gtest.h>
 
 namespace mg::coordinator {
@@ -158,6 +161,21 @@ TEST(FitnessSeries, EnvelopeWithoutAnyValueHasNoRuns) {
   EXPECT_EQ(e.tournaments, (std::vector<std::int64_t>{0}));
   EXPECT_EQ(e.runs, (std::vector<int>{0}));
   EXPECT_TRUE(envelope({}, FitnessMeasure::kMean).tournaments.empty());
+}
+
+TEST(FitnessSeries, NonFiniteStoredValuesCountAsNoValue) {
+  const double inf = std::numeric_limits<double>::infinity();
+  FitnessRun run{1, "a", {point(0, std::nan(""), 1.0), point(2, 2.0, inf)}};
+  EXPECT_EQ(stored_value(run.points[0], FitnessMeasure::kBest), std::nullopt);
+  EXPECT_EQ(stored_value(run.points[0], FitnessMeasure::kMean), 1.0);
+  EXPECT_EQ(value_at(run, FitnessMeasure::kMean, 3), std::nullopt);
+  const Envelope e = envelope({run}, FitnessMeasure::kBest);
+  EXPECT_EQ(e.runs, (std::vector<int>{0, 1}));
+  FitnessPanel panel{"a", "a", "light", 2, {run}};
+  const auto range = value_range({panel}, "m/s");
+  ASSERT_TRUE(range.has_value());
+  EXPECT_EQ(range->lo, 1.0);
+  EXPECT_EQ(range->hi, 2.0);
 }
 
 TEST(FitnessSeries, ValueRangeIsSharedByPanelsOfOneUnit) {
