@@ -4,6 +4,7 @@
 #include "coordinator/dashboard/dashboard.h"
 
 #include <httplib.h>
+#include <sys/socket.h>
 
 #include <charconv>
 #include <chrono>
@@ -168,6 +169,13 @@ Result<std::unique_ptr<Dashboard>> Dashboard::start(const std::string& host, int
   server->new_task_queue = [] { return new httplib::ThreadPool(kServerThreads); };
   server->set_payload_max_length(kMaxPayload);
   server->set_keep_alive_max_count(100);
+  // httplib's default is SO_REUSEPORT, which lets a second server share a
+  // port that is in use; SO_REUSEADDR only allows rebinding a port whose
+  // old connections are in TIME_WAIT (a restarted coordinator).
+  server->set_socket_options([](int sock) {
+    int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof(yes));
+  });
   add_routes(*server, std::make_shared<const DashboardSources>(std::move(sources)));
 
   int bound = port;
