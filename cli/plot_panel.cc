@@ -30,6 +30,12 @@ constexpr Rgb kMeanColour{0.855, 0.408, 0.071};  // orange
 constexpr Rgb kInk{0.13, 0.13, 0.13};
 constexpr Rgb kGrid{0.88, 0.88, 0.88};
 
+// " · 3 runs": the end of a panel's heading.
+std::string run_count_suffix(const FitnessPanel& panel) {
+  const int runs = coordinator::runs_with_points(panel);
+  return " \u00b7 " + std::to_string(runs) + (runs == 1 ? " run" : " runs");
+}
+
 const Rgb& colour_of(FitnessMeasure m) { return m == FitnessMeasure::kBest ? kBestColour : kMeanColour; }
 
 void set_colour(cairo_t* cr, const Rgb& c, double alpha = 1.0) { cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha); }
@@ -51,6 +57,27 @@ double text_width(cairo_t* cr, const std::string& text) {
   cairo_text_extents_t ext;
   cairo_text_extents(cr, text.c_str(), &ext);
   return ext.x_advance;
+}
+
+// A panel's title + suffix in bold at kTitleSize, or smaller down to
+// kTickSize, or with the title cut short by an ellipsis (the suffix, the
+// run count, is kept), so that it stays within max_width.
+void fit_title(cairo_t* cr, const std::string& title, const std::string& suffix, double x, double y,
+               double max_width) {
+  for (double size = kTitleSize; size >= kTickSize; size -= 1.0) {
+    set_font(cr, size, true);
+    if (text_width(cr, title + suffix) <= max_width) {
+      text_at(cr, title + suffix, x, y);
+      return;
+    }
+  }
+  std::string cut = title;
+  while (!cut.empty() && text_width(cr, cut + "\u2026" + suffix) > max_width) {
+    // Drop the last UTF-8 character: its continuation bytes, then its lead.
+    while (!cut.empty() && (static_cast<unsigned char>(cut.back()) & 0xC0) == 0x80) cut.pop_back();
+    if (!cut.empty()) cut.pop_back();
+  }
+  text_at(cr, cut + "\u2026" + suffix, x, y);
 }
 
 // Maps data to the plot area.
@@ -242,10 +269,7 @@ coordinator::AxisTicks shared_y_ticks(const coordinator::FitnessFigure& figure, 
   return coordinator::nice_ticks(range->lo, range->hi, 5, range->lo >= 0.0);
 }
 
-std::string panel_heading(const FitnessPanel& panel) {
-  const int runs = coordinator::runs_with_points(panel);
-  return panel.title + " \u00b7 " + std::to_string(runs) + (runs == 1 ? " run" : " runs");
-}
+std::string panel_heading(const FitnessPanel& panel) { return panel.title + run_count_suffix(panel); }
 
 void draw_figure_header(cairo_t* cr, const coordinator::FitnessFigure& figure, double width, double height) {
   cairo_set_source_rgb(cr, 1.0, 1.0, 1.0);
@@ -268,8 +292,7 @@ void draw_figure_header(cairo_t* cr, const coordinator::FitnessFigure& figure, d
 void draw_fitness_panel(cairo_t* cr, const FitnessPanel& panel, const AxisTicks& y, double width, double height) {
   cairo_save(cr);
   set_colour(cr, kInk);
-  set_font(cr, kTitleSize, true);
-  text_at(cr, panel_heading(panel), 64.0, 18.0);
+  fit_title(cr, panel.title, run_count_suffix(panel), 64.0, 18.0, width - 64.0 - 8.0);
 
   const std::vector<std::int64_t> grid = coordinator::common_grid(panel.runs);
   const double x_max = std::max<double>({1.0, static_cast<double>(panel.tournaments_total),

@@ -162,6 +162,14 @@ TEST_F(PlotCli, BadInputExitsTwoNamingIt) {
   EXPECT_NE(small.err.find("too small"), std::string::npos) << small.err;
 }
 
+TEST_F(PlotCli, UnwritableOutputExitsOne) {
+  for (const char* name : {"/no-such-dir/f.svg", "/no-such-dir/f.png"}) {
+    const CommandResult r = run_cli("plot --db " + *db_ + " --out " + *dir_ + name);
+    EXPECT_EQ(r.exit_status, 1) << name << ": " << r.err;
+    EXPECT_NE(r.err.find("no-such-dir"), std::string::npos) << r.err;
+  }
+}
+
 TEST_F(PlotCli, PlottingLeavesTheDatabaseUnchanged) {
   // The main file and the write-ahead log (the -shm index is shared memory
   // that SQLite readers may touch by design).
