@@ -1,6 +1,6 @@
 // `morphogrid coordinator --db FILE [TOPOLOGY...] [--domain ID]
 //  [--batch-creatures N] [--lease-base S] [--min-workers N] [--timeout S]
-//  [--sync full|normal] [--serve] [--bench-stand-in] [--json] [--quiet]`:
+//  [--sync full|normal] [--serve] [--http ADDR:PORT] [--bench-stand-in] [--json] [--quiet]`:
 // the coordinator of the distributed runtime (docs/runtime.md). It runs every experiment of the
 // database that is still running (resuming after a crash), plus the given
 // topologies (submitted, or resumed when their text is already stored, as
@@ -14,6 +14,8 @@
 // It answers `morphogrid submit` and `morphogrid cancel` between commits
 // (coordinator/transport/dds_submission.h); with --serve it also waits for
 // them when idle, until SIGTERM/SIGINT, instead of exiting.
+//
+// --http serves the dashboard (cli/dashboard_wiring.h) while it runs.
 //
 // Prints per experiment its status and digest, or with --json one object:
 // digest (of the database), experiments [{id, name, status, digest}],
@@ -48,7 +50,9 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "cli/dashboard_wiring.h"
 #include "cli/io.h"
+#include "cli/run_publish.h"
 #include "coordinator/experiment/runner.h"
 #include "coordinator/experiment/submissions.h"
 #include "coordinator/scheduler/runtime.h"
@@ -76,6 +80,7 @@ struct CoordinatorOptions {
   bool json = false;
   bool quiet = false;
   bool serve = false;
+  std::string http;  // --http ADDR:PORT: serve the dashboard (docs/cli.md "Dashboard")
 };
 
 void log_line(const std::string& line) {
@@ -202,6 +207,16 @@ int run_coordinator(const CoordinatorOptions& o) {
     return exit_for(opened.status());
   }
   coordinator::Store& store = **opened;
+  LiveWorkers live;  // the workers the scheduler sees, updated after every pass (cli/run_publish.h)
+  std::unique_ptr<coordinator::Dashboard> dashboard;
+  if (!o.http.empty()) {
+    auto started = start_dashboard(o.http, o.db, live.getter());
+    if (!started.ok()) {
+      print_error("coordinator", started.status().message());
+      return exit_for(started.status());
+    }
+    dashboard = std::move(started).value();
+  }
 
   const std::uint32_t domain = o.domain < 0 ? coordinator::kDefaultDomain : static_cast<std::uint32_t>(o.domain);
   auto transport = coordinator::DdsCoordinatorTransport::create(domain);
@@ -223,7 +238,7 @@ int run_coordinator(const CoordinatorOptions& o) {
 
   coordinator::RunnerOptions options;
   coordinator::CoordinatorTransport& dds = **transport;
-  options.on_event = [&dds, quiet = o.quiet](const coordinator::RunnerEvent& ev) {
+  options.on_event = [&dds, &store, quiet = o.quiet](const coordinator::RunnerEvent& ev) {
     using Kind = coordinator::RunnerEvent::Kind;
     const std::string who = "[" + ev.experiment_name + "] " + ev.ground;
     if (!quiet) {
@@ -235,23 +250,9 @@ int run_coordinator(const CoordinatorOptions& o) {
         case Kind::kStepCommitted: break;
       }
     }
-    if (ev.kind == Kind::kExperimentFinished) return;
-    proto::GroundStatus g;
-    g.experiment = ev.experiment;
-    g.ground = ev.ground;
-    g.experiment_name = ev.experiment_name;
-    g.state = ev.kind == Kind::kGroundFinished ? proto::GroundState::kFinished
-              : ev.kind == Kind::kGroundFailed ? proto::GroundState::kFailed
-                                               : proto::GroundState::kRunning;
-    g.tournaments = ev.tournaments;
-    g.tournaments_total = ev.total_tournaments;
-    g.evaluated = ev.stats.evaluated;
-    g.valid = ev.stats.valid;
-    g.best = ev.stats.best;
-    g.mean = ev.stats.mean;
-    g.message = ev.message;
-    const Status published = dds.publish_ground_status(g);
-    if (!published.is_ok() && !quiet) log_line(who + ": status not published: " + published.message());
+    // The ground's status and, when it finished, its promotion events.
+    const Status published = publish_runner_event(dds, store, ev);
+    if (!published.is_ok() && !quiet) log_line(who + ": not published: " + published.message());
   };
   coordinator::Runner runner(store, backend, options);
   auto ids = attach_work(store, runner, topologies, o.quiet);
@@ -304,6 +305,7 @@ int run_coordinator(const CoordinatorOptions& o) {
   if (s.is_ok()) {
     Status served = Status::ok();
     auto stop = [&] {
+      live.update(runtime.scheduler());
       served = serve_requests();
       if (!served.is_ok() || runtime.stopped()) return true;
       if (o.timeout_s > 0.0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > o.timeout_s) {
@@ -315,6 +317,7 @@ int run_coordinator(const CoordinatorOptions& o) {
     // --serve: idle until a request or SIGTERM/SIGINT, then run what came.
     while (s.is_ok() && served.is_ok() && o.serve && !runtime.stopped()) {
       s = runtime.turn(0.2, signals.fd());
+      live.update(runtime.scheduler());
       if (s.is_ok()) served = serve_requests();
       if (s.is_ok() && served.is_ok() && runner.has_work()) s = runner.run(stop);
     }
@@ -398,6 +401,8 @@ void add_coordinator_command(CLI::App& app, CommandList& commands) {
   sub->add_flag("--quiet", opts->quiet, "No log lines on standard error");
   sub->add_flag("--serve", opts->serve,
                 "Keep running when idle, for `morphogrid submit` and `cancel` (until SIGTERM/SIGINT)");
+  sub->add_option("--http", opts->http,
+                  "Serve the dashboard on ADDR:PORT (loopback only, e.g. 127.0.0.1:8080; port 0: any free one)");
   commands.push_back({sub, [opts]() { return run_coordinator(*opts); }});
 }
 

@@ -1,6 +1,17 @@
-// `morphogrid run TOPOLOGY... [--db FILE] [--quiet]`: runs experiments to
-// the end in this process, keeping everything in a SQLite database
-// (docs/topology.md, docs/schema.md).
+// `morphogrid run TOPOLOGY... [--db FILE] [--workers N] [--http ADDR:PORT]
+//  [--quiet]`: runs experiments to the end on this machine, keeping
+// everything in a SQLite database (docs/cli.md "run", docs/topology.md,
+// docs/schema.md).
+//
+// The embedded default: a coordinator (the experiment runner over the
+// distributed runtime, as `morphogrid coordinator` has it) plus N local
+// `morphogrid worker --procs 1` processes (default: one per core) on a
+// loopback DDS domain of this run's own (cli/local_workers.h). --workers 0
+// evaluates in this process instead (cli/local_evaluator.h, through an
+// InProcessBackend). Either way the database ends with the same digest.
+// With workers, ground statuses and promotion events are published on DDS
+// (cli/run_publish.h), and --http serves the dashboard
+// (cli/dashboard_wiring.h) with the live workers.
 //
 // Every topology is validated before the database is opened: a bad one
 // prints "file:line:column: key.path: message" and exits 2 with nothing
@@ -10,12 +21,13 @@
 // last commit left off. Several topologies run at once, sharing the
 // evaluations fairly.
 //
-// The embedded default evaluates in this process (cli/local_evaluator.h)
-// through an InProcessBackend; another EvalBackend (local worker
-// processes, the DDS runtime) changes only make_backend() below.
+// Progress goes to standard error (cli/progress.h): bars on a terminal,
+// plain lines otherwise, nothing with --quiet. The summary goes to
+// standard output (cli/run_summary.h).
 //
-// SIGINT/SIGTERM stop the run after the commit in progress (exit 130); the
-// database is consistent at every instant anyway.
+// SIGINT/SIGTERM stop the run after the commit in progress (exit 130) and
+// stop the workers; the database is consistent at every instant anyway.
+// Exit 1: an experiment failed, or the store, DDS or the workers failed.
 //
 // Test hook: MG_TEST_PAUSE_IN_COMMIT=N makes the Nth step commit of this
 // process print "paused inside commit N" on stderr and sleep inside its
@@ -30,35 +42,46 @@
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
-#include <map>
 #include <memory>
 #include <optional>
-#include <sstream>
+#include <random>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "cli/commands.h"
+#include "cli/dashboard_wiring.h"
 #include "cli/io.h"
 #include "cli/local_evaluator.h"
+#include "cli/local_workers.h"
+#include "cli/progress.h"
+#include "cli/run_publish.h"
+#include "cli/run_summary.h"
 #include "coordinator/experiment/backend.h"
 #include "coordinator/experiment/runner.h"
+#include "coordinator/scheduler/runtime.h"
+#include "coordinator/scheduler/runtime_backend.h"
 #include "coordinator/store/store.h"
 #include "coordinator/topology/topology.h"
+#include "coordinator/transport/dds_coordinator_transport.h"
 
 namespace mg::cli {
 namespace {
 
 constexpr int kExitInterrupted = 130;
+constexpr int kMaxWorkers = 1024;
 
 struct RunOptions {
   std::vector<std::string> topologies;
   std::string db;
+  int workers = -1;  // -1: one per core
+  std::string http;
   bool quiet = false;
 };
 
 // SIGINT and SIGTERM, blocked and read through a signalfd, so a signal is
-// noticed between commits and never interrupts one.
+// noticed between commits and never interrupts one. REQUIRES: constructed
+// before any thread exists.
 class StopSignals {
  public:
   StopSignals() {
@@ -75,6 +98,7 @@ class StopSignals {
   StopSignals& operator=(const StopSignals&) = delete;
 
   bool ok() const { return fd_ >= 0; }
+  int fd() const { return fd_; }
   // True once a signal arrived (remembers it).
   bool stop_requested() {
     signalfd_siginfo info{};
@@ -103,66 +127,95 @@ int exit_for(const Status& s) {
              : kExitFailure;
 }
 
-std::unique_ptr<coordinator::EvalBackend> make_backend(coordinator::Evaluator& evaluator) {
-  return std::make_unique<coordinator::InProcessBackend>(evaluator, "local");
+int default_workers() {
+  const unsigned cores = std::thread::hardware_concurrency();
+  return cores == 0 ? 1 : static_cast<int>(std::min(cores, static_cast<unsigned>(kMaxWorkers)));
 }
 
-// Progress: ground starts and ends, and one line per ground each time it
-// passes another tenth of its tournaments.
-class Progress {
- public:
-  explicit Progress(bool quiet) : quiet_(quiet) {}
-  void operator()(const coordinator::RunnerEvent& ev) {
-    using Kind = coordinator::RunnerEvent::Kind;
-    if (quiet_) return;
-    const std::string who = "[" + ev.experiment_name + "] ";
-    switch (ev.kind) {
-      case Kind::kGroundStarted: std::cout << who << ev.ground << ": started, " << ev.message << "\n"; break;
-      case Kind::kStepCommitted: {
-        const std::int64_t tenth = ev.total_tournaments > 0 ? ev.tournaments * 10 / ev.total_tournaments : 10;
-        auto& last = shown_[std::to_string(ev.experiment) + "/" + ev.ground];
-        if (tenth <= last) return;
-        last = tenth;
-        std::cout << who << ev.ground << ": tournament " << ev.tournaments << "/" << ev.total_tournaments;
-        if (ev.stats.valid > 0) std::cout << "  best " << ev.stats.best << "  mean " << ev.stats.mean;
-        std::cout << "\n";
-        break;
-      }
-      case Kind::kGroundFinished: std::cout << who << ev.ground << ": finished, " << ev.message << "\n"; break;
-      case Kind::kGroundFailed: std::cout << who << ev.ground << ": FAILED: " << ev.message << "\n"; break;
-      case Kind::kExperimentFinished: std::cout << who << "experiment " << ev.message << "\n"; break;
-    }
-    std::cout.flush();
-  }
+void install_pause_hook(coordinator::Store& store) {
+  const char* pause = std::getenv("MG_TEST_PAUSE_IN_COMMIT");
+  if (pause == nullptr) return;
+  const long target = std::strtol(pause, nullptr, 10);
+  const char* secs = std::getenv("MG_TEST_PAUSE_SECONDS");
+  const long seconds = secs != nullptr ? std::strtol(secs, nullptr, 10) : 60;
+  auto count = std::make_shared<long>(0);
+  store.set_commit_hook([target, seconds, count](std::string_view what) {
+    if (what != "commit_step" || ++*count != target) return;
+    std::cerr << "paused inside commit " << target << std::endl;
+    std::this_thread::sleep_for(std::chrono::seconds(seconds));
+  });
+}
 
- private:
-  bool quiet_;
-  std::map<std::string, std::int64_t> shown_;
+// The evaluation side of a run: local workers over DDS, or this process.
+struct Engine {
+  std::optional<LocalSession> session;
+  std::unique_ptr<LocalWorkers> workers;
+  std::unique_ptr<coordinator::DdsCoordinatorTransport> transport;
+  std::unique_ptr<coordinator::Runtime> runtime;
+  std::unique_ptr<LocalEvaluator> evaluator;
+  std::unique_ptr<coordinator::EvalBackend> backend;
+  LiveWorkers live;
 };
 
-Status print_summary(const coordinator::Store& store, std::int64_t id) {
-  auto e = store.experiment(id);
-  MG_RETURN_IF_ERROR(e);
-  auto grounds = store.summary(id);
-  MG_RETURN_IF_ERROR(grounds);
-  auto digest = store.experiment_digest(id);
-  MG_RETURN_IF_ERROR(digest);
-  std::cout << "experiment " << id << " \"" << e->name << "\": " << coordinator::status_name(e->status);
-  if (!e->error.empty()) std::cout << " (" << e->error << ")";
-  std::cout << "\n";
-  for (const coordinator::GroundSummary& g : *grounds) {
-    std::cout << "  " << g.label << " (tier " << g.tier << "): " << coordinator::status_name(g.status) << ", "
-              << g.tournaments_done << " tournaments, " << g.evaluations << " evaluations";
-    if (g.best) std::cout << ", best " << *g.best << ", mean " << *g.mean;
-    if (!g.pool.empty()) std::cout << ", " << g.promoted << " promoted into " << g.pool;
-    if (!g.error.empty()) std::cout << ", error: " << g.error;
-    std::cout << "\n";
+Status start_engine(Engine& engine, int workers, int stop_fd) {
+  if (workers == 0) {
+    engine.evaluator = std::make_unique<LocalEvaluator>();
+    engine.backend = std::make_unique<coordinator::InProcessBackend>(*engine.evaluator, "local");
+    return Status::ok();
   }
-  std::cout << "  digest " << digest->hex() << "\n";
+  std::random_device source;
+  const std::uint64_t session = (static_cast<std::uint64_t>(source()) << 32) ^ source();
+  engine.session = make_local_session(session);
+  // Fork the workers before this process has DDS threads.
+  LocalWorkerOptions wo;
+  wo.count = workers;
+  auto started = LocalWorkers::start(*engine.session, wo);
+  MG_RETURN_IF_ERROR(started);
+  engine.workers = std::move(started).value();
+  auto transport = coordinator::DdsCoordinatorTransport::create(engine.session->domain, engine.session->config);
+  MG_RETURN_IF_ERROR(transport);
+  engine.transport = std::move(transport).value();
+  coordinator::SchedulerSettings settings;
+  settings.session = session;
+  engine.runtime = std::make_unique<coordinator::Runtime>(*engine.transport, settings);
+  coordinator::RuntimeBackendSettings backend_settings;
+  backend_settings.stop_fd = stop_fd;
+  engine.backend = std::make_unique<coordinator::RuntimeBackend>(*engine.runtime, backend_settings);
   return Status::ok();
 }
 
+Result<std::vector<std::int64_t>> attach_topologies(coordinator::Store& store, coordinator::Runner& runner,
+                                                    const std::vector<coordinator::Topology>& topologies,
+                                                    const std::string& db_path, bool quiet) {
+  auto existing = store.experiments();
+  MG_RETURN_IF_ERROR(existing);
+  std::vector<std::int64_t> ids;
+  for (const coordinator::Topology& t : topologies) {
+    if (const coordinator::ExperimentRow* stored = coordinator::find_stored_experiment(*existing, t.name, t.text)) {
+      const bool running = stored->status == coordinator::ExperimentStage::kRunning;
+      if (!quiet) {
+        std::cout << "[" << t.name << "] " << (running ? "resuming" : "already ended:") << " experiment "
+                  << stored->id << " in " << db_path << "\n";
+      }
+      MG_RETURN_IF_ERROR(runner.attach(stored->id));
+      ids.push_back(stored->id);
+    } else {
+      auto id = runner.submit(t);
+      MG_RETURN_IF_ERROR(id);
+      ids.push_back(*id);
+      if (!quiet) std::cout << "[" << t.name << "] experiment " << *id << " in " << db_path << "\n";
+    }
+  }
+  std::cout.flush();
+  return ids;
+}
+
 int run_run(const RunOptions& o) {
+  if (o.workers < -1 || o.workers > kMaxWorkers) {
+    print_error("run", "--workers: must be in [0, " + std::to_string(kMaxWorkers) + "], got " +
+                           std::to_string(o.workers));
+    return kExitBadInput;
+  }
   std::vector<coordinator::Topology> topologies;
   for (const std::string& path : o.topologies) {
     auto t = coordinator::load_topology_file(path);
@@ -179,90 +232,100 @@ int run_run(const RunOptions& o) {
     return exit_for(opened.status());
   }
   coordinator::Store& store = **opened;
+  install_pause_hook(store);
 
-  if (const char* pause = std::getenv("MG_TEST_PAUSE_IN_COMMIT")) {
-    const long target = std::strtol(pause, nullptr, 10);
-    const char* secs = std::getenv("MG_TEST_PAUSE_SECONDS");
-    const long seconds = secs != nullptr ? std::strtol(secs, nullptr, 10) : 60;
-    auto count = std::make_shared<long>(0);
-    store.set_commit_hook([target, seconds, count](std::string_view what) {
-      if (what != "commit_step" || ++*count != target) return;
-      std::cerr << "paused inside commit " << target << std::endl;
-      std::this_thread::sleep_for(std::chrono::seconds(seconds));
-    });
-  }
-
-  StopSignals signals;
+  StopSignals signals;  // before any thread
   if (!signals.ok()) {
     print_error("run", "cannot watch SIGINT/SIGTERM (signalfd failed)");
     return kExitFailure;
   }
-  LocalEvaluator evaluator;
-  auto backend = make_backend(evaluator);
-  Progress progress(o.quiet);
+  const int workers = o.workers < 0 ? default_workers() : o.workers;
+  Engine engine;
+  if (const Status s = start_engine(engine, workers, signals.fd()); !s.is_ok()) {
+    print_error("run", s.message());
+    return kExitFailure;
+  }
+
+  std::unique_ptr<coordinator::Dashboard> dashboard;
+  if (!o.http.empty()) {
+    auto d = start_dashboard(o.http, db_path, engine.runtime ? engine.live.getter() : std::function<nlohmann::json()>());
+    if (!d.ok()) {
+      print_error("run", d.status().message());
+      return exit_for(d.status());
+    }
+    dashboard = std::move(d).value();
+  }
+
+  const Progress::Mode mode = o.quiet                    ? Progress::Mode::kQuiet
+                              : isatty(STDERR_FILENO) != 0 ? Progress::Mode::kBars
+                                                           : Progress::Mode::kLines;
+  Progress progress(mode, store, std::cerr);
+  if (engine.session && !o.quiet) {
+    progress.message("run: " + std::to_string(workers) + " local worker" + (workers == 1 ? "" : "s") +
+                     " on loopback DDS domain " + std::to_string(engine.session->domain) + " (" +
+                     engine.session->tag + ")");
+  }
   coordinator::RunnerOptions options;
-  options.on_event = [&progress](const coordinator::RunnerEvent& ev) { progress(ev); };
-  coordinator::Runner runner(store, *backend, options);
+  options.on_event = [&](const coordinator::RunnerEvent& ev) {
+    progress.on_event(ev);
+    if (!engine.transport) return;
+    const Status published = publish_runner_event(*engine.transport, store, ev);
+    if (!published.is_ok()) progress.message("run: not published on DDS: " + published.message());
+  };
+  coordinator::Runner runner(store, *engine.backend, options);
+  auto ids = attach_topologies(store, runner, topologies, db_path, o.quiet);
+  if (!ids.ok()) {
+    print_error("run", ids.status().message());
+    return exit_for(ids.status());
+  }
+  for (std::int64_t id : *ids) progress.add_experiment(id);
 
-  auto existing = store.experiments();
-  if (!existing.ok()) {
-    print_error("run", existing.status().message());
-    return exit_for(existing.status());
-  }
-  std::vector<std::int64_t> ids;
-  for (const coordinator::Topology& t : topologies) {
-    const coordinator::ExperimentRow* stored = coordinator::find_stored_experiment(*existing, t.name, t.text);
-    Status s;
-    if (stored != nullptr) {
-      const bool running = stored->status == coordinator::ExperimentStage::kRunning;
-      if (!o.quiet) {
-        std::cout << "[" << t.name << "] " << (running ? "resuming" : "already ended:") << " experiment "
-                  << stored->id << " in " << db_path << "\n";
-      }
-      s = runner.attach(stored->id);
-      ids.push_back(stored->id);
-    } else {
-      auto id = runner.submit(t);
-      s = id.ok() ? Status::ok() : id.status();
-      if (id.ok()) {
-        ids.push_back(*id);
-        if (!o.quiet) std::cout << "[" << t.name << "] experiment " << *id << " in " << db_path << "\n";
-      }
+  Status workers_failed = Status::ok();
+  const Status ran = runner.run([&] {
+    if (engine.workers) {
+      workers_failed = engine.workers->check();
+      engine.live.update(engine.runtime->scheduler());
     }
-    if (!s.is_ok()) {
-      print_error("run", s.message());
-      return exit_for(s);
-    }
+    progress.tick();
+    return signals.stop_requested() || !workers_failed.is_ok();
+  });
+  progress.finish();
+  dashboard.reset();
+  if (engine.workers) engine.workers->stop();
+  if (!ran.is_ok() || !workers_failed.is_ok()) {
+    const Status& s = !ran.is_ok() ? ran : workers_failed;
+    print_error("run", s.message());
+    return ran.is_ok() ? kExitFailure : exit_for(s);
   }
-
-  const Status ran = runner.run([&signals] { return signals.stop_requested(); });
-  if (!ran.is_ok()) {
-    print_error("run", ran.message());
-    return exit_for(ran);
-  }
-  for (std::int64_t id : ids) {
-    const Status s = print_summary(store, id);
+  bool any_failed = false;
+  for (std::int64_t id : *ids) {
+    const Status s = print_experiment_summary(store, id, std::cout);
     if (!s.is_ok()) {
       print_error("run", s.message());
       return kExitFailure;
     }
+    auto e = store.experiment(id);
+    any_failed = any_failed || (e.ok() && e->status == coordinator::ExperimentStage::kFailed);
   }
-  std::cout << "database " << db_path << "\n";
+  print_summary_footer(db_path, {}, std::cout);
   if (signals.stop_requested() && runner.has_work()) {
     std::cout << "stopped by " << signals.name() << " after the latest commit; run the same command to resume\n";
     return kExitInterrupted;
   }
-  return kExitOk;
+  return any_failed ? kExitFailure : kExitOk;
 }
 
 }  // namespace
 
 void add_run_command(CLI::App& app, CommandList& commands) {
   auto opts = std::make_shared<RunOptions>();
-  CLI::App* sub = app.add_subcommand("run", "Run experiments (topology files) in this process, stored in SQLite");
+  CLI::App* sub = app.add_subcommand("run", "Run experiments (topology files) on this machine, stored in SQLite");
   sub->add_option("topology", opts->topologies, "Topology files (TOML, docs/topology.md)")->required();
   sub->add_option("--db", opts->db, "Database file (default: <first topology's name>.db here)");
-  sub->add_flag("--quiet", opts->quiet, "Print only the summary");
+  sub->add_option("--workers", opts->workers,
+                  "Local worker processes on loopback DDS (default: one per core; 0: evaluate in this process)");
+  sub->add_option("--http", opts->http, "Serve the dashboard on ADDR:PORT (loopback only, e.g. 127.0.0.1:8080)");
+  sub->add_flag("--quiet", opts->quiet, "No progress; print only the summary");
   commands.push_back({sub, [opts]() { return run_run(*opts); }});
 }
 

@@ -384,7 +384,9 @@ std::optional<SteadyTime> Scheduler::next_deadline() const {
 
 std::vector<WorkerView> Scheduler::workers() const {
   std::vector<WorkerView> out;
-  for (const auto& [id, w] : workers_) out.push_back({id, w.status.capacity, w.load(), w.usable});
+  for (const auto& [id, w] : workers_) {
+    out.push_back({id, w.status.capacity, w.load(), w.usable, w.status.name, w.status.creatures_done});
+  }
   return out;
 }
 

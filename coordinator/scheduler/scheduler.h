@@ -129,6 +129,8 @@ struct WorkerView {
   std::uint32_t capacity = 0;
   std::size_t load = 0;
   bool serving = false;
+  std::string name;                  // as the worker announced it
+  std::uint64_t creatures_done = 0;  // as the worker's latest status reports
 };
 
 class Scheduler {

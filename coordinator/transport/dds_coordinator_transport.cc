@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "proto/assert.h"
 #include "proto/idl/dds_handle.h"
 #include "proto/idl/wire.h"
 
@@ -42,6 +43,7 @@ Status take_all(dds_entity_t reader, const char* what, Fn&& fn) {
 
 struct DdsCoordinatorTransport::Impl {
   dds::EventFd notify;
+  dds::Entity domain_entity;  // only with an explicit configuration; deleted last
   dds::Entity participant;
   dds_entity_t status_topic = 0;
   dds_entity_t batch_topic = 0;
@@ -55,14 +57,20 @@ struct DdsCoordinatorTransport::Impl {
   std::map<std::string, WorkerLink, std::less<>> workers;
   std::map<dds_instance_handle_t, std::string> instances;  // status instance -> worker id
 
-  Status start(std::uint32_t domain);
+  Status start(std::uint32_t domain, const std::string& config);
   Status open_link(const std::string& worker_id);
   void status_sample(const mg_idl_WorkerStatus& sample, const dds_sample_info_t& info,
                      std::vector<TransportEvent>& out);
 };
 
-Status DdsCoordinatorTransport::Impl::start(std::uint32_t domain) {
+Status DdsCoordinatorTransport::Impl::start(std::uint32_t domain, const std::string& config) {
   if (!notify.ok()) return Status::internal("eventfd: cannot create");
+  if (!config.empty()) {
+    MG_ASSERT(domain != kDefaultDomain, "an explicit configuration needs an explicit domain id");
+    auto d = dds::make_entity(dds_create_domain(domain, config.c_str()), "dds_create_domain");
+    if (!d.ok()) return d.status();
+    domain_entity = std::move(d).value();
+  }
   auto p = dds::make_entity(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant");
   if (!p.ok()) return p.status();
   participant = std::move(p).value();
@@ -161,9 +169,10 @@ void DdsCoordinatorTransport::Impl::status_sample(const mg_idl_WorkerStatus& sam
 DdsCoordinatorTransport::DdsCoordinatorTransport(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 DdsCoordinatorTransport::~DdsCoordinatorTransport() = default;
 
-Result<std::unique_ptr<DdsCoordinatorTransport>> DdsCoordinatorTransport::create(std::uint32_t domain) {
+Result<std::unique_ptr<DdsCoordinatorTransport>> DdsCoordinatorTransport::create(std::uint32_t domain,
+                                                                                const std::string& config) {
   auto impl = std::make_unique<Impl>();
-  MG_RETURN_IF_ERROR(impl->start(domain));
+  MG_RETURN_IF_ERROR(impl->start(domain, config));
   return std::unique_ptr<DdsCoordinatorTransport>(new DdsCoordinatorTransport(std::move(impl)));
 }
 

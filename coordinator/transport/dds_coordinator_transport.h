@@ -16,6 +16,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 
 #include "coordinator/scheduler/transport.h"
 #include "proto/status.h"
@@ -26,9 +27,15 @@ inline constexpr std::uint32_t kDefaultDomain = 0xFFFFFFFFu;  // the domain of t
 
 class DdsCoordinatorTransport : public CoordinatorTransport {
  public:
+  // `config` (optional): a Cyclone DDS configuration (XML text or file
+  // URIs, as CYCLONEDDS_URI takes) for `domain`, used instead of
+  // CYCLONEDDS_URI; the transport creates that domain and owns it.
+  // REQUIRES: a non-empty config comes with an explicit domain id, and no
+  // other entity of this process uses that domain id.
   // Errors: a DDS entity could not be made (the message names it and gives
   // dds_strretcode), e.g. a configuration that does not parse.
-  static Result<std::unique_ptr<DdsCoordinatorTransport>> create(std::uint32_t domain = kDefaultDomain);
+  static Result<std::unique_ptr<DdsCoordinatorTransport>> create(std::uint32_t domain = kDefaultDomain,
+                                                                 const std::string& config = {});
   ~DdsCoordinatorTransport() override;
 
   int notify_fd() const override;

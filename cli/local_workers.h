@@ -1,0 +1,99 @@
+// Local worker processes for `morphogrid run` (docs/cli.md "run"): N
+// `morphogrid worker --procs 1` processes started from /proc/self/exe on a
+// loopback-only DDS domain of this run's own.
+//
+// Isolation: each run draws a session number; its DDS domain id is
+// kRunFirstDomain + session % kRunDomainCount (210..229, clear of the ids
+// the tests and benchmarks use) and every participant of the run (the coordinator
+// side and its workers) carries the discovery tag "mg-run-<session hex>",
+// so two runs on one machine never see each other even when their domain
+// ids are equal. The DDS configuration is deploy/dds/loopback.xml embedded
+// in the binary (loopback_dds_config), so `run` works from any directory
+// and whatever CYCLONEDDS_URI says; workers get it as CYCLONEDDS_URI
+// (inline XML).
+//
+// Lifetime: the workers form one process group of their own (so a Ctrl-C
+// on the terminal reaches only `run`, which stops them itself) and each
+// has PR_SET_PDEATHSIG(SIGKILL) set, as have their evaluator processes:
+// when `run` dies, even by SIGKILL, they die with it. stop() (also the
+// destructor) sends SIGTERM, waits up to its grace period, then SIGKILLs
+// the group.
+//
+// Thread rules: one thread, and it must be the thread that lives as long
+// as the workers (PR_SET_PDEATHSIG follows the thread that forked).
+#pragma once
+
+#include <sys/types.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "proto/status.h"
+
+namespace mg::cli {
+
+inline constexpr std::uint32_t kRunFirstDomain = 210;
+inline constexpr std::uint32_t kRunDomainCount = 20;
+
+// deploy/dds/loopback.xml (its <CycloneDDS> element) with
+// <Discovery><Tag>tag</Tag></Discovery> added. REQUIRES: tag holds no '<',
+// '>' or '&'.
+std::string loopback_dds_config(std::string_view discovery_tag);
+
+struct LocalSession {
+  std::uint64_t session = 0;
+  std::uint32_t domain = 0;  // kRunFirstDomain + session % kRunDomainCount
+  std::string tag;           // "mg-run-<16 hex digits of session>"
+  std::string config;        // loopback_dds_config(tag)
+};
+LocalSession make_local_session(std::uint64_t session);
+
+struct LocalWorkerOptions {
+  int count = 1;                      // >= 1
+  int max_restarts = 3;               // per worker, for workers that exit by themselves
+  double grace_s = 3.0;               // stop(): SIGTERM, then SIGKILL after this long
+  std::string exe = "/proc/self/exe";  // the morphogrid binary
+};
+
+class LocalWorkers {
+ public:
+  // Starts the workers ("local-1" ... "local-N"). Errors: fork failed
+  // (kInternal naming errno); the workers already started are stopped.
+  static Result<std::unique_ptr<LocalWorkers>> start(const LocalSession& session, LocalWorkerOptions options);
+  ~LocalWorkers();
+  LocalWorkers(const LocalWorkers&) = delete;
+  LocalWorkers& operator=(const LocalWorkers&) = delete;
+
+  // Reaps workers that exited by themselves and starts them again, up to
+  // max_restarts each. Errors: a worker exited more often than that
+  // (kInternal naming it and its last exit status); call stop() then.
+  Status check();
+  // Stops every worker (idempotent).
+  void stop();
+
+  pid_t process_group() const { return group_; }
+  std::vector<pid_t> pids() const;
+  int restarts() const { return restarts_; }
+
+ private:
+  struct Worker {
+    std::string name;
+    pid_t pid = -1;
+    int restarts = 0;
+  };
+  LocalWorkers(const LocalSession& session, LocalWorkerOptions options);
+  Status spawn(Worker& w);
+
+  LocalWorkerOptions options_;
+  std::vector<std::string> env_;  // "KEY=value", CYCLONEDDS_URI replaced
+  std::uint32_t domain_ = 0;
+  pid_t parent_ = -1;
+  pid_t group_ = 0;
+  std::vector<Worker> workers_;
+  int restarts_ = 0;
+};
+
+}  // namespace mg::cli

@@ -1,0 +1,322 @@
+// `morphogrid run` with local worker processes, end to end on
+// experiments/smoke.toml: the same database digest with 0, 1 and 2
+// workers; the promotion events it publishes on DDS are the store's
+// promotions; its summary names the promoted individuals by their
+// user-facing ids; SIGINT stops it after a commit with exit 130 and no
+// worker left, and running it again ends with the undisturbed digest; a
+// SIGKILLed run leaves no process behind; on a terminal it draws progress
+// bars.
+//
+// Synchronisation is by polling the database and the processes' output,
+// never by sleeping a fixed time; every child is killed when a test fails
+// (tests/integration/runtime/child_process.h).
+#include <dirent.h>
+#include <pty.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <dds/dds.h>
+#include <gtest/gtest.h>
+
+#include "cli/local_workers.h"
+#include "coordinator/store/store.h"
+#include "proto/genome/binary_codec.h"
+#include "proto/idl/dds_handle.h"
+#include "proto/idl/wire.h"
+#include "tests/integration/runtime/child_process.h"
+
+namespace mg::testing {
+namespace {
+
+constexpr double kRunTimeout = 240.0;
+
+std::string smoke_path() { return std::string(MG_SOURCE_DIR) + "/experiments/smoke.toml"; }
+
+std::string trimmed(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
+std::string digest_of(const std::string& db, const std::string& dir) {
+  Child d({"digest", "--db", db}, dir, "digest");
+  EXPECT_EQ(d.wait(60.0), std::optional<int>(0)) << d.err();
+  return trimmed(d.out());
+}
+
+std::int64_t rounds_in(const std::string& db) {
+  auto store = coordinator::Store::open(db, coordinator::Store::Mode::kReadOnly);
+  if (!store.ok()) return 0;
+  auto n = (*store)->count_rows("rounds");
+  return n.ok() ? *n : 0;
+}
+
+// The in-process digest of the smoke topology, once per test process.
+const std::string& in_process_digest() {
+  static const std::string digest = [] {
+    const TestDir tmp("reference");
+    Child run({"run", smoke_path(), "--db", tmp.path() + "/ref.db", "--workers", "0", "--quiet"}, tmp.path(), "ref");
+    EXPECT_EQ(run.wait(kRunTimeout), std::optional<int>(0)) << run.err();
+    return digest_of(tmp.path() + "/ref.db", tmp.path());
+  }();
+  return digest;
+}
+
+// Process ids whose parent is `parent` (from /proc).
+std::vector<pid_t> children_of(pid_t parent) {
+  std::vector<pid_t> out;
+  DIR* proc = opendir("/proc");
+  if (proc == nullptr) return out;
+  while (dirent* e = readdir(proc)) {
+    const pid_t pid = static_cast<pid_t>(std::atoi(e->d_name));
+    if (pid <= 0) continue;
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+    const std::size_t close = text.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(text.substr(close + 2));
+    char state = 0;
+    long ppid = 0;
+    rest >> state >> ppid;
+    if (ppid == parent) out.push_back(pid);
+  }
+  closedir(proc);
+  return out;
+}
+
+// Every descendant of `root`.
+std::vector<pid_t> descendants(pid_t root) {
+  std::vector<pid_t> out;
+  std::vector<pid_t> todo = {root};
+  while (!todo.empty()) {
+    const pid_t p = todo.back();
+    todo.pop_back();
+    for (pid_t c : children_of(p)) {
+      out.push_back(c);
+      todo.push_back(c);
+    }
+  }
+  return out;
+}
+
+// Alive and not a zombie.
+bool alive(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+  const std::size_t close = text.rfind(')');
+  return close != std::string::npos && close + 2 < text.size() && text[close + 2] != 'Z';
+}
+
+// Subscribes to mg_promotion of a run, from its announced domain and tag
+// ("run: N local workers on loopback DDS domain D (TAG)").
+class PromotionListener {
+ public:
+  PromotionListener(std::uint32_t domain, const std::string& tag) {
+    domain_ = dds_create_domain(domain, cli::loopback_dds_config(tag).c_str());
+    EXPECT_GT(domain_, 0) << dds_strretcode(domain_);
+    participant_ = dds_create_participant(domain, nullptr, nullptr);
+    EXPECT_GT(participant_, 0) << dds_strretcode(participant_);
+    const dds_entity_t topic =
+        dds_create_topic(participant_, &mg_idl_PromotionEvent_desc, proto::kPromotionTopic, nullptr, nullptr);
+    EXPECT_GT(topic, 0) << dds_strretcode(topic);
+    proto::dds::Qos qos;
+    proto::dds::set_status_qos(qos);
+    dds_qset_history(qos.get(), DDS_HISTORY_KEEP_ALL, 0);
+    reader_ = dds_create_reader(participant_, topic, qos.get(), nullptr);
+    EXPECT_GT(reader_, 0) << dds_strretcode(reader_);
+  }
+  ~PromotionListener() {
+    if (domain_ > 0) dds_delete(domain_);
+  }
+  PromotionListener(const PromotionListener&) = delete;
+  PromotionListener& operator=(const PromotionListener&) = delete;
+
+  void take(std::vector<proto::PromotionEvent>& out) {
+    void* samples[16] = {};
+    dds_sample_info_t infos[16];
+    const dds_return_t n = dds_take(reader_, samples, infos, 16, 16);
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      auto e = proto::wire::from_wire(*static_cast<const mg_idl_PromotionEvent*>(samples[i]));
+      EXPECT_TRUE(e.ok()) << e.status().message();
+      if (e.ok()) out.push_back(std::move(e).value());
+    }
+    if (n > 0) dds_return_loan(reader_, samples, n);
+  }
+
+ private:
+  dds_entity_t domain_ = 0;
+  dds_entity_t participant_ = 0;
+  dds_entity_t reader_ = 0;
+};
+
+// "run: 2 local workers on loopback DDS domain 213 (mg-run-...)".
+bool announced_session(const std::string& err, std::uint32_t& domain, std::string& tag) {
+  std::smatch m;
+  if (!std::regex_search(err, m, std::regex("loopback DDS domain ([0-9]+) \\((mg-run-[0-9a-f]{16})\\)"))) return false;
+  domain = static_cast<std::uint32_t>(std::stoul(m[1].str()));
+  tag = m[2].str();
+  return true;
+}
+
+TEST(RunWorkers, SameDigestWithZeroOneAndTwoWorkersAndPromotionsOnDds) {
+  const std::string reference = in_process_digest();
+  ASSERT_EQ(reference.size(), 32u) << reference;
+  for (int n = 1; n <= 2; ++n) {
+    SCOPED_TRACE(std::to_string(n) + " workers");
+    const TestDir tmp(std::to_string(n));
+    const std::string db = tmp.path() + "/run.db";
+    Child run({"run", smoke_path(), "--db", db, "--workers", std::to_string(n)}, tmp.path(), "run");
+    std::uint32_t domain = 0;
+    std::string tag;
+    ASSERT_TRUE(wait_for([&] { return announced_session(run.err(), domain, tag) || !run.running(); }, 60.0));
+    ASSERT_TRUE(announced_session(run.err(), domain, tag)) << run.err();
+    EXPECT_GE(domain, cli::kRunFirstDomain);
+    EXPECT_LT(domain, cli::kRunFirstDomain + cli::kRunDomainCount);
+    PromotionListener listener(domain, tag);
+    std::vector<proto::PromotionEvent> events;
+    // The two Tier-1 replicas promote; the Tier-2 ground has no promotion rule.
+    wait_for([&] {
+      listener.take(events);
+      return events.size() >= 2 || !run.running();
+    }, kRunTimeout);
+    listener.take(events);
+    ASSERT_EQ(run.wait(kRunTimeout), std::optional<int>(0)) << run.err();
+    EXPECT_EQ(digest_of(db, tmp.path()), reference);
+
+    const std::string out = run.out();
+    EXPECT_NE(out.find("experiment 1 \"smoke\": finished"), std::string::npos) << out;
+    EXPECT_NE(out.find("digest " + reference), std::string::npos) << out;
+    EXPECT_NE(out.find("database " + db), std::string::npos) << out;
+    // Plain progress lines (standard error is a file here).
+    const std::string err = run.err();
+    EXPECT_FALSE(lines_with(err, "[smoke] walk#1: started").empty()) << err;
+    EXPECT_FALSE(lines_with(err, "[smoke] follow: finished").empty()) << err;
+    EXPECT_EQ(err.find("\x1b["), std::string::npos) << "no terminal control codes in a file";
+
+    // The events and the summary name what the store holds.
+    auto store = coordinator::Store::open(db, coordinator::Store::Mode::kReadOnly);
+    ASSERT_TRUE(store.ok()) << store.status().message();
+    auto promotions = (*store)->promotions(1);
+    auto grounds = (*store)->grounds(1);
+    ASSERT_TRUE(promotions.ok() && grounds.ok());
+    ASSERT_EQ(promotions->size(), 4u);  // best 2 of each walk replica
+    std::map<std::int64_t, std::string> label;
+    for (const auto& g : *grounds) label[g.id] = g.label;
+    std::size_t matched = 0;
+    ASSERT_EQ(events.size(), 2u);
+    for (const coordinator::PromotionRow& p : *promotions) {
+      auto ref = (*store)->individual_ref(p.ground_id, p.individual);
+      ASSERT_TRUE(ref.ok());
+      std::ostringstream line;
+      line << "individual " << ref->id << " (fitness ";
+      EXPECT_FALSE(lines_with(out, line.str()).empty()) << line.str() << "\n" << out;
+      EXPECT_FALSE(lines_with(err, "promoted individual " + std::to_string(ref->id) + " ").empty()) << err;
+      for (const proto::PromotionEvent& e : events) {
+        EXPECT_EQ(e.experiment, 1);
+        EXPECT_EQ(e.pool, "walkers");
+        if (e.ground != label[p.ground_id]) continue;
+        ASSERT_EQ(e.creatures.size(), 2u);
+        const proto::PromotedCreature& c = e.creatures[static_cast<std::size_t>(p.rank)];
+        EXPECT_EQ(c.id, static_cast<std::uint64_t>(ref->id));
+        EXPECT_EQ(c.fitness, p.fitness);
+        auto genome = (*store)->genome(p.ground_id, p.individual);
+        ASSERT_TRUE(genome.ok());
+        EXPECT_EQ(c.genome, proto::encode_genome(*genome));
+        ++matched;
+      }
+    }
+    EXPECT_EQ(matched, 4u);
+  }
+}
+
+TEST(RunWorkers, SigintStopsWorkersAndTheRerunReachesTheUndisturbedDigest) {
+  const std::string reference = in_process_digest();
+  const TestDir tmp("sigint");
+  const std::string db = tmp.path() + "/int.db";
+  const std::vector<std::string> args = {"run", smoke_path(), "--db", db, "--workers", "2"};
+  {
+    Child run(args, tmp.path(), "interrupted");
+    ASSERT_TRUE(wait_for([&] { return rounds_in(db) >= 6 || !run.running(); }, 120.0));
+    ASSERT_TRUE(run.running()) << "the run ended before the signal\n" << run.err();
+    const std::vector<pid_t> family = descendants(run.pid());
+    EXPECT_GE(family.size(), 4u) << "2 workers with an evaluator each";
+    run.signal(SIGINT);
+    ASSERT_EQ(run.wait(60.0), std::optional<int>(130)) << run.err();
+    EXPECT_NE(run.out().find("stopped by SIGINT after the latest commit"), std::string::npos) << run.out();
+    for (pid_t p : family) {
+      EXPECT_TRUE(wait_for([&] { return !alive(p); }, 10.0)) << "process " << p << " outlived the run";
+    }
+  }
+  Child again(args, tmp.path(), "resumed");
+  ASSERT_EQ(again.wait(kRunTimeout), std::optional<int>(0)) << again.err();
+  EXPECT_NE(again.out().find("resuming experiment 1"), std::string::npos) << again.out();
+  EXPECT_EQ(digest_of(db, tmp.path()), reference);
+}
+
+// A run on a pseudo-terminal: progress bars, then SIGKILL; its workers and
+// their evaluators die with it.
+TEST(RunWorkers, BarsOnATerminalAndASigkilledRunLeavesNoProcessBehind) {
+  const char* cli = std::getenv("MG_CLI");
+  ASSERT_NE(cli, nullptr);
+  const TestDir tmp("pty");
+  const std::string db = tmp.path() + "/pty.db";
+  std::vector<std::string> args_s = {cli, "run", smoke_path(), "--db", db, "--workers", "2"};
+  std::vector<char*> argv;
+  for (std::string& a : args_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  int master = -1;
+  const pid_t pid = forkpty(&master, nullptr, nullptr, nullptr);
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  std::string screen;
+  auto read_some = [&] {
+    char buf[4096];
+    fd_set fds;
+    FD_ZERO(&fds);
+    FD_SET(master, &fds);
+    timeval tv{0, 20000};
+    if (select(master + 1, &fds, nullptr, nullptr, &tv) > 0) {
+      const ssize_t n = read(master, buf, sizeof buf);
+      if (n > 0) screen.append(buf, static_cast<std::size_t>(n));
+    }
+  };
+  const bool drawn = wait_for([&] {
+    read_some();
+    return screen.find("ev/s") != std::string::npos && rounds_in(db) >= 3;
+  }, 120.0);
+  const std::vector<pid_t> family = descendants(pid);
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  close(master);
+  ASSERT_TRUE(drawn) << screen;
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+  EXPECT_NE(screen.find("[smoke] tier 1"), std::string::npos) << screen;
+  EXPECT_NE(screen.find("\x1b[J"), std::string::npos) << "redrawn in place";
+  EXPECT_TRUE(std::regex_search(screen, std::regex("walk#1 +\\[[#.]{24}\\] [0-9]+/24"))) << screen;
+  EXPECT_GE(family.size(), 4u);
+  for (pid_t p : family) {
+    EXPECT_TRUE(wait_for([&] { return !alive(p); }, 10.0)) << "process " << p << " outlived the killed run";
+  }
+}
+
+}  // namespace
+}  // namespace mg::testing
