@@ -171,7 +171,7 @@ TEST(StatusModel, AFinishedTwoTierExperimentMatchesTheDatabase) {
   EXPECT_EQ(promotions.size(), 4u);  // best 2 of each walk replica
   for (std::size_t i = 0; i < promotions.size(); ++i) {
     const PromotionStatus& p = e.promotions[i];
-    EXPECT_EQ(std::to_string(*p.individual), promotions[i][0]);
+    EXPECT_EQ(std::to_string(p.individual), promotions[i][0]);
     EXPECT_EQ(p.from_ground, promotions[i][1]);
     EXPECT_EQ(p.pool, promotions[i][2]);
     EXPECT_EQ(std::to_string(p.rank), promotions[i][3]);
