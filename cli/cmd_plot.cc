@@ -63,10 +63,7 @@ int run_plot(const PlotOptions& o) {
     print_error("plot", figure.status().message());
     return exit_for(figure.status());
   }
-  PlotSize size{o.width, o.height};
-  const PlotSize chosen = default_plot_size(static_cast<int>(figure->panels.size()));
-  if (size.width == 0) size.width = chosen.width;
-  if (size.height == 0) size.height = chosen.height;
+  const PlotSize size = resolved_plot_size({o.width, o.height}, static_cast<int>(figure->panels.size()));
   if (Status s = draw_fitness_figure(*figure, o.out, size); !s.is_ok()) {
     print_error("plot", s.message());
     return exit_for(s);

@@ -223,15 +223,20 @@ PlotSize default_plot_size(int panels) {
           static_cast<int>(kHeaderHeight + kMargin) + rows * kPanelHeight};
 }
 
+PlotSize resolved_plot_size(PlotSize requested, int panels) {
+  const PlotSize chosen = default_plot_size(panels);
+  if (requested.width == 0) requested.width = chosen.width;
+  if (requested.height == 0) requested.height = chosen.height;
+  return requested;
+}
+
 Status draw_fitness_figure(const FitnessFigure& figure, const std::string& out_path, PlotSize size) {
   MG_ASSERT(figure.grouping != coordinator::PlotGrouping::kAuto, "draw_fitness_figure: unresolved grouping");
   auto format = plot_format(out_path);
   MG_RETURN_IF_ERROR(format);
   if (figure.panels.empty()) return Status::invalid_argument("the figure has no panels");
   const int panels = static_cast<int>(figure.panels.size());
-  const PlotSize chosen = default_plot_size(panels);
-  if (size.width == 0) size.width = chosen.width;
-  if (size.height == 0) size.height = chosen.height;
+  size = resolved_plot_size(size, panels);
   MG_RETURN_IF_ERROR(check_size(size, panels));
   return *format == PlotFormat::kSvg ? write_svg(figure, out_path, size) : write_png(figure, out_path, size);
 }

@@ -37,6 +37,8 @@ inline constexpr int kMinPlotSide = 200;
 inline constexpr int kMaxPlotSide = 8000;
 // About 470 x 340 px per panel, in a grid of 1-4 columns, plus the header.
 PlotSize default_plot_size(int panels);
+// `requested` with each 0 side taken from default_plot_size(panels).
+PlotSize resolved_plot_size(PlotSize requested, int panels);
 
 // Draws `figure` into out_path, the format from its extension.
 // REQUIRES: figure.grouping is resolved (not kAuto).
