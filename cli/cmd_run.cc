@@ -1,5 +1,5 @@
 // `morphogrid run TOPOLOGY... [--db FILE] [--workers N] [--http ADDR:PORT]
-//  [--quiet]`: runs experiments to the end on this machine, keeping
+//  [--quiet] [--no-figures]`: runs experiments to the end on this machine, keeping
 // everything in a SQLite database (docs/cli.md "run", docs/topology.md,
 // docs/schema.md).
 //
@@ -23,7 +23,10 @@
 //
 // Progress goes to standard error (cli/progress.h): bars on a terminal,
 // plain lines otherwise, nothing with --quiet. The summary goes to
-// standard output (cli/run_summary.h).
+// standard output (cli/run_summary.h). For every experiment that has ended
+// the fitness figure (cli/plot_cairo.h) is drawn next to the database as
+// <db stem>-fitness.svg (<db stem>-<experiment>-fitness.svg with several
+// experiments), unless --no-figures.
 //
 // SIGINT/SIGTERM stop the run after the commit in progress (exit 130) and
 // stop the workers; the database is consistent at every instant anyway.
@@ -54,6 +57,7 @@
 #include "cli/io.h"
 #include "cli/local_evaluator.h"
 #include "cli/local_workers.h"
+#include "cli/plot_cairo.h"
 #include "cli/progress.h"
 #include "cli/run_publish.h"
 #include "cli/run_summary.h"
@@ -77,6 +81,7 @@ struct RunOptions {
   int workers = -1;  // -1: one per core
   std::string http;
   bool quiet = false;
+  bool no_figures = false;
 };
 
 // SIGINT and SIGTERM, blocked and read through a signalfd, so a signal is
@@ -118,6 +123,14 @@ class StopSignals {
 
 std::string default_db(const std::string& topology) {
   return std::filesystem::path(topology).stem().string() + ".db";
+}
+
+// Next to the database: <stem>-fitness.svg, or <stem>-<experiment>-fitness.svg
+// when the run has several experiments.
+std::string figure_path(const std::string& db_path, const std::string& experiment, bool several) {
+  const std::filesystem::path db(db_path);
+  const std::string name = db.stem().string() + (several ? "-" + experiment : "") + "-fitness.svg";
+  return (db.parent_path() / name).string();
 }
 
 int exit_for(const Status& s) {
@@ -298,6 +311,7 @@ int run_run(const RunOptions& o) {
     return ran.is_ok() ? kExitFailure : exit_for(s);
   }
   bool any_failed = false;
+  std::vector<std::string> figures;
   for (std::int64_t id : *ids) {
     const Status s = print_experiment_summary(store, id, std::cout);
     if (!s.is_ok()) {
@@ -306,8 +320,18 @@ int run_run(const RunOptions& o) {
     }
     auto e = store.experiment(id);
     any_failed = any_failed || (e.ok() && e->status == coordinator::ExperimentStage::kFailed);
+    // The fitness figure of an experiment that has ended (not of one
+    // stopped half-way); a figure that cannot be drawn is only reported.
+    if (o.no_figures || !e.ok() || e->status == coordinator::ExperimentStage::kRunning) continue;
+    const std::string path = figure_path(db_path, e->name, ids->size() > 1);
+    const Status drawn = write_fitness_plot(store, id, path, coordinator::PlotGrouping::kAuto);
+    if (drawn.is_ok()) {
+      figures.push_back(path);
+    } else {
+      print_error("run", "fitness figure not written: " + drawn.message());
+    }
   }
-  print_summary_footer(db_path, {}, std::cout);
+  print_summary_footer(db_path, figures, std::cout);
   if (signals.stop_requested() && runner.has_work()) {
     std::cout << "stopped by " << signals.name() << " after the latest commit; run the same command to resume\n";
     return kExitInterrupted;
@@ -326,6 +350,8 @@ void add_run_command(CLI::App& app, CommandList& commands) {
                   "Local worker processes on loopback DDS (default: one per core; 0: evaluate in this process)");
   sub->add_option("--http", opts->http, "Serve the dashboard on ADDR:PORT (loopback only, e.g. 127.0.0.1:8080)");
   sub->add_flag("--quiet", opts->quiet, "No progress; print only the summary");
+  sub->add_flag("--no-figures", opts->no_figures,
+                "Do not draw the fitness figure (<db stem>-fitness.svg next to the database)");
   commands.push_back({sub, [opts]() { return run_run(*opts); }});
 }
 

@@ -75,10 +75,8 @@ Status print_experiment_summary(const coordinator::Store& store, std::int64_t id
 void print_summary_footer(const std::string& db_path, const std::vector<std::string>& figures, std::ostream& out) {
   out << "database " << db_path << "\n";
   for (const std::string& f : figures) out << "figure " << f << "\n";
-  if (figures.empty()) {
-    out << "figures: none written; draw them with `morphogrid plot --db " << db_path
-        << " --out fitness.svg` and `morphogrid replay --db " << db_path << " --individual ID --out creature.svg`\n";
-  }
+  out << "more figures: `morphogrid plot --db " << db_path << " --out FILE.svg|png [--by vision|ground]`, "
+      << "`morphogrid replay --db " << db_path << " --individual ID --out FILE.svg|json|html`\n";
 }
 
 }  // namespace mg::cli

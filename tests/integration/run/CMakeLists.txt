@@ -7,5 +7,5 @@ mg_add_test(run_parts_test SOURCES run_parts_test.cc ${PROJECT_SOURCE_DIR}/cli/l
             DEPS mg_coordinator nlohmann_json::nlohmann_json LABELS unit)
 mg_add_test(run_workers_test SOURCES run_workers_test.cc ${PROJECT_SOURCE_DIR}/cli/local_workers.cc
             ${PROJECT_SOURCE_DIR}/tests/integration/runtime/child_process.cc
-            DEPS mg_coordinator mg_wire nlohmann_json::nlohmann_json util LABELS integration TIMEOUT 600)
+            DEPS mg_coordinator mg_wire mg_test_chromium nlohmann_json::nlohmann_json util LABELS integration TIMEOUT 600)
 add_dependencies(run_workers_test morphogrid)

@@ -5,7 +5,7 @@
 // user-facing ids; SIGINT stops it after a commit with exit 130 and no
 // worker left, and running it again ends with the undisturbed digest; a
 // SIGKILLed run leaves no process behind; on a terminal it draws progress
-// bars.
+// bars. The smoke run's fitness figure is kept as a test artifact.
 //
 // Synchronisation is by polling the database and the processes' output,
 // never by sleeping a fixed time; every child is killed when a test fails
@@ -18,6 +18,7 @@
 
 #include <chrono>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <regex>
@@ -36,6 +37,7 @@
 #include "proto/idl/dds_handle.h"
 #include "proto/idl/wire.h"
 #include "tests/integration/runtime/child_process.h"
+#include "tests/support/chromium.h"
 
 namespace mg::testing {
 namespace {
@@ -43,6 +45,11 @@ namespace {
 constexpr double kRunTimeout = 240.0;
 
 std::string smoke_path() { return std::string(MG_SOURCE_DIR) + "/experiments/smoke.toml"; }
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
 
 std::string trimmed(std::string s) {
   while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
@@ -199,6 +206,14 @@ TEST(RunWorkers, SameDigestWithZeroOneAndTwoWorkersAndPromotionsOnDds) {
     EXPECT_NE(out.find("experiment 1 \"smoke\": finished"), std::string::npos) << out;
     EXPECT_NE(out.find("digest " + reference), std::string::npos) << out;
     EXPECT_NE(out.find("database " + db), std::string::npos) << out;
+    // The fitness figure, next to the database; kept as a test artifact.
+    const std::string figure = tmp.path() + "/run-fitness.svg";
+    EXPECT_NE(out.find("figure " + figure + "\n"), std::string::npos) << out;
+    const std::string svg = read_text(figure);
+    EXPECT_NE(svg.find("<svg"), std::string::npos);
+    EXPECT_NE(svg.find("class=\"panel\""), std::string::npos);
+    if (n == 2) std::filesystem::copy_file(figure, artifact_path("run-smoke-fitness.svg"),
+                                           std::filesystem::copy_options::overwrite_existing);
     // Plain progress lines (standard error is a file here).
     const std::string err = run.err();
     EXPECT_FALSE(lines_with(err, "[smoke] walk#1: started").empty()) << err;

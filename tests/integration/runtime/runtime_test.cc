@@ -67,7 +67,7 @@ std::string reference_digest(const Spec& s) {
   const TestDir tmp("reference");
   const std::string& dir = tmp.path();
   const std::string topo = write_topology(dir, s);
-  Child run({"run", topo, "--db", dir + "/ref.db", "--quiet"}, dir, "run");
+  Child run({"run", topo, "--db", dir + "/ref.db", "--workers", "0", "--quiet"}, dir, "run");
   EXPECT_EQ(run.wait(kRunTimeout), std::optional<int>(0)) << run.err();
   Child digest({"digest", "--db", dir + "/ref.db"}, dir, "digest");
   EXPECT_EQ(digest.wait(60.0), std::optional<int>(0)) << digest.err();
