@@ -25,9 +25,19 @@
 //                           and applied (GA) per second.
 //   BM_SchedulerCapacity/B  fixed rounds without GA or store: what the
 //                           scheduler and the DDS transport alone sustain.
+//   BM_EncodeGenome/0|1     the 300 genomes of a fresh capacity ground
+//                           encoded one byte at a time (0, how the codec
+//                           wrote before) and by proto::encode_genome (1).
+//   BM_GroundStateRow/0|1   what the store encodes for ground_states per
+//                           step: schema 1 (encode_state with every genome
+//                           + population_digest) and schema 2
+//                           (encode_snapshot).
 // Each capacity benchmark also reports cores_fed: its rate divided by the
 // real evaluation rate of one core, measured here on the census genomes of
-// the same task (worker::evaluate, one process).
+// the same task (worker::evaluate, one process), and evaluations_per_cpu_s:
+// evaluations per CPU second of this process (coordinator main thread and
+// DDS threads), which other load on the machine changes much less than
+// the wall-time rate.
 //
 // Run: bench_runtime --benchmark_format=json. Each runs once (a run is
 // seconds long and its own repetition). Internal modes (not for people):
@@ -42,6 +52,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <bit>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -551,6 +562,104 @@ void BM_SchedulerCapacity(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_SchedulerCapacity)->Arg(150)->Arg(50)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
+
+// ---- the coordinator's per-step encoding work, in isolation
+
+// A fresh walk ground of the capacity topology (population 300).
+const coordinator::Ground& capacity_ground() {
+  static const coordinator::Ground g = [] {
+    auto topo = coordinator::parse_topology(capacity_topology(), "capacity.toml");
+    auto made = coordinator::Ground::create(coordinator::instance_spec(*topo, coordinator::expand_instances(*topo)[0]));
+    return std::move(made).value();
+  }();
+  return g;
+}
+
+// The genome layout written one byte at a time into a growing vector, as
+// encode_genome did before it sized its output once: the comparison point
+// for BM_EncodeGenome/0.
+class ByteWriter {
+ public:
+  void u8(std::uint8_t v) { out.push_back(v); }
+  void u16(std::uint16_t v) { put(v, 2); }
+  void f64(double v) { put(std::bit_cast<std::uint64_t>(v), 8); }
+  void net(const proto::Subnetwork& n) {
+    u16(static_cast<std::uint16_t>(n.neurons.size()));
+    for (const proto::Neuron& x : n.neurons) {
+      u8(static_cast<std::uint8_t>(x.kind));
+      f64(x.bias), f64(x.frequency), f64(x.phase), f64(x.amplitude);
+    }
+    u16(static_cast<std::uint16_t>(n.links.size()));
+    for (const proto::NeuralLink& l : n.links) {
+      u8(static_cast<std::uint8_t>(l.source.scope));
+      u16(l.source.index), u16(l.source.neuron), u16(l.target), f64(l.weight);
+    }
+  }
+  std::vector<std::uint8_t> genome(const proto::Genome& g) {
+    out = {'M', 'G', 'G', proto::kGenomeFormatVersion};
+    u16(static_cast<std::uint16_t>(g.nodes.size()));
+    for (const proto::Node& n : g.nodes) {
+      for (double x : n.size) f64(x);
+      u8(static_cast<std::uint8_t>(n.joint.axis));
+      f64(n.joint.limit_lo), f64(n.joint.limit_hi), f64(n.joint.strength);
+      put(static_cast<std::uint32_t>(n.recursion_limit), 4);
+      u16(static_cast<std::uint16_t>(n.links.size()));
+      for (const proto::Link& l : n.links) {
+        u16(l.child);
+        u8(static_cast<std::uint8_t>(l.face));
+        f64(l.u), f64(l.v), f64(l.roll), f64(l.pitch), f64(l.yaw), f64(l.scale);
+        u8(l.reflect ? 1 : 0), u8(l.terminal_only ? 1 : 0);
+      }
+      net(n.brain);
+    }
+    net(g.global);
+    return std::move(out);
+  }
+  std::vector<std::uint8_t> out;
+
+ private:
+  void put(std::uint64_t v, int bytes) {
+    for (int i = 0; i < bytes; ++i) out.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
+  }
+};
+
+// Arg 0: byte-at-a-time writer; 1: proto::encode_genome. Items: genomes.
+void BM_EncodeGenome(benchmark::State& state) {
+  const coordinator::GaState& ga = capacity_ground().state();
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    for (const coordinator::Individual& ind : ga.population) {
+      auto b = state.range(0) == 0 ? ByteWriter().genome(ind.genome) : proto::encode_genome(ind.genome);
+      bytes += b.size();
+      benchmark::DoNotOptimize(b.data());
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(ga.population.size()));
+  state.SetBytesProcessed(static_cast<std::int64_t>(bytes));
+}
+BENCHMARK(BM_EncodeGenome)->Arg(0)->Arg(1);
+
+// What the store encodes per step for ground_states. Arg 0: schema 1 (the
+// whole state with every genome, plus population_digest); 1: schema 2
+// (encode_snapshot). Items: steps.
+void BM_GroundStateRow(benchmark::State& state) {
+  const coordinator::GaState& ga = capacity_ground().state();
+  for (auto _ : state) {
+    if (state.range(0) == 0) {
+      auto b = coordinator::encode_state(ga);
+      auto d = coordinator::population_digest(ga);
+      benchmark::DoNotOptimize(b.data());
+      benchmark::DoNotOptimize(d);
+      state.counters["row_bytes"] = static_cast<double>(b.size());
+    } else {
+      auto b = coordinator::encode_snapshot(ga);
+      benchmark::DoNotOptimize(b.data());
+      state.counters["row_bytes"] = static_cast<double>(b.size());
+    }
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_GroundStateRow)->Arg(0)->Arg(1);
 
 }  // namespace
 }  // namespace mg

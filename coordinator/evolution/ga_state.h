@@ -1,6 +1,8 @@
 // The whole changing state of one Training Ground's GA, as a plain struct
-// with a deterministic binary serialisation, so the store can persist it
-// after every round and a restarted coordinator continues bit-identically.
+// with deterministic binary serialisations, so a restarted coordinator
+// continues bit-identically: encode_state() is complete (genomes
+// included); encode_snapshot() (below) leaves out what the store keeps
+// once per individual, and is what the store writes after every step.
 //
 // There is no live random generator in the state: every random draw of a
 // ground comes from a stream derived from (ground_key, counter, purpose)

@@ -139,7 +139,9 @@ Result<Ground> Ground::create(const GroundSpec& spec) {
     ind.lineage.op = Operator::kRandom;
     s.population.push_back(std::move(ind));
   }
-  return Ground(spec, std::move(s));
+  Ground g(spec, std::move(s));
+  g.encode_population();
+  return g;
 }
 
 Result<Ground> Ground::create_from_seed(const GroundSpec& spec_in, const proto::Genome& seed) {
@@ -162,7 +164,9 @@ Result<Ground> Ground::create_from_seed(const GroundSpec& spec_in, const proto::
     ind.lineage.op = Operator::kClone;
     s.population.push_back(std::move(ind));
   }
-  return Ground(spec, std::move(s));
+  Ground g(spec, std::move(s));
+  g.encode_population();
+  return g;
 }
 
 Result<Ground> Ground::resume(const GroundSpec& spec_in, GaState state) {
@@ -190,7 +194,15 @@ Result<Ground> Ground::resume(const GroundSpec& spec_in, GaState state) {
     MG_RETURN_IF_ERROR(proto::validate_genome(ind.genome, spec.budget)
                            .with_context("ga state: population[" + std::to_string(i) + "].genome"));
   }
-  return Ground(spec, std::move(state));
+  Ground g(spec, std::move(state));
+  g.encode_population();
+  return g;
+}
+
+void Ground::encode_population() {
+  encoded_.clear();
+  encoded_.reserve(state_.population.size());
+  for (const Individual& ind : state_.population) encoded_.push_back(proto::encode_genome(ind.genome));
 }
 
 RoundPlan Ground::plan() const {
@@ -203,7 +215,7 @@ RoundPlan Ground::plan() const {
     const Individual& ind = state_.population[at(slot)];
     p.slots.push_back(slot);
     p.ids.push_back(ind.id);
-    p.batch.items.push_back({proto::encode_genome(ind.genome), env_seed});
+    p.batch.items.push_back({encoded_[at(slot)], env_seed});
   };
   if (!census_done()) {
     p.census = true;
@@ -287,6 +299,7 @@ StepOutcome Ground::apply_census(const RoundPlan& plan, std::span<const proto::E
       ind.genome = std::move(g).value();
       ind.lineage.op = Operator::kRandom;
       out.births.push_back({ind.id, slot, ind.lineage});
+      encoded_[at(slot)] = proto::encode_genome(ind.genome);
       old = std::move(ind);
     }
   }
@@ -339,6 +352,7 @@ StepOutcome Ground::apply_round(const RoundPlan& plan, std::span<const proto::Ev
     rec.op = child.op;
     rec.fell_back = child.fell_back;
     out.births.push_back({ind.id, loser_slot, ind.lineage});
+    encoded_[at(loser_slot)] = proto::encode_genome(ind.genome);
     state_.population[at(loser_slot)] = std::move(ind);
     ++state_.tournaments;
     rec.stats = population_stats(state_);

@@ -156,9 +156,13 @@ class Ground {
   Ground(const GroundSpec& spec, GaState state) : spec_(spec), state_(std::move(state)) {}
   StepOutcome apply_census(const RoundPlan& plan, std::span<const proto::EvalResult> results);
   StepOutcome apply_round(const RoundPlan& plan, std::span<const proto::EvalResult> results);
+  void encode_population();  // fills encoded_ from state_
 
   GroundSpec spec_;
   GaState state_;
+  // encode_genome() of each slot's genome, updated with every birth, so
+  // plan() copies bytes instead of encoding every participant each round.
+  std::vector<std::vector<std::uint8_t>> encoded_;
 };
 
 }  // namespace mg::coordinator

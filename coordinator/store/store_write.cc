@@ -14,6 +14,17 @@ std::string with_now(std::string_view sql_before, std::string_view sql_after) {
   return std::string(sql_before) + std::string(kNow) + std::string(sql_after);
 }
 
+// Digest128::hex() into a caller's buffer: one evaluation row each, so no
+// heap string per row.
+std::string_view hex_into(const Digest128& d, char (&out)[32]) {
+  constexpr char kDigits[] = "0123456789abcdef";
+  for (int i = 0; i < 16; ++i) {
+    out[i] = kDigits[(d.high >> (60 - 4 * i)) & 0xF];
+    out[16 + i] = kDigits[(d.low >> (60 - 4 * i)) & 0xF];
+  }
+  return {out, sizeof out};
+}
+
 void bind_stat(sqlite::Stmt& s, int i, const PopulationStats& stats, double v) {
   if (stats.valid > 0) {
     s.bind(i, v);
@@ -191,7 +202,8 @@ Status Store::commit_step(const StepRecord& r) {
       }
       es.bind(7, plan.batch.items[item].env_seed).bind(8, valid).bind(9, valid ? res.fitness : 0.0);
       es.bind(10, proto::failure_name(res.failure)).bind(11, res.detail).bind(12, res.steps);
-      es.bind(13, res.state_digest.hex());
+      char digest[32];
+      es.bind(13, hex_into(res.state_digest, digest));
       ++item;
       return es.run();
     };

@@ -240,6 +240,32 @@ TEST(Store, StepSnapshotsHoldIdsNotGenomes) {
   EXPECT_EQ((*stored)->state, f.ground->state());
 }
 
+TEST(Store, EvaluationRowsKeepTheSimulationDigestAsHex) {
+  Fixture f;
+  f.setup(0);
+  testing::FakeEvaluator eval;
+  const RoundPlan plan = f.ground->plan();
+  auto results = eval.evaluate(plan.batch);
+  ASSERT_TRUE(results.ok());
+  for (std::size_t i = 0; i < results->size(); ++i) {
+    (*results)[i].state_digest = {0x0123456789abcdefULL * (i + 1), ~std::uint64_t{0} - i};
+  }
+  auto out = f.ground->apply(plan, *results);
+  ASSERT_TRUE(out.ok());
+  StepRecord r;
+  r.ground_id = f.ground_id;
+  r.step = 1;
+  r.plan = &plan;
+  r.results = *results;
+  r.outcome = &*out;
+  r.state = &f.ground->state();
+  ASSERT_TRUE(f.store->commit_step(r).is_ok());
+  for (std::size_t i = 0; i < results->size(); ++i) {
+    EXPECT_EQ(sql_value(f.path, "SELECT sim_digest FROM evaluations WHERE step = 1 AND item = " + std::to_string(i)),
+              (*results)[i].state_digest.hex());
+  }
+}
+
 TEST(Store, AStateWhoseIndividualIsMissingIsCorrupt) {
   Fixture f;
   f.setup(2);
