@@ -15,6 +15,15 @@ std::string_view vision_word(std::string_view name) {
   return name;
 }
 
+// The study's order of the vision neurons (SPEC.md section 7: "signed
+// distance + alpha", "alpha + beta", ...); unknown names after them.
+int vision_rank(std::string_view name) {
+  if (name == "svd") return 0;
+  if (name == "sva") return 1;
+  if (name == "svaz") return 2;
+  return 3;
+}
+
 }  // namespace
 
 std::string_view grouping_name(PlotGrouping g) {
@@ -34,13 +43,19 @@ PlotGrouping resolve_grouping(const std::vector<GroundRow>& grounds, PlotGroupin
 
 std::string vision_title(std::string_view vision) {
   if (vision.empty()) return "no vision";
-  std::string out;
+  std::vector<std::string_view> names;
   std::size_t start = 0;
   while (start <= vision.size()) {
     const std::size_t comma = std::min(vision.find(',', start), vision.size());
-    if (!out.empty()) out += " + ";
-    out += vision_word(vision.substr(start, comma - start));
+    names.push_back(vision.substr(start, comma - start));
     start = comma + 1;
+  }
+  std::stable_sort(names.begin(), names.end(),
+                   [](std::string_view a, std::string_view b) { return vision_rank(a) < vision_rank(b); });
+  std::string out;
+  for (std::string_view n : names) {
+    if (!out.empty()) out += " + ";
+    out += vision_word(n);
   }
   return out;
 }

@@ -69,8 +69,9 @@ PlotGrouping resolve_grouping(const std::vector<GroundRow>& grounds, PlotGroupin
 // REQUIRES: by != kAuto.
 Result<std::vector<FitnessPanel>> group_grounds(const std::vector<GroundRow>& grounds, PlotGrouping by);
 
-// "signed distance + alpha" for "svd,sva"; "no vision" for "". Unknown
-// names are kept as they are.
+// "signed distance + alpha" for "svd,sva" or "sva,svd": the words in the
+// study's order (signed distance, alpha, beta); "no vision" for "".
+// Unknown names are kept as they are, after the known ones.
 std::string vision_title(std::string_view vision);
 
 // The task's fitness unit: walk and jump "m", light "m/s", else "".

@@ -94,8 +94,8 @@ TEST_F(PlotCli, SvgHasOnePanelPerVisionSettingAndIsWellFormed) {
   EXPECT_EQ(count(svg, "<g class=\"panel\""), 2);
   EXPECT_EQ(count(svg, "id=\"panel-1\""), 1);
   EXPECT_EQ(count(svg, "id=\"panel-2\""), 1);
-  // Titles name the settings (in stored order) and count the runs.
-  EXPECT_NE(svg.find("<title>alpha + signed distance \u00b7 3 runs</title>"), std::string::npos);
+  // Titles name the settings (as the study does) and count the runs.
+  EXPECT_NE(svg.find("<title>signed distance + alpha \u00b7 3 runs</title>"), std::string::npos);
   EXPECT_NE(svg.find("<title>alpha + beta \u00b7 3 runs</title>"), std::string::npos);
   // Something is drawn in every panel (cairo paths).
   const std::size_t second = svg.find("id=\"panel-2\"");

@@ -103,6 +103,8 @@ TEST(FitnessSeries, VisionTitlesAndUnits) {
   EXPECT_EQ(vision_title("svd,svaz"), "signed distance + beta");
   EXPECT_EQ(vision_title(""), "no vision");
   EXPECT_EQ(vision_title("xyz"), "xyz");
+  EXPECT_EQ(vision_title("sva,svd"), "signed distance + alpha");  // the study's order
+  EXPECT_EQ(vision_title("svaz,xyz,sva,svd"), "signed distance + alpha + beta + xyz");
   EXPECT_EQ(fitness_unit("walk"), "m");
   EXPECT_EQ(fitness_unit("jump"), "m");
   EXPECT_EQ(fitness_unit("light"), "m/s");
