@@ -14,7 +14,8 @@
 // the graph's svg[data-nodes] (grounds + pools) and [data-edges];
 // .mg-chart[data-curve-points] per ground; body[data-errors] and the
 // hidden #mg-errors (JSON list) collect window errors, unhandled
-// rejections and console.error calls.
+// rejections and console.error calls; body[data-replay-frame-changes]
+// counts the replay viewer's frame changes (#mg-replay[data-replay-frame]).
 (function () {
   "use strict";
 
@@ -38,6 +39,16 @@
     return consoleError.apply(console, arguments);
   };
 
+  // One clock for animations: requestAnimationFrame callbacks get
+  // performance.now(). Browsers pass the frame's start time on that same
+  // clock anyway; headless Chromium under a virtual-time budget passes
+  // wall-clock frame times instead, which would make the replay's
+  // progress depend on the machine's speed rather than on page time.
+  var nativeRaf = window.requestAnimationFrame.bind(window);
+  window.requestAnimationFrame = function (callback) {
+    return nativeRaf(function () { callback(window.performance.now()); });
+  };
+
   var kRefreshMs = 2000;
   var kStates = ["waiting", "running", "finished", "failed", "cancelled"];
   var kStateColour = {
@@ -55,6 +66,7 @@
     charts: {},      // ground id -> {chart, el, done}
     graphKey: "",
     replay: null,    // MgReplay controller
+    replayObserver: null,
     replayId: null
   };
 
@@ -428,12 +440,15 @@
   function openReplay(id, what) {
     id = String(id).trim().replace(/^#/, "");
     if (!/^[0-9]+$/.test(id) || Number(id) < 1) {
+      document.getElementById("mg-replay-overlay").hidden = false;
       replayMessage("an individual id is a positive integer, got \"" + id + "\"", true);
       return Promise.resolve();
     }
     var container = document.getElementById("mg-replay");
+    document.getElementById("mg-replay-overlay").hidden = false;
     document.getElementById("mg-replay-id").value = id;
-    document.getElementById("mg-replay-title").textContent = "individual #" + id + (what ? " (" + what + ")" : "");
+    document.getElementById("mg-replay-title").textContent =
+        "Replay of individual #" + id + (what ? " (" + what + ")" : "");
     replayMessage("simulating individual #" + id + " …", false);
     state.replayId = id;
     var u = new URL(window.location.href);
@@ -448,8 +463,8 @@
         replayMessage("the replay viewer is not available", true);
         return;
       }
-      container.classList.remove("mg-replay-empty");
       state.replay = window.MgReplay.mount(container, trajectory, {autoplay: true});
+      watchReplayFrames(container);
       replayMessage("", false);
     }, function (err) {
       if (state.replayId !== id) return;
@@ -457,7 +472,41 @@
     });
   }
 
+  // Test hook: body[data-replay-frame-changes] counts how often the
+  // viewer's data-replay-frame changed since the replay was mounted.
+  function watchReplayFrames(container) {
+    if (state.replayObserver) state.replayObserver.disconnect();
+    var changes = 0, last = container.dataset.replayFrame;
+    document.body.dataset.replayFrameChanges = "0";
+    state.replayObserver = new MutationObserver(function () {
+      var now = container.dataset.replayFrame;
+      if (now === undefined || now === last) return;
+      last = now;
+      document.body.dataset.replayFrameChanges = String(++changes);
+    });
+    state.replayObserver.observe(container, {attributes: true, attributeFilter: ["data-replay-frame"]});
+  }
+
+  function closeReplay() {
+    if (state.replayObserver) { state.replayObserver.disconnect(); state.replayObserver = null; }
+    state.replayId = null;
+    if (state.replay) { state.replay.destroy(); state.replay = null; }
+    clear(document.getElementById("mg-replay"));
+    replayMessage("", false);
+    document.getElementById("mg-replay-overlay").hidden = true;
+    var u = new URL(window.location.href);
+    u.searchParams.delete("replay");
+    window.history.replaceState(null, "", u.toString());
+  }
+
   function wireReplayControls() {
+    document.getElementById("mg-replay-close").addEventListener("click", closeReplay);
+    document.getElementById("mg-replay-overlay").addEventListener("click", function (e) {
+      if (e.target === e.currentTarget) closeReplay();
+    });
+    document.addEventListener("keydown", function (e) {
+      if (e.key === "Escape" && !document.getElementById("mg-replay-overlay").hidden) closeReplay();
+    });
     document.getElementById("mg-replay-form").addEventListener("submit", function (e) {
       e.preventDefault();
       openReplay(document.getElementById("mg-replay-id").value, "");

@@ -1,0 +1,72 @@
+// cli::start_dashboard (dashboard_wiring.h).
+#include "cli/dashboard_wiring.h"
+
+#include <arpa/inet.h>
+
+#include <charconv>
+#include <iostream>
+#include <utility>
+
+#include "cli/replay.h"
+#include "coordinator/store/store.h"
+
+namespace mg::cli {
+namespace {
+
+struct HostPort {
+  std::string host;
+  int port = 0;
+};
+
+Result<HostPort> parse_addr_port(const std::string& text) {
+  const std::string what = "--http: ";
+  const std::size_t colon = text.rfind(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == text.size()) {
+    return Status::invalid_argument(what + "expected ADDR:PORT (e.g. 127.0.0.1:8080), got \"" + text + "\"");
+  }
+  HostPort hp;
+  hp.host = text.substr(0, colon);
+  const std::string port = text.substr(colon + 1);
+  const char* end = port.data() + port.size();
+  const auto [ptr, ec] = std::from_chars(port.data(), end, hp.port);
+  if (ec != std::errc() || ptr != end || hp.port < 0 || hp.port > 65535) {
+    return Status::invalid_argument(what + "port must be an integer in [0, 65535], got \"" + port + "\"");
+  }
+  if (hp.host == "localhost") {
+    hp.host = "127.0.0.1";
+    return hp;
+  }
+  in_addr addr{};
+  if (inet_pton(AF_INET, hp.host.c_str(), &addr) != 1) {
+    return Status::invalid_argument(what + "address must be an IPv4 address or localhost, got \"" + hp.host + "\"");
+  }
+  if ((ntohl(addr.s_addr) >> 24) != 127) {
+    return Status::invalid_argument(what + "the dashboard has no authentication and serves only loopback "
+                                    "addresses (127.0.0.0/8), got \"" + hp.host +
+                                    "\"; reach it from elsewhere through an SSH tunnel (docs/cli.md \"Dashboard\")");
+  }
+  return hp;
+}
+
+}  // namespace
+
+Result<std::unique_ptr<coordinator::Dashboard>> start_dashboard(const std::string& addr_port,
+                                                                const std::string& db_path,
+                                                                std::function<nlohmann::json()> live_workers) {
+  auto hp = parse_addr_port(addr_port);
+  if (!hp.ok()) return hp.status();
+  coordinator::DashboardSources sources;
+  sources.db_path = db_path;
+  sources.live_workers = std::move(live_workers);
+  sources.replay_json = [db_path](std::int64_t individual_id) -> Result<std::string> {
+    auto store = coordinator::Store::open(db_path, coordinator::Store::Mode::kReadOnly);
+    if (!store.ok()) return store.status();
+    return replay_trajectory_json(**store, individual_id, ReplayOptions{});
+  };
+  auto dashboard = coordinator::Dashboard::start(hp->host, hp->port, std::move(sources));
+  if (!dashboard.ok()) return dashboard.status();
+  std::cerr << "dashboard: http://" << (*dashboard)->host() << ":" << (*dashboard)->port() << "/" << std::endl;
+  return dashboard;
+}
+
+}  // namespace mg::cli

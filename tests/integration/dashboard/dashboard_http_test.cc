@@ -1,0 +1,282 @@
+// The dashboard's HTTP endpoints (coordinator/dashboard/dashboard.h) on a
+// database from a finished `morphogrid run` of the two-tier smoke
+// topology: the page and its assets, the status model, curves, replays
+// (through a replay source that this test supplies), workers replaced by
+// a live snapshot, and JSON 4xx errors for every kind of bad request.
+#include <httplib.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "coordinator/dashboard/dashboard.h"
+#include "coordinator/store/store.h"
+#include "tests/integration/runtime/child_process.h"
+
+namespace mg::testing {
+namespace {
+
+using nlohmann::json;
+
+class DashboardHttp : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::string((std::filesystem::temp_directory_path() /
+                            ("mg-dashboard-http-" + std::to_string(getpid())))
+                               .string());
+    std::filesystem::create_directories(*dir_);
+    const std::string topology = std::string(MG_SOURCE_DIR) + "/experiments/smoke.toml";
+    Child run({"run", topology, "--db", db(), "--quiet"}, *dir_, "run");
+    const auto status = run.wait(180.0);
+    ASSERT_EQ(status, std::optional<int>(0)) << run.err();
+  }
+  static void TearDownTestSuite() {
+    std::error_code ec;
+    std::filesystem::remove_all(*dir_, ec);
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static std::string db() { return *dir_ + "/smoke.db"; }
+
+  // A dashboard on the run's database; replays are {"individual": id} for
+  // the ids the store knows.
+  std::unique_ptr<coordinator::Dashboard> start(std::function<json()> live_workers = {}, bool with_replay = true) {
+    coordinator::DashboardSources sources;
+    sources.db_path = db();
+    sources.live_workers = std::move(live_workers);
+    if (with_replay) {
+      sources.replay_json = [path = db()](std::int64_t id) -> Result<std::string> {
+        auto store = coordinator::Store::open(path, coordinator::Store::Mode::kReadOnly);
+        if (!store.ok()) return store.status();
+        auto ref = (*store)->individual_by_id(id);
+        if (!ref.ok()) return ref.status();
+        return json{{"individual", id}, {"ground", ref->ground_id}}.dump();
+      };
+    }
+    auto d = coordinator::Dashboard::start("127.0.0.1", 0, std::move(sources));
+    EXPECT_TRUE(d.ok()) << d.status().to_string();
+    return d.ok() ? std::move(d).value() : nullptr;
+  }
+
+  static json body_json(const httplib::Result& r) {
+    if (!r) return json();
+    return json::parse(r->body, nullptr, false);
+  }
+
+  // Expects a JSON error with this status whose message mentions `needle`.
+  static void expect_error(httplib::Client& c, const std::string& path, int status, const std::string& needle) {
+    auto r = c.Get(path.c_str());
+    ASSERT_TRUE(r) << path;
+    EXPECT_EQ(r->status, status) << path << ": " << r->body;
+    EXPECT_EQ(r->get_header_value("Content-Type"), "application/json") << path;
+    const json j = body_json(r);
+    ASSERT_TRUE(j.is_object() && j.contains("error")) << path << ": " << r->body;
+    EXPECT_NE(j["error"].get<std::string>().find(needle), std::string::npos) << path << ": " << r->body;
+  }
+
+  static std::string* dir_;
+};
+
+std::string* DashboardHttp::dir_ = nullptr;
+
+TEST_F(DashboardHttp, ServesThePageAndItsAssets) {
+  auto d = start();
+  ASSERT_NE(d, nullptr);
+  EXPECT_GT(d->port(), 0);
+  httplib::Client c("127.0.0.1", d->port());
+  auto page = c.Get("/");
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->status, 200);
+  EXPECT_NE(page->get_header_value("Content-Type").find("text/html"), std::string::npos);
+  EXPECT_NE(page->body.find("/assets/dashboard.js"), std::string::npos);
+  EXPECT_EQ(page->body.find("http://"), std::string::npos) << "the page must load nothing from elsewhere";
+  EXPECT_EQ(page->body.find("https://"), std::string::npos);
+  for (const char* name : {"dashboard.js", "dashboard.css", "chart.min.js", "three.min.js"}) {
+    auto r = c.Get((std::string("/assets/") + name).c_str());
+    ASSERT_TRUE(r) << name;
+    EXPECT_EQ(r->status, 200) << name;
+    EXPECT_GT(r->body.size(), 1000u) << name;
+  }
+  EXPECT_NE(c.Get("/assets/dashboard.js")->get_header_value("Content-Type").find("javascript"), std::string::npos);
+  EXPECT_NE(c.Get("/assets/dashboard.css")->get_header_value("Content-Type").find("text/css"), std::string::npos);
+  expect_error(c, "/assets/no-such.js", 404, "no-such.js");
+  auto escape = c.Get("/assets/..%2F..%2Fetc%2Fpasswd");
+  ASSERT_TRUE(escape);
+  EXPECT_GE(escape->status, 400);
+  EXPECT_LT(escape->status, 500);
+  EXPECT_EQ(escape->body.find("root:"), std::string::npos);
+  expect_error(c, "/no/such/path", 404, "/no/such/path");
+}
+
+TEST_F(DashboardHttp, StatusHasTheTopologyPromotionsAndBestIndividuals) {
+  auto d = start();
+  ASSERT_NE(d, nullptr);
+  httplib::Client c("127.0.0.1", d->port());
+  auto r = c.Get("/api/status");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  const json j = body_json(r);
+  ASSERT_TRUE(j.is_object()) << r->body;
+  ASSERT_EQ(j["experiments"].size(), 1u);
+  const json& e = j["experiments"][0];
+  EXPECT_EQ(e["name"], "smoke");
+  EXPECT_EQ(e["status"], "finished");
+  ASSERT_EQ(e["grounds"].size(), 3u);
+  ASSERT_EQ(e["pools"].size(), 1u);
+  EXPECT_EQ(e["pools"][0]["name"], "walkers");
+  EXPECT_EQ(e["pools"][0]["members"].size(), 4u);  // best 2 of each of two replicas
+  EXPECT_EQ(e["promotions"].size(), 4u);
+
+  auto store = coordinator::Store::open(db(), coordinator::Store::Mode::kReadOnly);
+  ASSERT_TRUE(store.ok());
+  int tier2 = 0;
+  for (const json& g : e["grounds"]) {
+    EXPECT_EQ(g["state"], "finished") << g.dump();
+    EXPECT_EQ(g["tournaments_done"], g["tournaments_total"]) << g.dump();
+    ASSERT_TRUE(g["best_individual"].is_number_integer()) << g.dump();
+    // The best individual is named by its user-facing id, in its own ground.
+    auto ref = (*store)->individual_by_id(g["best_individual"].get<std::int64_t>());
+    ASSERT_TRUE(ref.ok()) << ref.status().to_string();
+    EXPECT_EQ(ref->ground_id, g["id"].get<std::int64_t>());
+    if (g["tier"] == 2) {
+      ++tier2;
+      EXPECT_EQ(g["source_pool"], "walkers");
+      ASSERT_TRUE(g["seed_individual"].is_object()) << g.dump();
+    } else {
+      EXPECT_EQ(g["promotion_pool"], "walkers");
+    }
+  }
+  EXPECT_EQ(tier2, 1);
+  EXPECT_TRUE(j["workers"].is_array());
+
+  // One experiment by id; unknown and malformed ids.
+  const std::int64_t id = e["id"].get<std::int64_t>();
+  auto one = c.Get(("/api/status?experiment=" + std::to_string(id)).c_str());
+  ASSERT_TRUE(one);
+  EXPECT_EQ(one->status, 200);
+  EXPECT_EQ(body_json(one)["experiments"].size(), 1u);
+  expect_error(c, "/api/status?experiment=999", 404, "999");
+  expect_error(c, "/api/status?experiment=abc", 400, "abc");
+}
+
+TEST_F(DashboardHttp, CurveIsTheStoredFitnessCurve) {
+  auto d = start();
+  ASSERT_NE(d, nullptr);
+  httplib::Client c("127.0.0.1", d->port());
+  auto store = coordinator::Store::open(db(), coordinator::Store::Mode::kReadOnly);
+  ASSERT_TRUE(store.ok());
+  auto grounds = (*store)->grounds((*(*store)->experiments())[0].id);
+  ASSERT_TRUE(grounds.ok());
+  for (const coordinator::GroundRow& g : *grounds) {
+    auto r = c.Get(("/api/curve?ground=" + std::to_string(g.id)).c_str());
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 200) << r->body;
+    const json j = body_json(r);
+    auto curve = (*store)->fitness_curve(g.id);
+    ASSERT_TRUE(curve.ok());
+    ASSERT_EQ(j["points"].size(), curve->size()) << g.label;
+    ASSERT_FALSE(curve->empty());
+    EXPECT_EQ(j["label"], g.label);
+    EXPECT_EQ(j["points"].back()["tournaments"], curve->back().tournaments);
+    EXPECT_EQ(j["points"].back()["tournaments"], g.tournaments_total);
+    ASSERT_TRUE(curve->back().best.has_value());
+    EXPECT_DOUBLE_EQ(j["points"].back()["best"].get<double>(), *curve->back().best);
+  }
+}
+
+TEST_F(DashboardHttp, BadQueriesAreJsonErrorsNotCrashes) {
+  auto d = start();
+  ASSERT_NE(d, nullptr);
+  httplib::Client c("127.0.0.1", d->port());
+  expect_error(c, "/api/curve", 400, "missing");
+  expect_error(c, "/api/curve?ground=", 400, "ground");
+  expect_error(c, "/api/curve?ground=-3", 400, "-3");
+  expect_error(c, "/api/curve?ground=0", 400, "positive");
+  expect_error(c, "/api/curve?ground=7x", 400, "7x");
+  expect_error(c, "/api/curve?ground=99999999999999999999999", 400, "9999");
+  expect_error(c, "/api/curve?ground=1&ground=2", 400, "more than once");
+  expect_error(c, "/api/curve?ground=424242", 404, "424242");
+  expect_error(c, "/api/replay", 400, "individual");
+  expect_error(c, "/api/replay?individual=%00", 400, "individual");
+  expect_error(c, "/api/replay?individual=987654", 404, "987654");
+  auto post = c.Post("/api/status", "x", "text/plain");
+  ASSERT_TRUE(post);
+  EXPECT_EQ(post->status, 405);
+  // Still serving after all of that.
+  auto r = c.Get("/api/status");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 200);
+}
+
+TEST_F(DashboardHttp, ReplayComesFromTheReplaySource) {
+  auto d = start();
+  ASSERT_NE(d, nullptr);
+  httplib::Client c("127.0.0.1", d->port());
+  const json status = body_json(c.Get("/api/status"));
+  const std::int64_t id = status["experiments"][0]["promotions"][0]["individual"].get<std::int64_t>();
+  auto r = c.Get(("/api/replay?individual=" + std::to_string(id)).c_str());
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(r->get_header_value("Content-Type"), "application/json");
+  EXPECT_EQ(body_json(r)["individual"], id);
+
+  auto without = start({}, /*with_replay=*/false);
+  ASSERT_NE(without, nullptr);
+  httplib::Client c2("127.0.0.1", without->port());
+  expect_error(c2, "/api/replay?individual=" + std::to_string(id), 404, "not available");
+}
+
+TEST_F(DashboardHttp, LiveWorkersReplaceTheStoredOnes) {
+  auto d = start([] { return json::array({{{"name", "w1"}, {"alive", true}, {"busy", false}}}); });
+  ASSERT_NE(d, nullptr);
+  httplib::Client c("127.0.0.1", d->port());
+  const json j = body_json(c.Get("/api/status"));
+  ASSERT_EQ(j["workers"].size(), 1u) << j.dump();
+  EXPECT_EQ(j["workers"][0]["name"], "w1");
+  EXPECT_EQ(j["workers"][0]["alive"], true);
+}
+
+TEST_F(DashboardHttp, UnreadableDatabaseIsAServerErrorAndStartRefusesBadInput) {
+  coordinator::DashboardSources sources;
+  sources.db_path = *dir_ + "/does-not-exist.db";
+  auto d = coordinator::Dashboard::start("127.0.0.1", 0, sources);
+  ASSERT_TRUE(d.ok()) << d.status().to_string();
+  httplib::Client c("127.0.0.1", (*d)->port());
+  expect_error(c, "/api/status", 500, "does-not-exist.db");
+  expect_error(c, "/api/curve?ground=1", 500, "does-not-exist.db");
+  EXPECT_FALSE(std::filesystem::exists(sources.db_path)) << "a read-only dashboard must not create the file";
+
+  EXPECT_EQ(coordinator::Dashboard::start("127.0.0.1", 70000, sources).status().code(),
+            Status::Code::kInvalidArgument);
+  EXPECT_EQ(coordinator::Dashboard::start("127.0.0.1", 0, coordinator::DashboardSources{}).status().code(),
+            Status::Code::kInvalidArgument);
+  // The port is taken by the first dashboard.
+  auto second = coordinator::Dashboard::start("127.0.0.1", (*d)->port(), sources);
+  ASSERT_FALSE(second.ok());
+  EXPECT_EQ(second.status().code(), Status::Code::kIoError);
+  EXPECT_NE(second.status().message().find(std::to_string((*d)->port())), std::string::npos);
+}
+
+TEST_F(DashboardHttp, DestroyingTheDashboardStopsServing) {
+  auto d = start();
+  ASSERT_NE(d, nullptr);
+  const int port = d->port();
+  {
+    httplib::Client c("127.0.0.1", port);
+    ASSERT_TRUE(c.Get("/api/status"));
+  }
+  d.reset();
+  httplib::Client c("127.0.0.1", port);
+  c.set_connection_timeout(1, 0);
+  EXPECT_FALSE(c.Get("/api/status"));
+  // Started and destroyed at once: no hang.
+  for (int i = 0; i < 5; ++i) start().reset();
+}
+
+}  // namespace
+}  // namespace mg::testing
