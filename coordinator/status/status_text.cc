@@ -194,8 +194,9 @@ std::string watch_screen(const StatusReport& report, const std::deque<std::strin
     for (const GroundStatusRow& g : e.grounds) label_width = std::max(label_width, g.label.size());
   }
   label_width = std::min<std::size_t>(label_width, 24);
-  // label, tier, bar, counts, best, mean
-  const int bar = std::clamp(width - static_cast<int>(label_width) - 52, 10, 50);
+  // Besides the label and the bar a line takes about 66 columns (tier,
+  // percentage, counts, state, best, mean).
+  const int bar = std::clamp(width - static_cast<int>(label_width) - 66, 10, 50);
   std::ostringstream out;
   out << "morphogrid watch: " << report.source;
   if (report.database) out << " " << *report.database;

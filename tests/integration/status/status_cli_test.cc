@@ -4,8 +4,13 @@
 // human form; the file left unchanged; reads and `watch` while a run is
 // writing; the error exits; and the live cluster (`coordinator` + one
 // `worker` on a test domain) seen by `status --domain`.
+#include <poll.h>
+#include <pty.h>
+#include <signal.h>
 #include <sqlite3.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -13,6 +18,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -88,6 +94,52 @@ nlohmann::json parse(const Ran& r) {
   auto j = nlohmann::json::parse(r.out, nullptr, false);
   EXPECT_FALSE(j.is_discarded()) << r.out << r.err;
   return j.is_discarded() ? nlohmann::json::object() : j;
+}
+
+// Runs MG_CLI with `args` on a pseudo-terminal (so it sees a terminal on
+// standard output) and returns what it wrote and its exit status; killed
+// after `timeout_s`.
+Ran on_terminal(const std::vector<std::string>& args, double timeout_s) {
+  const char* cli = std::getenv("MG_CLI");
+  EXPECT_NE(cli, nullptr);
+  std::vector<std::string> argv_s = {cli != nullptr ? cli : "morphogrid"};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  winsize ws{};
+  ws.ws_col = 120;
+  ws.ws_row = 40;
+  int master = -1;
+  const pid_t pid = forkpty(&master, nullptr, nullptr, &ws);
+  if (pid == 0) {
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  Ran r;
+  if (pid < 0) {
+    ADD_FAILURE() << "forkpty failed";
+    return r;
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  char buf[4096];
+  for (;;) {
+    if (std::chrono::steady_clock::now() > deadline) {
+      kill(pid, SIGKILL);
+      ADD_FAILURE() << "timed out";
+      break;
+    }
+    pollfd p{master, POLLIN, 0};
+    if (poll(&p, 1, 100) <= 0) continue;
+    const ssize_t n = read(master, buf, sizeof buf);
+    if (n <= 0) break;  // EIO: the child closed the terminal
+    r.out.append(buf, static_cast<std::size_t>(n));
+  }
+  close(master);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return r;
 }
 
 TEST(StatusCli, AFinishedTwoTierRunIsReportedCompletely) {
@@ -188,6 +240,14 @@ TEST(StatusCli, AFinishedTwoTierRunIsReportedCompletely) {
   EXPECT_EQ(lines_with(watch.out, ": finished, ").size(), grounds.size()) << watch.out;
   EXPECT_EQ(lines_with(watch.out, "experiment finished").size(), 1u) << watch.out;
 
+  // On a terminal: one screen drawn in place, every ground at 100%.
+  const Ran screen = on_terminal({"watch", "--db", db, "--interval", "0.1"}, 30.0);
+  ASSERT_EQ(screen.status, 0) << screen.out;
+  EXPECT_EQ(screen.out.rfind("\x1b[H\x1b[2J", 0), 0u) << screen.out;
+  EXPECT_EQ(lines_with(screen.out, "] 100%").size(), grounds.size()) << screen.out;
+  EXPECT_NE(screen.out.find("latest promotions"), std::string::npos) << screen.out;
+  EXPECT_EQ(screen.out.find("NEW"), std::string::npos) << "what was there before watch started is not new";
+
   // Nothing of that changed the file.
   struct stat after {};
   ASSERT_EQ(stat(db.c_str(), &after), 0);
@@ -208,6 +268,8 @@ TEST(StatusCli, ReadsWhileARunWritesAndWatchFollowsItToTheEnd) {
                        kTimeout))
       << run.err();
   Child watch({"watch", "--db", db, "--interval", "0.1"}, dir, "watch");
+  Ran screens;
+  std::jthread terminal([&] { screens = on_terminal({"watch", "--db", db, "--interval", "0.1"}, kTimeout); });
   int reads = 0;
   bool saw_running = false;
   while (run.running() && reads < 200) {
@@ -228,6 +290,12 @@ TEST(StatusCli, ReadsWhileARunWritesAndWatchFollowsItToTheEnd) {
   // watch ends by itself once the experiment has ended, having shown its
   // grounds finish and every promotion.
   ASSERT_EQ(watch.wait(30.0), std::optional<int>(0)) << watch.err();
+  terminal.join();
+  // On a terminal: redrawn in place while it ran, the promotions marked NEW
+  // as they appeared.
+  EXPECT_EQ(screens.status, 0) << screens.out;
+  EXPECT_GT(lines_with(screens.out, "\x1b[H\x1b[2J").size(), 3u);
+  EXPECT_GE(lines_with(screens.out, "  NEW [busy] walk#").size(), 1u) << screens.out;
   const std::string out = watch.out();
   EXPECT_EQ(lines_with(out, "running -> finished").size() + lines_with(out, "waiting -> finished").size() +
                 lines_with(out, ": finished, ").size(),
@@ -362,6 +430,13 @@ TEST(StatusCli, TheLiveClusterShowsItsGroundsWorkersAndPromotions) {
                               "watch", 30.0);
   ASSERT_EQ(once.status, 0) << once.err;
   EXPECT_EQ(lines_with(once.out, "[live] follow: running").size(), 1u) << once.out;
+
+  // watch of the cluster runs until Ctrl-C.
+  Child live_watch({"watch", "--domain", std::to_string(domain), "--interval", "0.2"}, dir, "live-watch");
+  ASSERT_TRUE(wait_for([&] { return !lines_with(live_watch.out(), "[live] follow: running").empty(); }, 30.0))
+      << live_watch.out() << live_watch.err();
+  live_watch.signal(SIGINT);
+  EXPECT_EQ(live_watch.wait(30.0), std::optional<int>(130)) << live_watch.err();
 
   // When the worker leaves, the cluster shows it no longer alive.
   worker.signal(SIGTERM);
