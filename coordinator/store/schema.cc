@@ -83,6 +83,14 @@ CREATE TABLE ground_states (
   state_digest  TEXT
 );
 
+CREATE TABLE ground_best (
+  ground_id  INTEGER PRIMARY KEY REFERENCES grounds(id),
+  individual INTEGER NOT NULL,
+  fitness    REAL NOT NULL,
+  step       INTEGER NOT NULL,
+  item       INTEGER NOT NULL
+);
+
 CREATE TABLE rounds (
   id           INTEGER PRIMARY KEY,
   ground_id    INTEGER NOT NULL REFERENCES grounds(id),
@@ -173,7 +181,6 @@ CREATE TABLE workers (
 
 CREATE INDEX grounds_by_experiment ON grounds (experiment_id, status);
 CREATE INDEX evaluations_by_individual ON evaluations (ground_id, individual);
-CREATE INDEX evaluations_by_fitness ON evaluations (ground_id, valid, fitness);
 CREATE INDEX individuals_by_parent ON individuals (ground_id, parent_a);
 CREATE INDEX promotions_by_ground ON promotions (ground_id);
 

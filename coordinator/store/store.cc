@@ -435,8 +435,7 @@ Result<std::vector<WorkerRow>> Store::workers() const {
 
 Result<std::optional<BestEvaluation>> Store::best_evaluation(std::int64_t ground_id) const {
   auto st = db_->prepare(
-      "SELECT individual, fitness, step FROM evaluations WHERE ground_id = ?1 AND valid = 1 "
-      "ORDER BY fitness DESC, step, item LIMIT 1");
+      "SELECT individual, fitness, step FROM ground_best WHERE ground_id = ?1");
   MG_RETURN_IF_ERROR(st);
   sqlite::Stmt& s = **st;
   s.bind(1, ground_id);

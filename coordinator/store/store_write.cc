@@ -1,5 +1,6 @@
 // Store: the writes, each one transaction.
 #include <cmath>
+#include <optional>
 
 #include "coordinator/store/sqlite_db.h"
 #include "coordinator/store/store.h"
@@ -207,6 +208,25 @@ Status Store::commit_step(const StepRecord& r) {
       ++item;
       return es.run();
     };
+    // The ground's best valid evaluation ever (ground_best): this step's
+    // best (the first of equals) replaces it only when strictly fitter, so
+    // ties keep the earliest, as ORDER BY fitness DESC, step, item would.
+    std::optional<std::size_t> step_best;
+    for (std::size_t i = 0; i < r.results.size(); ++i) {
+      const proto::EvalResult& res = r.results[i];
+      if (!res.valid || !std::isfinite(res.fitness)) continue;
+      if (!step_best || res.fitness > r.results[*step_best].fitness) step_best = i;
+    }
+    if (step_best) {
+      auto best = db_->prepare(
+          "INSERT INTO ground_best (ground_id, individual, fitness, step, item) VALUES (?1, ?2, ?3, ?4, ?5) "
+          "ON CONFLICT (ground_id) DO UPDATE SET individual = excluded.individual, fitness = excluded.fitness, "
+          "step = excluded.step, item = excluded.item WHERE excluded.fitness > ground_best.fitness");
+      MG_RETURN_IF_ERROR(best);
+      (*best)->bind(1, r.ground_id).bind(2, plan.ids[*step_best]).bind(3, r.results[*step_best].fitness);
+      (*best)->bind(4, r.step).bind(5, static_cast<std::int64_t>(*step_best));
+      MG_RETURN_IF_ERROR((*best)->run());
+    }
     if (plan.census) {
       while (item < plan.slots.size()) MG_RETURN_IF_ERROR(write_eval(-1, nullptr));
     } else {

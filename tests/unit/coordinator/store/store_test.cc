@@ -3,7 +3,9 @@
 // table and row id, and a digest of the scientific content only.
 #include <sqlite3.h>
 
+#include <cstdio>
 #include <fstream>
+#include <limits>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -264,6 +266,64 @@ TEST(Store, EvaluationRowsKeepTheSimulationDigestAsHex) {
     EXPECT_EQ(sql_value(f.path, "SELECT sim_digest FROM evaluations WHERE step = 1 AND item = " + std::to_string(i)),
               (*results)[i].state_digest.hex());
   }
+}
+
+// The best valid evaluation as plain SQL over `evaluations` defines it.
+std::string sql_best(const std::string& path, std::int64_t ground_id) {
+  return sql_value(path, "SELECT printf('%d %.17g %d', individual, fitness, step) FROM evaluations WHERE ground_id = " +
+                             std::to_string(ground_id) + " AND valid = 1 ORDER BY fitness DESC, step, item LIMIT 1");
+}
+
+TEST(Store, BestEvaluationIsTheEarliestOfTheFittestValidOnes) {
+  Fixture f;
+  f.setup(0);
+  auto best_text = [&] {
+    auto b = f.store->best_evaluation(f.ground_id);
+    EXPECT_TRUE(b.ok());
+    if (!b.ok() || !b->has_value()) return std::string("none");
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%llu %.17g %lld", static_cast<unsigned long long>((*b)->individual), (*b)->fitness,
+                  static_cast<long long>((*b)->step));
+    return std::string(buf);
+  };
+  // Per step: the fitness of every result, and which are invalid or not finite.
+  auto commit = [&](std::int64_t number, double fitness, int fitter_item, bool invalid_above) {
+    testing::FakeEvaluator eval;
+    const RoundPlan plan = f.ground->plan();
+    auto results = eval.evaluate(plan.batch);
+    ASSERT_TRUE(results.ok());
+    for (std::size_t i = 0; i < results->size(); ++i) {
+      proto::EvalResult& res = (*results)[i];
+      res.valid = true;
+      res.fitness = static_cast<int>(i) == fitter_item ? fitness + 1.0 : fitness;
+    }
+    if (invalid_above) {
+      (*results)[0].valid = false;
+      (*results)[0].fitness = 100.0;
+      (*results)[1].fitness = std::numeric_limits<double>::infinity();
+    }
+    auto out = f.ground->apply(plan, *results);
+    ASSERT_TRUE(out.ok());
+    StepRecord r;
+    r.ground_id = f.ground_id;
+    r.step = number;
+    r.plan = &plan;
+    r.results = *results;
+    r.outcome = &*out;
+    r.state = &f.ground->state();
+    r.finished = f.ground->finished();
+    ASSERT_TRUE(f.store->commit_step(r).is_ok());
+  };
+  EXPECT_EQ(best_text(), "none");
+  commit(1, 1.0, -1, false);  // all equal: item 0 of step 1
+  EXPECT_EQ(best_text(), sql_best(f.path, f.ground_id));
+  commit(2, 1.0, -1, true);   // equal again (and an invalid 100, an infinite one): still step 1
+  EXPECT_EQ(best_text(), sql_best(f.path, f.ground_id));
+  EXPECT_EQ(f.store->best_evaluation(f.ground_id)->value().step, 1);
+  commit(3, 1.0, 2, false);   // item 2 (the last of a round of one tournament) fitter: step 3
+  EXPECT_EQ(best_text(), sql_best(f.path, f.ground_id));
+  EXPECT_EQ(f.store->best_evaluation(f.ground_id)->value().step, 3);
+  EXPECT_DOUBLE_EQ(f.store->best_evaluation(f.ground_id)->value().fitness, 2.0);
 }
 
 TEST(Store, AStateWhoseIndividualIsMissingIsCorrupt) {
