@@ -239,14 +239,6 @@ int run_run(const RunOptions& o) {
     topologies.push_back(std::move(t).value());
   }
   const std::string db_path = o.db.empty() ? default_db(o.topologies.front()) : o.db;
-  auto opened = coordinator::Store::open(db_path, coordinator::Store::Mode::kReadWrite);
-  if (!opened.ok()) {
-    print_error("run", opened.status().message());
-    return exit_for(opened.status());
-  }
-  coordinator::Store& store = **opened;
-  install_pause_hook(store);
-
   StopSignals signals;  // before any thread
   if (!signals.ok()) {
     print_error("run", "cannot watch SIGINT/SIGTERM (signalfd failed)");
@@ -254,19 +246,27 @@ int run_run(const RunOptions& o) {
   }
   const int workers = o.workers < 0 ? default_workers() : o.workers;
   Engine engine;
-  if (const Status s = start_engine(engine, workers, signals.fd()); !s.is_ok()) {
-    print_error("run", s.message());
-    return kExitFailure;
-  }
-
+  // The dashboard first, so a bad --http address changes nothing; its
+  // requests open the database read-only, which exists a moment later.
   std::unique_ptr<coordinator::Dashboard> dashboard;
   if (!o.http.empty()) {
-    auto d = start_dashboard(o.http, db_path, engine.runtime ? engine.live.getter() : std::function<nlohmann::json()>());
+    auto d = start_dashboard(o.http, db_path, workers > 0 ? engine.live.getter() : std::function<nlohmann::json()>());
     if (!d.ok()) {
       print_error("run", d.status().message());
       return exit_for(d.status());
     }
     dashboard = std::move(d).value();
+  }
+  auto opened = coordinator::Store::open(db_path, coordinator::Store::Mode::kReadWrite);
+  if (!opened.ok()) {
+    print_error("run", opened.status().message());
+    return exit_for(opened.status());
+  }
+  coordinator::Store& store = **opened;
+  install_pause_hook(store);
+  if (const Status s = start_engine(engine, workers, signals.fd()); !s.is_ok()) {
+    print_error("run", s.message());
+    return kExitFailure;
   }
 
   const Progress::Mode mode = o.quiet                    ? Progress::Mode::kQuiet

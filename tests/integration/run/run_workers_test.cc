@@ -30,6 +30,8 @@
 
 #include <dds/dds.h>
 #include <gtest/gtest.h>
+#include <httplib.h>
+#include <nlohmann/json.hpp>
 
 #include "cli/local_workers.h"
 #include "coordinator/store/store.h"
@@ -331,6 +333,71 @@ TEST(RunWorkers, BarsOnATerminalAndASigkilledRunLeavesNoProcessBehind) {
   for (pid_t p : family) {
     EXPECT_TRUE(wait_for([&] { return !alive(p); }, 10.0)) << "process " << p << " outlived the killed run";
   }
+}
+
+// A longer smoke topology (the run is still going when the test looks).
+std::string long_smoke(const std::string& dir) {
+  std::string text = read_text(smoke_path());
+  const std::string from = "population = 12\ntournaments = 24";
+  const std::size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos);
+  if (at != std::string::npos) text.replace(at, from.size(), "population = 12\ntournaments = 2000");
+  const std::string path = dir + "/long.toml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(RunWorkers, HttpServesTheDashboardWithTheLiveWorkers) {
+  const TestDir tmp("http");
+  const std::string db = tmp.path() + "/http.db";
+  Child run({"run", long_smoke(tmp.path()), "--db", db, "--workers", "2", "--http", "127.0.0.1:0"}, tmp.path(),
+            "run");
+  std::smatch m;
+  std::string err;
+  ASSERT_TRUE(wait_for([&] {
+    err = run.err();
+    return std::regex_search(err, m, std::regex("dashboard: http://127\\.0\\.0\\.1:([0-9]+)/")) || !run.running();
+  }, 60.0)) << err;
+  ASSERT_TRUE(run.running()) << err;
+  const int port = std::stoi(m[1].str());
+  httplib::Client client("127.0.0.1", port);
+  nlohmann::json workers;
+  const bool seen = wait_for([&] {
+    auto r = client.Get("/api/status");
+    if (!r || r->status != 200) return false;
+    auto j = nlohmann::json::parse(r->body, nullptr, false);
+    if (j.is_discarded() || !j.contains("workers")) return false;
+    workers = j["workers"];
+    int busy_or_counted = 0;
+    for (const auto& w : workers) {
+      if (w.value("alive", false) && w.value("evaluations", 0) > 0) ++busy_or_counted;
+    }
+    return workers.size() == 2 && busy_or_counted == 2;
+  }, 120.0);
+  EXPECT_TRUE(seen) << workers.dump();
+  ASSERT_EQ(workers.size(), 2u) << workers.dump();
+  EXPECT_EQ(workers[0]["name"], "local-1");
+  EXPECT_EQ(workers[1]["name"], "local-2");
+  for (const auto& w : workers) {
+    for (const char* key : {"name", "alive", "busy", "evaluations", "evaluations_per_s"}) {
+      EXPECT_TRUE(w.contains(key)) << key << " in " << w.dump();
+    }
+  }
+  run.signal(SIGINT);
+  EXPECT_EQ(run.wait(60.0), std::optional<int>(130)) << run.err();
+}
+
+TEST(RunWorkers, BadOptionsExitTwoBeforeAnythingRuns) {
+  const TestDir tmp("bad");
+  Child many({"run", smoke_path(), "--db", tmp.path() + "/a.db", "--workers", "5000"}, tmp.path(), "many");
+  EXPECT_EQ(many.wait(30.0), std::optional<int>(2));
+  EXPECT_NE(many.err().find("--workers: must be in [0, 1024], got 5000"), std::string::npos) << many.err();
+  EXPECT_FALSE(std::filesystem::exists(tmp.path() + "/a.db"));
+  Child remote({"run", smoke_path(), "--db", tmp.path() + "/b.db", "--workers", "1", "--http", "8.8.8.8:80"},
+               tmp.path(), "remote");
+  EXPECT_EQ(remote.wait(30.0), std::optional<int>(2)) << remote.err();
+  EXPECT_NE(remote.err().find("--http"), std::string::npos) << remote.err();
+  EXPECT_FALSE(std::filesystem::exists(tmp.path() + "/b.db"));
 }
 
 }  // namespace
