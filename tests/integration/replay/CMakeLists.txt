@@ -1,0 +1,27 @@
+# export and replay (cli/replay*.h, cli/timelapse_svg.h, cli/replay_html.h,
+# web/replay_viewer.js): the library functions, the commands as child
+# processes, and the viewer in headless Chromium. Each binary runs a small
+# two-tier experiment in-process first (replay_db.h).
+find_package(SQLite3 REQUIRED)
+
+add_library(mg_test_replay STATIC
+  ${PROJECT_SOURCE_DIR}/cli/replay.cc
+  ${PROJECT_SOURCE_DIR}/cli/replay_source.cc
+  ${PROJECT_SOURCE_DIR}/cli/replay_html.cc
+  ${PROJECT_SOURCE_DIR}/cli/timelapse_svg.cc
+  ${PROJECT_SOURCE_DIR}/cli/local_evaluator.cc
+  replay_db.cc
+  xml_check.cc)
+target_include_directories(mg_test_replay PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(mg_test_replay PUBLIC mg_coordinator mg_worker mg_proto mg_web
+                      nlohmann_json::nlohmann_json GTest::gtest)
+mg_target_warnings(mg_test_replay)
+
+mg_add_test(replay_test SOURCES replay_test.cc DEPS mg_test_replay mg_test_chromium LABELS integration
+            TIMEOUT 180)
+mg_add_test(replay_browser_test SOURCES replay_browser_test.cc DEPS mg_test_replay mg_test_chromium
+            LABELS integration TIMEOUT 240)
+mg_add_test(replay_cli_test
+  SOURCES replay_cli_test.cc ${PROJECT_SOURCE_DIR}/tests/integration/cli/cli_test_util.cc
+  DEPS mg_test_replay SQLite::SQLite3 LABELS integration TIMEOUT 240)
+add_dependencies(replay_cli_test morphogrid)

@@ -1,0 +1,168 @@
+// `morphogrid export` and `morphogrid replay` as child processes: the
+// export -> eval round trip gives the stored fitness, replay writes every
+// format, --light off, bad input exits 2, and the database is never
+// changed.
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sqlite3.h>
+
+#include "tests/integration/cli/cli_test_util.h"
+#include "tests/integration/replay/replay_db.h"
+
+namespace mg::testing {
+namespace {
+
+using coordinator::Store;
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+BestIndividual best_of(std::int64_t ground) {
+  auto store = Store::open(replay_db().path, Store::Mode::kReadOnly);
+  EXPECT_TRUE(store.ok());
+  return store.ok() ? best_individual(**store, ground) : BestIndividual{};
+}
+
+TEST(ExportCli, GenomeRoundTripsThroughEvalToTheStoredFitness) {
+  const BestIndividual best = best_of(replay_db().walk_ground);
+  ASSERT_GT(best.id, 0);
+  const std::string dir = make_temp_dir();
+  const CommandResult ex =
+      run_cli("export --db " + replay_db().path + " --individual " + std::to_string(best.id));
+  ASSERT_EQ(ex.exit_status, 0) << ex.err;
+  write_file(dir + "/genome.json", ex.out);
+  std::ostringstream eval_args;
+  eval_args << "eval " << dir << "/genome.json --task walk --eval-seconds " << kWalkEvalSeconds << " --seed "
+            << best.seed << " --json";
+  const CommandResult ev = run_cli(eval_args.str());
+  ASSERT_EQ(ev.exit_status, 0) << ev.err;
+  const nlohmann::json r = nlohmann::json::parse(ev.out);
+  EXPECT_EQ(r["valid"], true);
+  EXPECT_EQ(r["fitness"].get<double>(), best.fitness);  // bit for bit
+  // --compact is the same genome on one line.
+  const CommandResult compact =
+      run_cli("export --compact --db " + replay_db().path + " --individual " + std::to_string(best.id));
+  ASSERT_EQ(compact.exit_status, 0);
+  EXPECT_EQ(nlohmann::json::parse(compact.out), nlohmann::json::parse(ex.out));
+  EXPECT_EQ(std::count(compact.out.begin(), compact.out.end(), '\n'), 1);
+}
+
+TEST(ReplayCli, WritesEveryFormat) {
+  const BestIndividual best = best_of(replay_db().light_ground);
+  const std::string dir = make_temp_dir();
+  for (const char* ext : {"svg", "json", "html"}) {
+    const std::string out = dir + "/r." + ext;
+    const CommandResult r = run_cli("replay --db " + replay_db().path + " --individual " + std::to_string(best.id) +
+                                    " --out " + out);
+    ASSERT_EQ(r.exit_status, 0) << r.err;
+    EXPECT_NE(r.out.find("wrote " + out), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("seed " + std::to_string(best.seed)), std::string::npos) << r.out;
+    EXPECT_GT(std::filesystem::file_size(out), 1000u);
+  }
+  const nlohmann::json j = nlohmann::json::parse(read_bytes(dir + "/r.json"));
+  EXPECT_EQ(j["fitness"].get<double>(), best.fitness);
+  EXPECT_EQ(j["stored_fitness"].get<double>(), best.fitness);
+  EXPECT_TRUE(j["light"].is_object());
+}
+
+TEST(ReplayCli, LightOffAndSeed) {
+  const BestIndividual best = best_of(replay_db().light_ground);
+  const std::string dir = make_temp_dir();
+  const CommandResult r = run_cli("replay --db " + replay_db().path + " --individual " + std::to_string(best.id) +
+                                  " --light off --seed 12345 --out " + dir + "/off.json");
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(read_bytes(dir + "/off.json"));
+  EXPECT_TRUE(j["light"].is_null());
+  EXPECT_EQ(j["light_off"], true);
+  EXPECT_EQ(j["seed"], 12345);
+  EXPECT_EQ(j["seed_source"], "option");
+  EXPECT_EQ(j["fitness_task"], "walk");
+}
+
+TEST(ReplayCli, BadInputExitsTwoWithAClearMessage) {
+  const std::string db = replay_db().path;
+  const std::string dir = make_temp_dir();
+  const std::string id = std::to_string(best_of(replay_db().walk_ground).id);
+  struct Case {
+    std::string args;
+    std::string message;
+  };
+  write_file(dir + "/text.db", "this is not a database\n");
+  // A copy of the database that claims another schema version (99).
+  std::filesystem::copy_file(db, dir + "/v2.db");
+  {
+    sqlite3* h = nullptr;
+    ASSERT_EQ(sqlite3_open((dir + "/v2.db").c_str(), &h), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(h, "PRAGMA user_version = 99; UPDATE meta SET value = '99' WHERE key = 'schema_version';",
+                           nullptr, nullptr, nullptr),
+              SQLITE_OK);
+    sqlite3_close(h);
+  }
+  const std::vector<Case> cases = {
+      {"replay --db " + db + " --individual 999999 --out " + dir + "/x.svg", "999999"},
+      {"replay --db " + db + " --individual 0 --out " + dir + "/x.svg", "no individual"},
+      {"replay --db " + db + " --individual -4 --out " + dir + "/x.svg", "no individual"},
+      {"replay --db " + db + " --individual abc --out " + dir + "/x.svg", "individual"},
+      {"replay --db " + dir + "/missing.db --individual " + id + " --out " + dir + "/x.svg", "no such database"},
+      {"replay --db " + dir + "/text.db --individual " + id + " --out " + dir + "/x.svg", "text.db"},
+      {"replay --db " + dir + "/v2.db --individual " + id + " --out " + dir + "/x.svg", "version"},
+      {"replay --db " + db + " --individual " + id + " --out " + dir + "/x.png", "extension"},
+      {"replay --db " + db + " --individual " + id + " --light dim --out " + dir + "/x.svg", "--light"},
+      {"replay --db " + db + " --individual " + id + " --frame-interval 0 --out " + dir + "/x.svg", "frame_interval"},
+      {"replay --db " + db + " --individual " + id, "--out"},
+      {"export --db " + db + " --individual 999999", "999999"},
+      {"export --db " + dir + "/missing.db --individual " + id, "no such database"},
+      {"export --db " + dir + "/v2.db --individual " + id, "version"},
+      {"export --db " + db, "--individual"},
+  };
+  for (const Case& c : cases) {
+    const CommandResult r = run_cli(c.args);
+    EXPECT_EQ(r.exit_status, 2) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_TRUE(r.out.empty()) << c.args << "\n" << r.out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir + "/x.svg"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/x.png"));
+}
+
+TEST(ReplayCli, NeverChangesTheDatabase) {
+  // A private copy, so that nothing else touches it meanwhile.
+  const std::string dir = make_temp_dir();
+  const std::string db = dir + "/copy.db";
+  std::filesystem::copy_file(replay_db().path, db);
+  const std::string before = read_bytes(db);
+  const auto mtime = std::filesystem::last_write_time(db);
+  const std::string id = std::to_string(best_of(replay_db().light_ground).id);
+  EXPECT_EQ(run_cli("export --db " + db + " --individual " + id).exit_status, 0);
+  EXPECT_EQ(run_cli("replay --db " + db + " --individual " + id + " --out " + dir + "/r.svg").exit_status, 0);
+  EXPECT_EQ(run_cli("replay --db " + db + " --individual 999999 --out " + dir + "/r.svg").exit_status, 2);
+  EXPECT_EQ(read_bytes(db), before);
+  EXPECT_EQ(std::filesystem::last_write_time(db), mtime);
+  // SQLite's WAL readers may leave an empty -wal (and the -shm index) beside it; never content.
+  if (std::filesystem::exists(db + "-wal")) {
+    EXPECT_EQ(std::filesystem::file_size(db + "-wal"), 0u);
+  }
+  EXPECT_FALSE(std::filesystem::exists(db + "-journal"));
+}
+
+TEST(ReplayCli, HelpNamesEveryOption) {
+  const CommandResult r = run_cli("replay --help");
+  EXPECT_EQ(r.exit_status, 0);
+  for (const char* opt : {"--db", "--individual", "--out", "--light", "--seed", "--frame-interval"}) {
+    EXPECT_NE(r.out.find(opt), std::string::npos) << opt;
+  }
+  const CommandResult e = run_cli("export --help");
+  EXPECT_EQ(e.exit_status, 0);
+  EXPECT_NE(e.out.find("--compact"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mg::testing

@@ -1,0 +1,365 @@
+// Replays through the library (cli/replay.h): stored fitness reproduced
+// exactly, frames and bodies as documented, the JSON format, light off,
+// the SVG and HTML renderers, determinism and input errors.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "cli/replay.h"
+#include "cli/replay_html.h"
+#include "cli/replay_source.h"
+#include "cli/timelapse_svg.h"
+#include "tests/integration/replay/replay_db.h"
+#include "tests/integration/replay/xml_check.h"
+#include "tests/support/chromium.h"
+#include "worker/phenotype/phenotype.h"
+
+namespace mg::testing {
+namespace {
+
+using coordinator::Store;
+
+std::unique_ptr<Store> open_db() {
+  const ReplayDb& db = replay_db();
+  auto store = Store::open(db.path, Store::Mode::kReadOnly);
+  EXPECT_TRUE(store.ok()) << (store.ok() ? "" : store.status().message());
+  return store.ok() ? std::move(store).value() : nullptr;
+}
+
+void save_artifact(const std::string& name, const std::string& text) {
+  std::ofstream(artifact_path(name), std::ios::binary) << text;
+}
+
+TEST(Replay, ReproducesEveryStoredEvaluationOfTheBestIndividuals) {
+  auto store = open_db();
+  ASSERT_TRUE(store);
+  for (std::int64_t ground : {replay_db().walk_ground, replay_db().light_ground}) {
+    const BestIndividual best = best_individual(*store, ground);
+    auto ind = cli::load_stored_individual(*store, best.id);
+    ASSERT_TRUE(ind.ok()) << ind.status().message();
+    ASSERT_FALSE(ind->evaluations.empty());
+    for (const coordinator::EvaluationRow& e : ind->evaluations) {
+      cli::ReplayOptions options;
+      options.seed = e.env_seed;
+      auto t = cli::replay_individual(*store, best.id, options);
+      ASSERT_TRUE(t.ok()) << t.status().message();
+      EXPECT_EQ(t->valid, e.valid) << "ground " << ground << " step " << e.step;
+      EXPECT_EQ(t->fitness, e.fitness) << "ground " << ground << " step " << e.step;  // bit for bit
+      ASSERT_TRUE(t->stored_fitness.has_value());
+      EXPECT_EQ(*t->stored_fitness, e.fitness);
+    }
+  }
+}
+
+TEST(Replay, ReproducesOtherIndividualsOfTheLightGround) {
+  auto store = open_db();
+  ASSERT_TRUE(store);
+  // Every individual of the light ground that was evaluated, first evaluation each.
+  int checked = 0;
+  for (std::uint64_t number = 1; number <= 40 && checked < 6; ++number) {
+    auto ref = store->individual_ref(replay_db().light_ground, number);
+    if (!ref.ok()) break;
+    auto evals = store->evaluations_of(replay_db().light_ground, number);
+    ASSERT_TRUE(evals.ok());
+    if (evals->empty()) continue;
+    cli::ReplayOptions options;
+    options.seed = evals->front().env_seed;
+    auto t = cli::replay_individual(*store, ref->id, options);
+    ASSERT_TRUE(t.ok()) << t.status().message();
+    EXPECT_EQ(t->fitness, evals->front().fitness) << "individual " << number;
+    ++checked;
+  }
+  EXPECT_GE(checked, 3);
+}
+
+TEST(Replay, DefaultSeedIsThatOfTheBestEvaluation) {
+  auto store = open_db();
+  ASSERT_TRUE(store);
+  const BestIndividual best = best_individual(*store, replay_db().light_ground);
+  auto t = cli::replay_individual(*store, best.id, {});
+  ASSERT_TRUE(t.ok()) << t.status().message();
+  EXPECT_EQ(t->seed, best.seed);
+  EXPECT_EQ(t->seed_source, "best_evaluation");
+  EXPECT_EQ(t->fitness, best.fitness);
+  EXPECT_EQ(t->task, "light");
+  EXPECT_EQ(t->vision, "sva,svd");
+  EXPECT_EQ(t->ground, "follow");
+  EXPECT_EQ(t->individual, best.id);
+}
+
+TEST(Replay, FramesCoverTheMeasurementAndBodiesArePhenotypeParts) {
+  auto store = open_db();
+  ASSERT_TRUE(store);
+  for (std::int64_t ground : {replay_db().walk_ground, replay_db().light_ground}) {
+    const BestIndividual best = best_individual(*store, ground);
+    auto ind = cli::load_stored_individual(*store, best.id);
+    ASSERT_TRUE(ind.ok());
+    for (double interval : {1.0 / 30.0, 0.01, 0.25}) {
+      cli::ReplayOptions options;
+      options.frame_interval_s = interval;
+      auto t = cli::replay_individual(*store, best.id, options);
+      ASSERT_TRUE(t.ok());
+      ASSERT_TRUE(t->valid);
+      const double dt = ind->spec.physics.dt_s;
+      const auto stride = std::max<std::int64_t>(1, std::llround(interval / dt));
+      const auto steps = std::llround(ind->spec.task.eval_seconds / dt);
+      EXPECT_DOUBLE_EQ(t->dt, static_cast<double>(stride) * dt);
+      EXPECT_EQ(static_cast<std::int64_t>(t->frames.size()), (steps + stride - 1) / stride + 1)
+          << "interval " << interval;
+      EXPECT_EQ(t->frames.front().t, 0.0);
+      EXPECT_NEAR(t->frames.back().t, ind->spec.task.eval_seconds, 1e-9);
+      for (std::size_t i = 1; i + 1 < t->frames.size(); ++i) {
+        EXPECT_NEAR(t->frames[i].t - t->frames[i - 1].t, t->dt, 1e-9);
+      }
+      auto phenotype = worker::build_phenotype(ind->genome, ind->spec.physics, ind->spec.budget);
+      ASSERT_TRUE(phenotype.ok());
+      ASSERT_EQ(t->bodies.size(), phenotype->parts.size());
+      for (std::size_t b = 0; b < t->bodies.size(); ++b) {
+        EXPECT_EQ(t->bodies[b].parent, phenotype->parts[b].parent);
+        EXPECT_DOUBLE_EQ(t->bodies[b].size[0], 2.0 * phenotype->parts[b].half_extents.x());
+      }
+      for (const cli::TrajectoryFrame& f : t->frames) ASSERT_EQ(f.bodies.size(), t->bodies.size());
+    }
+  }
+}
+
+TEST(Replay, WalkFitnessIsTheRootsHorizontalDisplacement) {
+  auto store = open_db();
+  ASSERT_TRUE(store);
+  auto t = cli::replay_individual(*store, best_individual(*store, replay_db().walk_ground).id, {});
+  ASSERT_TRUE(t.ok());
+  ASSERT_FALSE(t->light.has_value());
+  const auto& a = t->frames.front().bodies.front().p;
+  const auto& b = t->frames.back().bodies.front().p;
+  EXPECT_NEAR(t->fitness, std::hypot(b[0] - a[0], b[1] - a[1]), 1e-12);
+}
+
+TEST(Replay, JsonHasTheDocumentedShape) {
+  auto store = open_db();
+  ASSERT_TRUE(store);
+  const BestIndividual best = best_individual(*store, replay_db().light_ground);
+  auto text = cli::replay_trajectory_json(*store, best.id, {});
+  ASSERT_TRUE(text.ok());
+  const nlohmann::json j = nlohmann::json::parse(*text);
+  EXPECT_EQ(j["format"], "morphogrid-trajectory/1");
+  EXPECT_EQ(j["individual"], best.id);
+  EXPECT_EQ(j["ground"], "follow");
+  EXPECT_EQ(j["task"], "light");
+  EXPECT_EQ(j["vision"], "sva,svd");
+  EXPECT_EQ(j["seed"], best.seed);
+  EXPECT_EQ(j["fitness"].get<double>(), best.fitness);
+  EXPECT_EQ(j["valid"], true);
+  EXPECT_GT(j["dt"].get<double>(), 0.0);
+  ASSERT_TRUE(j["bodies"].is_array());
+  ASSERT_FALSE(j["bodies"].empty());
+  EXPECT_EQ(j["bodies"][0]["parent"], -1);
+  EXPECT_EQ(j["bodies"][0]["size"].size(), 3u);
+  ASSERT_TRUE(j["frames"].is_array());
+  for (const auto& f : j["frames"]) {
+    ASSERT_EQ(f["bodies"].size(), j["bodies"].size());
+    EXPECT_EQ(f["bodies"][0]["p"].size(), 3u);
+    const auto& q = f["bodies"][0]["q"];
+    ASSERT_EQ(q.size(), 4u);
+    const double n = std::sqrt(q[0].get<double>() * q[0].get<double>() + q[1].get<double>() * q[1].get<double>() +
+                               q[2].get<double>() * q[2].get<double>() + q[3].get<double>() * q[3].get<double>());
+    EXPECT_NEAR(n, 1.0, 1e-5);
+  }
+  ASSERT_TRUE(j["light"].is_object());
+  EXPECT_EQ(j["light"]["position"].size(), 3u);
+  // relocation_period 1 s over 2 s of measurement: one move, at t = 1 s.
+  ASSERT_EQ(j["light"]["moves"].size(), 1u);
+  EXPECT_NEAR(j["light"]["moves"][0]["t"].get<double>(), 1.0, 1e-9);
+  // Light 3 m from the settled root, on the ground.
+  const auto& lp = j["light"]["position"];
+  const auto& r0 = j["frames"][0]["bodies"][0]["p"];
+  EXPECT_NEAR(std::hypot(lp[0].get<double>() - r0[0].get<double>(), lp[1].get<double>() - r0[1].get<double>()),
+              3.0, 1e-4);
+  save_artifact("replay_follow.json", *text);
+}
+
+TEST(Replay, LightOffRemovesTheLightAndScoresTheWalk) {
+  auto store = open_db();
+  ASSERT_TRUE(store);
+  const BestIndividual best = best_individual(*store, replay_db().light_ground);
+  cli::ReplayOptions off;
+  off.light = false;
+  auto dark = cli::replay_individual(*store, best.id, off);
+  auto lit = cli::replay_individual(*store, best.id, {});
+  ASSERT_TRUE(dark.ok() && lit.ok());
+  EXPECT_TRUE(dark->light_off);
+  EXPECT_FALSE(dark->light.has_value());
+  EXPECT_TRUE(dark->light_moves.empty());
+  EXPECT_EQ(dark->fitness_task, "walk");
+  EXPECT_EQ(dark->task, "light");
+  EXPECT_FALSE(dark->stored_fitness.has_value());
+  ASSERT_TRUE(dark->valid);
+  const auto& a = dark->frames.front().bodies.front().p;
+  const auto& b = dark->frames.back().bodies.front().p;
+  EXPECT_NEAR(dark->fitness, std::hypot(b[0] - a[0], b[1] - a[1]), 1e-12);
+  const nlohmann::json j = nlohmann::json::parse(cli::trajectory_json(*dark));
+  EXPECT_TRUE(j["light"].is_null());
+  EXPECT_EQ(j["light_off"], true);
+  // Without vision input the brain behaves differently, so does the body.
+  EXPECT_NE(cli::trajectory_json(*dark), cli::trajectory_json(*lit));
+  // Light off on a walking creature changes nothing.
+  const std::int64_t walker = best_individual(*store, replay_db().walk_ground).id;
+  auto w_off = cli::replay_individual(*store, walker, off);
+  auto w_on = cli::replay_individual(*store, walker, {});
+  ASSERT_TRUE(w_off.ok() && w_on.ok());
+  EXPECT_FALSE(w_off->light_off);
+  EXPECT_EQ(cli::trajectory_json(*w_off), cli::trajectory_json(*w_on));
+}
+
+TEST(Replay, IsDeterministic) {
+  auto store = open_db();
+  ASSERT_TRUE(store);
+  const std::int64_t id = best_individual(*store, replay_db().light_ground).id;
+  auto a = cli::replay_individual(*store, id, {});
+  auto b = cli::replay_individual(*store, id, {});
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(cli::trajectory_json(*a), cli::trajectory_json(*b));
+  EXPECT_EQ(cli::timelapse_svg(*a), cli::timelapse_svg(*b));
+  EXPECT_EQ(cli::replay_html(*a), cli::replay_html(*b));
+}
+
+TEST(Replay, UnknownIdAndBadOptionsAreErrors) {
+  auto store = open_db();
+  ASSERT_TRUE(store);
+  for (std::int64_t id : {0L, -3L, 1000000L}) {
+    auto t = cli::replay_individual(*store, id, {});
+    ASSERT_FALSE(t.ok());
+    EXPECT_EQ(t.status().code(), Status::Code::kNotFound);
+    EXPECT_NE(t.status().message().find(std::to_string(id)), std::string::npos) << t.status().message();
+  }
+  const std::int64_t id = best_individual(*store, replay_db().walk_ground).id;
+  for (double interval : {0.0, -1.0, 11.0, std::nan("")}) {
+    cli::ReplayOptions o;
+    o.frame_interval_s = interval;
+    auto t = cli::replay_individual(*store, id, o);
+    ASSERT_FALSE(t.ok());
+    EXPECT_EQ(t.status().code(), Status::Code::kInvalidArgument);
+  }
+}
+
+TEST(WriteReplay, ChoosesTheFormatFromTheExtension) {
+  auto store = open_db();
+  ASSERT_TRUE(store);
+  const std::int64_t id = best_individual(*store, replay_db().walk_ground).id;
+  const std::string dir = replay_db().dir;
+  for (const char* ext : {".svg", ".json", ".html"}) {
+    const std::string out = dir + "/w" + ext;
+    ASSERT_TRUE(cli::write_replay(*store, id, out, {}).is_ok()) << ext;
+    std::ifstream in(out);
+    std::string head(16, '\0');
+    in.read(head.data(), 16);
+    const std::string expected = std::string(ext) == ".svg" ? "<?xml" : std::string(ext) == ".json" ? "{\"" : "<!DOCTYPE";
+    EXPECT_EQ(head.substr(0, expected.size()), expected) << ext;
+  }
+  for (const char* bad : {"/x.png", "/x", "/x.SVG", "/dir.svg/x"}) {
+    const Status st = cli::write_replay(*store, id, dir + bad, {});
+    ASSERT_FALSE(st.is_ok()) << bad;
+    EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
+    EXPECT_NE(st.message().find("extension"), std::string::npos) << st.message();
+    EXPECT_FALSE(std::filesystem::exists(dir + bad));
+  }
+  const Status unwritable = cli::write_replay(*store, id, dir + "/no/such/dir/x.svg", {});
+  EXPECT_EQ(unwritable.code(), Status::Code::kIoError) << unwritable.message();
+}
+
+TEST(TimelapseSvg, IsWellFormedWithPathLightScaleAndCaption) {
+  auto store = open_db();
+  ASSERT_TRUE(store);
+  for (std::int64_t ground : {replay_db().walk_ground, replay_db().light_ground}) {
+    const BestIndividual best = best_individual(*store, ground);
+    auto t = cli::replay_individual(*store, best.id, {});
+    ASSERT_TRUE(t.ok());
+    const std::string svg = cli::timelapse_svg(*t);
+    EXPECT_EQ(xml_wellformedness_error(svg), "");
+    EXPECT_NE(svg.find("<svg xmlns=\"http://www.w3.org/2000/svg\""), std::string::npos);
+    EXPECT_EQ(svg.find("nan"), std::string::npos);
+    EXPECT_EQ(svg.find("inf"), std::string::npos);
+    // Path and poses in both panels; the scale bar in metres; the caption.
+    std::size_t paths = 0, poses = 0;
+    for (std::size_t at = svg.find("class=\"mg-path\""); at != std::string::npos; at = svg.find("class=\"mg-path\"", at + 1)) ++paths;
+    for (std::size_t at = svg.find("class=\"mg-pose\""); at != std::string::npos; at = svg.find("class=\"mg-pose\"", at + 1)) ++poses;
+    EXPECT_EQ(paths, 2u);
+    EXPECT_EQ(poses, 2u * std::min<std::size_t>(8, t->frames.size()));
+    EXPECT_NE(svg.find("class=\"mg-scale\""), std::string::npos);
+    EXPECT_TRUE(svg.find(" m</text>") != std::string::npos || svg.find(" cm</text>") != std::string::npos);
+    EXPECT_NE(svg.find("individual " + std::to_string(best.id)), std::string::npos);
+    EXPECT_NE(svg.find("task " + t->task), std::string::npos);
+    EXPECT_NE(svg.find("Ground " + t->ground), std::string::npos);
+    const bool light = ground == replay_db().light_ground;
+    EXPECT_EQ(svg.find("class=\"mg-light\"") != std::string::npos, light);
+    save_artifact(light ? "timelapse_follow.svg" : "timelapse_walk.svg", svg);
+  }
+}
+
+TEST(TimelapseSvg, LightOffHasNoLightMarker) {
+  auto store = open_db();
+  ASSERT_TRUE(store);
+  cli::ReplayOptions off;
+  off.light = false;
+  auto t = cli::replay_individual(*store, best_individual(*store, replay_db().light_ground).id, off);
+  ASSERT_TRUE(t.ok());
+  const std::string svg = cli::timelapse_svg(*t);
+  EXPECT_EQ(xml_wellformedness_error(svg), "");
+  EXPECT_EQ(svg.find("class=\"mg-light\""), std::string::npos);
+  EXPECT_NE(svg.find("light off"), std::string::npos);
+}
+
+TEST(TimelapseSvg, TrajectoryWithoutFramesSaysSo) {
+  cli::Trajectory t;
+  t.ground = "g<&>\"'";
+  t.task = "walk";
+  t.failure = "non_finite";
+  t.detail = "part 2 (node 1): <nan>";
+  t.bodies.push_back({{0.1, 0.2, 0.3}, -1});
+  const std::string svg = cli::timelapse_svg(t);
+  EXPECT_EQ(xml_wellformedness_error(svg), "");
+  EXPECT_NE(svg.find("no poses"), std::string::npos);
+  EXPECT_NE(svg.find("g&lt;&amp;&gt;&quot;&apos;"), std::string::npos);
+  EXPECT_EQ(svg.find("class=\"mg-path\""), std::string::npos);
+}
+
+TEST(XmlCheck, RejectsMalformedDocuments) {
+  EXPECT_EQ(xml_wellformedness_error("<a x=\"1\"><b/>t &amp; u</a>"), "");
+  for (const char* bad : {"<a><b></a></b>", "<a x=1/>", "<a>&nope;</a>", "<a x=\"<\"/>", "<a/><b/>", "<a>",
+                          "<a x=\"1\" x=\"2\"/>", "<a>1 < 2</a>", "text"}) {
+    EXPECT_NE(xml_wellformedness_error(bad), "") << bad;
+  }
+}
+
+TEST(ReplayHtml, InlinesThreeViewerAndTrajectory) {
+  auto store = open_db();
+  ASSERT_TRUE(store);
+  auto t = cli::replay_individual(*store, best_individual(*store, replay_db().light_ground).id, {});
+  ASSERT_TRUE(t.ok());
+  const std::string html = cli::replay_html(*t);
+  EXPECT_NE(html.find("REVISION=\"111\""), std::string::npos);  // three.js r111
+  EXPECT_NE(html.find("global.MgReplay"), std::string::npos);
+  EXPECT_NE(html.find("\"format\":\"morphogrid-trajectory/1\""), std::string::npos);
+  EXPECT_NE(html.find("MgReplay.mount("), std::string::npos);
+  EXPECT_EQ(html.find("src=\""), std::string::npos);  // nothing loaded from elsewhere
+  std::size_t opens = 0, closes = 0;
+  for (std::size_t at = html.find("<script"); at != std::string::npos; at = html.find("<script", at + 1)) ++opens;
+  for (std::size_t at = html.find("</script"); at != std::string::npos; at = html.find("</script", at + 1)) ++closes;
+  EXPECT_EQ(opens, 5u);
+  EXPECT_EQ(closes, opens);
+}
+
+TEST(ReplayHtml, TextThatWouldEndAScriptIsEscaped) {
+  cli::Trajectory t;
+  t.ground = "</script><b>x</b>";
+  t.task = "walk";
+  const std::string html = cli::replay_html(t);
+  EXPECT_EQ(html.find("</script><b>"), std::string::npos);
+  EXPECT_NE(html.find("\\u003c/script>\\u003cb>"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace mg::testing
