@@ -417,6 +417,12 @@
     workers.forEach(function (w) {
       Object.keys(w || {}).forEach(function (k) { if (columns.indexOf(k) < 0) columns.push(k); });
     });
+    // Known columns first, in this order; then any others as they come.
+    var order = ["name", "alive", "busy", "evaluations", "evaluations_per_s", "batches", "last_seen", "id"];
+    columns.sort(function (a, b) {
+      var ia = order.indexOf(a), ib = order.indexOf(b);
+      return (ia < 0 ? order.length : ia) - (ib < 0 ? order.length : ib);
+    });
     // Columns that are empty for every worker say nothing.
     columns = columns.filter(function (k) {
       return workers.some(function (w) { return w && w[k] !== null && w[k] !== undefined && w[k] !== ""; });

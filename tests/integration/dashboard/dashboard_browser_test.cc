@@ -42,7 +42,7 @@ tier = 1
 task = "walk"
 replicas = 2
 population = 12
-tournaments = 40
+tournaments = 24
 round_size = 2
 eval_seconds = 2.0
 source = "random"
@@ -55,7 +55,7 @@ task = "light"
 source = { pool = "walkers" }
 vision = ["svd", "sva"]
 population = 12
-tournaments = 200
+tournaments = 220
 round_size = 2
 eval_seconds = 2.0
 light = { start_distance = 5.0, sensing_radius = 10.0 }
@@ -138,7 +138,7 @@ TEST(DashboardBrowser, GraphCurvesAndReplayOfARunningExperiment) {
   const std::size_t nodes = e["grounds"].size() + e["pools"].size();
   EXPECT_EQ(nodes, 4u);
 
-  const BrowserRun page = run_chromium(url, 3000, artifact_path("dashboard.png"));
+  const BrowserRun page = run_chromium(url, 1500, artifact_path("dashboard.png"));
   ASSERT_TRUE(page.ok) << page.log;
   for (const std::string& m : page.console_errors) ADD_FAILURE() << "console error: " << m;
   EXPECT_EQ(attr_values(page.dom, "data-ready"), std::vector<long>{1}) << page.dom;
@@ -155,7 +155,7 @@ TEST(DashboardBrowser, GraphCurvesAndReplayOfARunningExperiment) {
       << "the promoted individual is listed for replay";
 
   const std::string replay_url = url + "?replay=" + std::to_string(replay_id);
-  const BrowserRun replay = run_chromium(replay_url, 4000, artifact_path("dashboard-replay.png"));
+  const BrowserRun replay = run_chromium(replay_url, 1500, artifact_path("dashboard-replay.png"));
   ASSERT_TRUE(replay.ok) << replay.log;
   for (const std::string& m : replay.console_errors) ADD_FAILURE() << "console error (replay): " << m;
   EXPECT_EQ(attr_values(replay.dom, "data-errors"), std::vector<long>{0}) << errors_of(replay.dom);

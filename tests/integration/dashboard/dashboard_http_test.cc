@@ -280,3 +280,28 @@ TEST_F(DashboardHttp, DestroyingTheDashboardStopsServing) {
 
 }  // namespace
 }  // namespace mg::testing
+
+namespace mg::testing {
+namespace {
+
+// `--http` takes loopback addresses only, and a malformed one is bad input:
+// exit status 2 naming the flag, before the coordinator starts.
+TEST(DashboardCli, RefusesNonLoopbackAndMalformedAddresses) {
+  const TestDir tmp("cli");
+  struct Case {
+    const char* addr;
+    const char* needle;
+  };
+  for (const Case& c : {Case{"0.0.0.0:8080", "loopback"}, Case{"192.168.1.7:8080", "loopback"},
+                        Case{"example.org:80", "IPv4"}, Case{"127.0.0.1", "ADDR:PORT"},
+                        Case{"127.0.0.1:http", "port"}, Case{"127.0.0.1:65536", "port"}, Case{":8080", "ADDR:PORT"}}) {
+    Child coordinator({"coordinator", "--db", tmp.path() + "/x.db", "--http", c.addr, "--quiet"}, tmp.path(),
+                      "coordinator");
+    EXPECT_EQ(coordinator.wait(30.0), std::optional<int>(2)) << c.addr << ": " << coordinator.err();
+    EXPECT_NE(coordinator.err().find("--http"), std::string::npos) << coordinator.err();
+    EXPECT_NE(coordinator.err().find(c.needle), std::string::npos) << c.addr << ": " << coordinator.err();
+  }
+}
+
+}  // namespace
+}  // namespace mg::testing
