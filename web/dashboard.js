@@ -180,7 +180,11 @@
   }
 
   function edge(layer, from, to, label, seed) {
-    var x1 = from.x + from.w, y1 = from.y + from.h / 2, x2 = to.x - 6, y2 = to.y + to.h / 2;
+    // Left to right as a rule; a ground that promotes into a pool in an
+    // earlier column (Tier 2 into a pool for Tier 3) points back.
+    var forward = to.x > from.x;
+    var x1 = forward ? from.x + from.w : from.x, y1 = from.y + from.h / 2;
+    var x2 = forward ? to.x - 6 : to.x + to.w + 6, y2 = to.y + to.h / 2;
     var mx = (x1 + x2) / 2;
     var g = svg("g", {"class": "mg-edge" + (seed ? " mg-seed" : "")});
     g.appendChild(svg("path", {d: "M" + x1 + "," + y1 + " C" + mx + "," + y1 + " " + mx + "," + y2 + " " + x2 + "," + y2,
