@@ -179,6 +179,48 @@ bool announced_session(const std::string& err, std::uint32_t& domain, std::strin
   return true;
 }
 
+// The promotion events, the summary (`out`) and the progress (`err`, when
+// given) name what the store of a finished smoke run holds.
+void expect_events_match_store(const std::vector<proto::PromotionEvent>& events, const std::string& db,
+                               const std::string& out, const std::string& err) {
+  auto store = coordinator::Store::open(db, coordinator::Store::Mode::kReadOnly);
+  ASSERT_TRUE(store.ok()) << store.status().message();
+  auto promotions = (*store)->promotions(1);
+  auto grounds = (*store)->grounds(1);
+  ASSERT_TRUE(promotions.ok() && grounds.ok());
+  ASSERT_EQ(promotions->size(), 4u);  // best 2 of each walk replica
+  std::map<std::int64_t, std::string> label;
+  for (const auto& g : *grounds) label[g.id] = g.label;
+  std::size_t matched = 0;
+  ASSERT_EQ(events.size(), 2u);
+  for (const coordinator::PromotionRow& p : *promotions) {
+    auto ref = (*store)->individual_ref(p.ground_id, p.individual);
+    ASSERT_TRUE(ref.ok());
+    std::ostringstream line;
+    line << "individual " << ref->id << " (fitness ";
+    if (!out.empty()) {
+      EXPECT_FALSE(lines_with(out, line.str()).empty()) << line.str() << "\n" << out;
+    }
+    if (!err.empty()) {
+      EXPECT_FALSE(lines_with(err, "promoted individual " + std::to_string(ref->id) + " ").empty()) << err;
+    }
+    for (const proto::PromotionEvent& e : events) {
+      EXPECT_EQ(e.experiment, 1);
+      EXPECT_EQ(e.pool, "walkers");
+      if (e.ground != label[p.ground_id]) continue;
+      ASSERT_EQ(e.creatures.size(), 2u);
+      const proto::PromotedCreature& c = e.creatures[static_cast<std::size_t>(p.rank)];
+      EXPECT_EQ(c.id, static_cast<std::uint64_t>(ref->id));
+      EXPECT_EQ(c.fitness, p.fitness);
+      auto genome = (*store)->genome(p.ground_id, p.individual);
+      ASSERT_TRUE(genome.ok());
+      EXPECT_EQ(c.genome, proto::encode_genome(*genome));
+      ++matched;
+    }
+  }
+  EXPECT_EQ(matched, 4u);
+}
+
 TEST(RunWorkers, SameDigestWithZeroOneAndTwoWorkersAndPromotionsOnDds) {
   const std::string reference = in_process_digest();
   ASSERT_EQ(reference.size(), 32u) << reference;
@@ -222,39 +264,7 @@ TEST(RunWorkers, SameDigestWithZeroOneAndTwoWorkersAndPromotionsOnDds) {
     EXPECT_FALSE(lines_with(err, "[smoke] follow: finished").empty()) << err;
     EXPECT_EQ(err.find("\x1b["), std::string::npos) << "no terminal control codes in a file";
 
-    // The events and the summary name what the store holds.
-    auto store = coordinator::Store::open(db, coordinator::Store::Mode::kReadOnly);
-    ASSERT_TRUE(store.ok()) << store.status().message();
-    auto promotions = (*store)->promotions(1);
-    auto grounds = (*store)->grounds(1);
-    ASSERT_TRUE(promotions.ok() && grounds.ok());
-    ASSERT_EQ(promotions->size(), 4u);  // best 2 of each walk replica
-    std::map<std::int64_t, std::string> label;
-    for (const auto& g : *grounds) label[g.id] = g.label;
-    std::size_t matched = 0;
-    ASSERT_EQ(events.size(), 2u);
-    for (const coordinator::PromotionRow& p : *promotions) {
-      auto ref = (*store)->individual_ref(p.ground_id, p.individual);
-      ASSERT_TRUE(ref.ok());
-      std::ostringstream line;
-      line << "individual " << ref->id << " (fitness ";
-      EXPECT_FALSE(lines_with(out, line.str()).empty()) << line.str() << "\n" << out;
-      EXPECT_FALSE(lines_with(err, "promoted individual " + std::to_string(ref->id) + " ").empty()) << err;
-      for (const proto::PromotionEvent& e : events) {
-        EXPECT_EQ(e.experiment, 1);
-        EXPECT_EQ(e.pool, "walkers");
-        if (e.ground != label[p.ground_id]) continue;
-        ASSERT_EQ(e.creatures.size(), 2u);
-        const proto::PromotedCreature& c = e.creatures[static_cast<std::size_t>(p.rank)];
-        EXPECT_EQ(c.id, static_cast<std::uint64_t>(ref->id));
-        EXPECT_EQ(c.fitness, p.fitness);
-        auto genome = (*store)->genome(p.ground_id, p.individual);
-        ASSERT_TRUE(genome.ok());
-        EXPECT_EQ(c.genome, proto::encode_genome(*genome));
-        ++matched;
-      }
-    }
-    EXPECT_EQ(matched, 4u);
+    expect_events_match_store(events, db, out, err);
   }
 }
 
@@ -385,6 +395,28 @@ TEST(RunWorkers, HttpServesTheDashboardWithTheLiveWorkers) {
   }
   run.signal(SIGINT);
   EXPECT_EQ(run.wait(60.0), std::optional<int>(130)) << run.err();
+}
+
+// `morphogrid coordinator` publishes the same promotion events (domain 209
+// is this test's; the tag is the one child_process.h gives every child).
+TEST(CoordinatorPromotions, PublishedWhenAGroundFinishes) {
+  const TestDir tmp("coordinator");
+  const std::string db = tmp.path() + "/coord.db";
+  PromotionListener listener(209, "mg-test-" + std::to_string(getpid()));
+  Child coordinator({"coordinator", "--db", db, smoke_path(), "--domain", "209", "--min-workers", "1", "--sync",
+                     "normal", "--timeout", "200", "--quiet"},
+                    tmp.path(), "coordinator");
+  Child worker({"worker", "--domain", "209", "--procs", "1", "--quiet"}, tmp.path(), "worker");
+  std::vector<proto::PromotionEvent> events;
+  wait_for([&] {
+    listener.take(events);
+    return events.size() >= 2 || !coordinator.running();
+  }, kRunTimeout);
+  ASSERT_EQ(coordinator.wait(kRunTimeout), std::optional<int>(0)) << coordinator.err();
+  listener.take(events);
+  worker.signal(SIGTERM);
+  EXPECT_EQ(worker.wait(60.0), std::optional<int>(0));
+  expect_events_match_store(events, db, "", "");
 }
 
 TEST(RunWorkers, BadOptionsExitTwoBeforeAnythingRuns) {
