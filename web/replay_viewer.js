@@ -8,7 +8,7 @@
 //   viewer.play(); viewer.pause(); viewer.setSpeed(2); viewer.time(); viewer.destroy();
 //
 // The viewer fills the container (its height, or 480 px when it has
-// none): a WebGL view with the ground plane, 1 m checks, every body as a
+// none at mount): a WebGL view with the ground plane, 1 m checks, every body as a
 // box (the root red), the root's path, the light source (a yellow sphere
 // and a point light, following its relocations) and a camera that
 // follows the root (drag to turn it, wheel to zoom); below it a bar with
@@ -61,6 +61,22 @@
     return p;
   }
 
+  // Whether WebGL is rendered in software (SwiftShader, llvmpipe): there
+  // multisampling costs several times the frame time, so it is left off.
+  function softwareWebgl() {
+    try {
+      var gl = document.createElement('canvas').getContext('webgl');
+      if (!gl) return true;
+      var info = gl.getExtension('WEBGL_debug_renderer_info');
+      var name = info ? String(gl.getParameter(info.UNMASKED_RENDERER_WEBGL)) : '';
+      var lose = gl.getExtension('WEBGL_lose_context');
+      if (lose) lose.loseContext();
+      return /swiftshader|llvmpipe|software/i.test(name);
+    } catch (e) {
+      return true;
+    }
+  }
+
   function mount(container, traj, options) {
     var THREE = global.THREE;
     if (!THREE) throw new Error('MgReplay.mount: three.js (global THREE) is not loaded');
@@ -74,7 +90,7 @@
     container.classList.add('mg-replay');
     var root = el('div', 'mg-replay-root', container);
     root.style.cssText = 'display:flex;flex-direction:column;width:100%;height:' +
-        (container.clientHeight > 0 ? container.clientHeight + 'px' : '480px') +
+        (container.clientHeight > 0 ? '100%' : '480px') +
         ';font:13px sans-serif;color:#222;background:#f4f4f4;';
     var view = el('div', 'mg-replay-view', root);
     view.style.cssText = 'position:relative;flex:1 1 auto;min-height:120px;overflow:hidden;cursor:grab;';
@@ -111,7 +127,7 @@
     // ---- three.js scene (z up, metres)
     var renderer = null, scene = null, camera = null, meshes = [], lightMesh = null, pointLight = null, pole = null;
     try {
-      renderer = new THREE.WebGLRenderer({antialias: true, preserveDrawingBuffer: true});
+      renderer = new THREE.WebGLRenderer({antialias: !softwareWebgl(), preserveDrawingBuffer: true});
     } catch (e) {
       renderer = null;
     }
