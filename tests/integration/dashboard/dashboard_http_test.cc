@@ -3,7 +3,10 @@
 // topology: the page and its assets, the status model, curves, replays
 // (through a replay source that this test supplies), workers replaced by
 // a live snapshot, and JSON 4xx errors for every kind of bad request.
+#include <arpa/inet.h>
 #include <httplib.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -211,6 +214,43 @@ TEST_F(DashboardHttp, BadQueriesAreJsonErrorsNotCrashes) {
   auto r = c.Get("/api/status");
   ASSERT_TRUE(r);
   EXPECT_EQ(r->status, 200);
+}
+
+// Sends raw bytes on a fresh connection; returns what the server answered
+// until it closed the connection or 5 s passed (at most 64 KiB).
+std::string raw_exchange(int port, const std::string& bytes) {
+  const int fd = socket(AF_INET, SOCK_STREAM, 0);
+  if (fd < 0) return "socket failed";
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) != 0) {
+    close(fd);
+    return "connect failed";
+  }
+  timeval tv{5, 0};
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  (void)!write(fd, bytes.data(), bytes.size());
+  std::string reply;
+  char buf[4096];
+  for (ssize_t n; reply.size() < 65536 && (n = read(fd, buf, sizeof buf)) > 0;) reply.append(buf, static_cast<std::size_t>(n));
+  close(fd);
+  return reply;
+}
+
+TEST_F(DashboardHttp, MalformedHttpIsAnsweredOrDroppedAndServingGoesOn) {
+  auto d = start();
+  ASSERT_NE(d, nullptr);
+  const std::string garbage = raw_exchange(d->port(), "GARBAGE\r\n\r\n");
+  EXPECT_EQ(garbage.rfind("HTTP/1.1 4", 0), 0u) << garbage;
+  const std::string binary = raw_exchange(d->port(), std::string("\x00\xff\x16\x03\x01 TLS?\r\n\r\n", 16));
+  EXPECT_TRUE(binary.empty() || binary.rfind("HTTP/1.1 4", 0) == 0) << binary;
+  const std::string long_url = raw_exchange(d->port(), "GET /api/curve?ground=" + std::string(20000, '1') +
+                                                           " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+  EXPECT_EQ(long_url.rfind("HTTP/1.1 4", 0), 0u) << long_url.substr(0, 200);
+  const std::string ok = raw_exchange(d->port(), "GET /api/status HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+  EXPECT_EQ(ok.rfind("HTTP/1.1 200", 0), 0u) << ok.substr(0, 200);
 }
 
 TEST_F(DashboardHttp, ReplayComesFromTheReplaySource) {
