@@ -1,7 +1,7 @@
 #include "cli/replay.h"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <optional>
 #include <string_view>

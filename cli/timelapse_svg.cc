@@ -427,6 +427,11 @@ class Drawer {
 
 }  // namespace
 
-std::string timelapse_svg(const Trajectory& trajectory) { return Drawer(trajectory).draw(); }
+std::string timelapse_svg(const Trajectory& trajectory) {
+  // Only frames with a root pose can be drawn (a replay's frames always have every body).
+  Trajectory drawable = trajectory;
+  std::erase_if(drawable.frames, [](const TrajectoryFrame& f) { return f.bodies.empty(); });
+  return Drawer(drawable).draw();
+}
 
 }  // namespace mg::cli

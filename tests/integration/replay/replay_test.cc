@@ -319,6 +319,7 @@ TEST(TimelapseSvg, TrajectoryWithoutFramesSaysSo) {
   t.failure = "non_finite";
   t.detail = "part 2 (node 1): <nan>";
   t.bodies.push_back({{0.1, 0.2, 0.3}, -1});
+  t.frames.push_back({});  // a frame without poses is skipped, not drawn
   const std::string svg = cli::timelapse_svg(t);
   EXPECT_EQ(xml_wellformedness_error(svg), "");
   EXPECT_NE(svg.find("no poses"), std::string::npos);
