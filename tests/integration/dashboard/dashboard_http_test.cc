@@ -216,8 +216,8 @@ TEST_F(DashboardHttp, BadQueriesAreJsonErrorsNotCrashes) {
   EXPECT_EQ(r->status, 200);
 }
 
-// Sends raw bytes on a fresh connection; returns what the server answered
-// until it closed the connection or 5 s passed (at most 64 KiB).
+// Sends raw bytes on a fresh connection; returns the server's answer up to
+// the end of its headers, or what came before it closed or 2 s passed.
 std::string raw_exchange(int port, const std::string& bytes) {
   const int fd = socket(AF_INET, SOCK_STREAM, 0);
   if (fd < 0) return "socket failed";
@@ -229,12 +229,14 @@ std::string raw_exchange(int port, const std::string& bytes) {
     close(fd);
     return "connect failed";
   }
-  timeval tv{5, 0};
+  timeval tv{2, 0};
   setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
   (void)!write(fd, bytes.data(), bytes.size());
   std::string reply;
   char buf[4096];
-  for (ssize_t n; reply.size() < 65536 && (n = read(fd, buf, sizeof buf)) > 0;) reply.append(buf, static_cast<std::size_t>(n));
+  for (ssize_t n; reply.find("\r\n\r\n") == std::string::npos && (n = read(fd, buf, sizeof buf)) > 0;) {
+    reply.append(buf, static_cast<std::size_t>(n));
+  }
   close(fd);
   return reply;
 }
