@@ -24,9 +24,11 @@
 // Progress goes to standard error (cli/progress.h): bars on a terminal,
 // plain lines otherwise, nothing with --quiet. The summary goes to
 // standard output (cli/run_summary.h). For every experiment that has ended
-// the fitness figure (cli/plot_cairo.h) is drawn next to the database as
-// <db stem>-fitness.svg (<db stem>-<experiment>-fitness.svg with several
-// experiments), unless --no-figures.
+// two figures are drawn next to the database, unless --no-figures: the
+// fitness figure (cli/plot_cairo.h) as <db stem>-fitness.svg and a
+// time-lapse of the best creature of its highest tier (cli/replay.h) as
+// <db stem>-best-tier<N>.svg (<db stem>-<experiment>-... with several
+// experiments).
 //
 // SIGINT/SIGTERM stop the run after the commit in progress (exit 130) and
 // stop the workers; the database is consistent at every instant anyway.
@@ -59,6 +61,7 @@
 #include "cli/local_workers.h"
 #include "cli/plot_cairo.h"
 #include "cli/progress.h"
+#include "cli/replay.h"
 #include "cli/run_publish.h"
 #include "cli/run_summary.h"
 #include "coordinator/experiment/backend.h"
@@ -125,12 +128,70 @@ std::string default_db(const std::string& topology) {
   return std::filesystem::path(topology).stem().string() + ".db";
 }
 
-// Next to the database: <stem>-fitness.svg, or <stem>-<experiment>-fitness.svg
+// Next to the database: <stem>-<what>.svg, or <stem>-<experiment>-<what>.svg
 // when the run has several experiments.
-std::string figure_path(const std::string& db_path, const std::string& experiment, bool several) {
+std::string figure_path(const std::string& db_path, const std::string& experiment, bool several,
+                        const std::string& what) {
   const std::filesystem::path db(db_path);
-  const std::string name = db.stem().string() + (several ? "-" + experiment : "") + "-fitness.svg";
+  const std::string name = db.stem().string() + (several ? "-" + experiment : "") + "-" + what + ".svg";
   return (db.parent_path() / name).string();
+}
+
+// The creature a run's time-lapse shows: the best valid evaluation of the
+// experiment's highest tier (ties: the earlier ground). Empty when no
+// ground of that tier has a valid evaluation.
+struct BestCreature {
+  coordinator::IndividualRef individual;
+  int tier = 1;
+  std::string ground;
+  double fitness = 0.0;
+};
+
+Result<std::optional<BestCreature>> best_of_top_tier(const coordinator::Store& store, std::int64_t experiment) {
+  auto grounds = store.grounds(experiment);
+  MG_RETURN_IF_ERROR(grounds);
+  int top = 1;
+  for (const coordinator::GroundRow& g : *grounds) top = std::max(top, g.tier);
+  std::optional<BestCreature> best;
+  for (const coordinator::GroundRow& g : *grounds) {
+    if (g.tier != top) continue;
+    auto e = store.best_evaluation(g.id);
+    MG_RETURN_IF_ERROR(e);
+    if (!e->has_value() || (best && (*e)->fitness <= best->fitness)) continue;
+    auto ref = store.individual_ref(g.id, (*e)->individual);
+    MG_RETURN_IF_ERROR(ref);
+    best = BestCreature{*ref, g.tier, g.label, (*e)->fitness};
+  }
+  return best;
+}
+
+// Draws an ended experiment's figures next to the database: the fitness
+// figure and a time-lapse of its best top-tier creature. A figure that
+// cannot be drawn is only reported.
+void draw_figures(const coordinator::Store& store, std::int64_t id, const std::string& name, bool several,
+                  const std::string& db_path, std::vector<std::string>& figures) {
+  const std::string plot = figure_path(db_path, name, several, "fitness");
+  const Status drawn = write_fitness_plot(store, id, plot, coordinator::PlotGrouping::kAuto);
+  if (drawn.is_ok()) {
+    figures.push_back(plot + "  (fitness against tournaments)");
+  } else {
+    print_error("run", "fitness figure not written: " + drawn.message());
+  }
+  auto best = best_of_top_tier(store, id);
+  if (!best.ok()) {
+    print_error("run", "time-lapse not drawn: " + best.status().message());
+    return;
+  }
+  if (!best->has_value()) return;
+  const BestCreature& b = **best;
+  const std::string lapse = figure_path(db_path, name, several, "best-tier" + std::to_string(b.tier));
+  const Status replayed = write_replay(store, b.individual.id, lapse, ReplayOptions{});
+  if (replayed.is_ok()) {
+    figures.push_back(lapse + "  (time-lapse of the best Tier-" + std::to_string(b.tier) + " creature, individual " +
+                      std::to_string(b.individual.id) + " of " + b.ground + ")");
+  } else {
+    print_error("run", "time-lapse not drawn: " + replayed.message());
+  }
 }
 
 int exit_for(const Status& s) {
@@ -320,16 +381,10 @@ int run_run(const RunOptions& o) {
     }
     auto e = store.experiment(id);
     any_failed = any_failed || (e.ok() && e->status == coordinator::ExperimentStage::kFailed);
-    // The fitness figure of an experiment that has ended (not of one
-    // stopped half-way); a figure that cannot be drawn is only reported.
+    // The figures of an experiment that has ended (not of one stopped
+    // half-way).
     if (o.no_figures || !e.ok() || e->status == coordinator::ExperimentStage::kRunning) continue;
-    const std::string path = figure_path(db_path, e->name, ids->size() > 1);
-    const Status drawn = write_fitness_plot(store, id, path, coordinator::PlotGrouping::kAuto);
-    if (drawn.is_ok()) {
-      figures.push_back(path);
-    } else {
-      print_error("run", "fitness figure not written: " + drawn.message());
-    }
+    draw_figures(store, id, e->name, ids->size() > 1, db_path, figures);
   }
   print_summary_footer(db_path, figures, std::cout);
   if (signals.stop_requested() && runner.has_work()) {
@@ -351,7 +406,7 @@ void add_run_command(CLI::App& app, CommandList& commands) {
   sub->add_option("--http", opts->http, "Serve the dashboard on ADDR:PORT (loopback only, e.g. 127.0.0.1:8080)");
   sub->add_flag("--quiet", opts->quiet, "No progress; print only the summary");
   sub->add_flag("--no-figures", opts->no_figures,
-                "Do not draw the fitness figure (<db stem>-fitness.svg next to the database)");
+                "Do not draw the figures (<db stem>-fitness.svg and <db stem>-best-tier<N>.svg next to the database)");
   commands.push_back({sub, [opts]() { return run_run(*opts); }});
 }
 

@@ -19,7 +19,7 @@ namespace mg::cli {
 // One experiment's part. Errors: the store's.
 Status print_experiment_summary(const coordinator::Store& store, std::int64_t experiment, std::ostream& out);
 
-// The closing lines: "database PATH", "figure PATH" per figure written,
+// The closing lines: "database PATH", "figure PATH  (what)" per figure written,
 // and how to draw more.
 void print_summary_footer(const std::string& db_path, const std::vector<std::string>& figures, std::ostream& out);
 

@@ -252,12 +252,21 @@ TEST(RunWorkers, SameDigestWithZeroOneAndTwoWorkersAndPromotionsOnDds) {
     EXPECT_NE(out.find("database " + db), std::string::npos) << out;
     // The fitness figure, next to the database; kept as a test artifact.
     const std::string figure = tmp.path() + "/run-fitness.svg";
-    EXPECT_NE(out.find("figure " + figure + "\n"), std::string::npos) << out;
+    EXPECT_NE(out.find("figure " + figure + "  (fitness against tournaments)\n"), std::string::npos) << out;
     const std::string svg = read_text(figure);
     EXPECT_NE(svg.find("<svg"), std::string::npos);
     EXPECT_NE(svg.find("class=\"panel\""), std::string::npos);
-    if (n == 2) std::filesystem::copy_file(figure, artifact_path("run-smoke-fitness.svg"),
-                                           std::filesystem::copy_options::overwrite_existing);
+    // The time-lapse of the best Tier-2 creature, next to it.
+    const std::string lapse = tmp.path() + "/run-best-tier2.svg";
+    EXPECT_NE(out.find("figure " + lapse + "  (time-lapse of the best Tier-2 creature, individual "),
+              std::string::npos) << out;
+    EXPECT_NE(read_text(lapse).find("<svg"), std::string::npos);
+    if (n == 2) {
+      std::filesystem::copy_file(figure, artifact_path("run-smoke-fitness.svg"),
+                                 std::filesystem::copy_options::overwrite_existing);
+      std::filesystem::copy_file(lapse, artifact_path("run-smoke-best-tier2.svg"),
+                                 std::filesystem::copy_options::overwrite_existing);
+    }
     // Plain progress lines (standard error is a file here).
     const std::string err = run.err();
     EXPECT_FALSE(lines_with(err, "[smoke] walk#1: started").empty()) << err;
