@@ -108,14 +108,6 @@ nlohmann::json counters_json(const coordinator::SchedulerCounters& c, std::uint6
           {"transport_problems", transport_problems}};
 }
 
-int exit_for(const Status& s) {
-  const auto code = s.code();
-  return code == Status::Code::kInvalidArgument || code == Status::Code::kCorruption ||
-                 code == Status::Code::kNotFound
-             ? kExitBadInput
-             : kExitFailure;
-}
-
 // SIGTERM and SIGINT, blocked and read through a signalfd that the runtime
 // polls. REQUIRES: constructed before any thread (DDS) exists.
 class StopSignals {

@@ -31,14 +31,6 @@ struct PlotOptions {
   int height = 0;
 };
 
-int exit_for(const Status& s) {
-  switch (s.code()) {
-    case Status::Code::kIoError:
-    case Status::Code::kInternal: return kExitFailure;
-    default: return kExitBadInput;
-  }
-}
-
 int run_plot(const PlotOptions& o) {
   if (auto format = plot_format(o.out); !format.ok()) {
     print_error("plot", format.status().message());

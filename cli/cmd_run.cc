@@ -194,13 +194,6 @@ void draw_figures(const coordinator::Store& store, std::int64_t id, const std::s
   }
 }
 
-int exit_for(const Status& s) {
-  return s.code() == Status::Code::kInvalidArgument || s.code() == Status::Code::kCorruption ||
-                 s.code() == Status::Code::kNotFound
-             ? kExitBadInput
-             : kExitFailure;
-}
-
 int default_workers() {
   const unsigned cores = std::thread::hardware_concurrency();
   return cores == 0 ? 1 : static_cast<int>(std::min(cores, static_cast<unsigned>(kMaxWorkers)));

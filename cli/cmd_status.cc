@@ -33,17 +33,6 @@ struct StatusOptions {
   double wait_s = 2.0;
 };
 
-int exit_code(const Status& s) {
-  switch (s.code()) {
-    case Status::Code::kNotFound:
-    case Status::Code::kInvalidArgument:
-    case Status::Code::kCorruption:
-      return kExitBadInput;
-    default:
-      return kExitFailure;
-  }
-}
-
 int run_status(const StatusOptions& o) {
   if (o.domain < -1 || o.domain > 230) {
     print_error("status", "--domain: must be in [0, 230], got " + std::to_string(o.domain));
@@ -59,12 +48,12 @@ int run_status(const StatusOptions& o) {
                              : coordinator::StatusSource::open_database(o.db, experiment);
   if (!source.ok()) {
     print_error("status", source.status().message());
-    return exit_code(source.status());
+    return exit_for(source.status());
   }
   auto report = (*source)->read(std::chrono::milliseconds(static_cast<std::int64_t>(o.wait_s * 1000.0)));
   if (!report.ok()) {
     print_error("status", report.status().message());
-    return exit_code(report.status());
+    return exit_for(report.status());
   }
   if (o.json) {
     std::cout << coordinator::status_json(*report).dump(2) << "\n";

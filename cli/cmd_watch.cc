@@ -50,17 +50,6 @@ struct WatchOptions {
   bool once = false;
 };
 
-int exit_code(const Status& s) {
-  switch (s.code()) {
-    case Status::Code::kNotFound:
-    case Status::Code::kInvalidArgument:
-    case Status::Code::kCorruption:
-      return kExitBadInput;
-    default:
-      return kExitFailure;
-  }
-}
-
 // SIGINT and SIGTERM, blocked and readable from a signalfd.
 class StopSignals {
  public:
@@ -109,7 +98,7 @@ class Watch {
       if (stopped) return finish_stopped();
       if (!report.ok()) {
         print_error("watch", report.status().message());
-        return exit_code(report.status());
+        return exit_for(report.status());
       }
       show(*report, first);
       first = false;
@@ -209,7 +198,7 @@ int run_watch(const WatchOptions& o) {
                              : coordinator::StatusSource::open_database(o.db, experiment);
   if (!source.ok()) {
     print_error("watch", source.status().message());
-    return exit_code(source.status());
+    return exit_for(source.status());
   }
   Watch watch(**source, o, stop);
   return watch.run();

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 
 #include "proto/status.h"
 
@@ -9,6 +10,15 @@ namespace mg::cli {
 
 // Reads a whole file; "-" reads standard input. Errors name the path.
 Result<std::string> read_text_file(const std::string& path);
+
+// The exit status for a failed Status (docs/cli.md "Exit statuses"):
+// kIoError and kInternal are run-time failures (1); every other code
+// (invalid argument, over budget, corruption, not found) is bad input (2).
+int exit_for(const Status& s);
+
+// Text made safe inside XML, SVG and HTML (element text and quoted
+// attribute values): & < > " ' replaced by entities.
+std::string xml_escape(std::string_view text);
 
 // Prints "morphogrid <command>: <message>" on stderr.
 void print_error(const std::string& command, const std::string& message);

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "cli/io.h"
 #include "cli/plot_panel.h"
 
 namespace mg::cli {
@@ -146,20 +147,6 @@ Result<std::string> svg_body(const std::string& svg, const std::string& prefix) 
   replace_all(body, "href=\"#", "href=\"#" + prefix);
   replace_all(body, "url(#", "url(#" + prefix);
   return body;
-}
-
-std::string xml_escape(std::string_view text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
 }
 
 Status write_svg(const FitnessFigure& figure, const std::string& path, const PlotSize& size) {

@@ -2,24 +2,11 @@
 
 #include <string_view>
 
+#include "cli/io.h"
 #include "web/assets.h"
 
 namespace mg::cli {
 namespace {
-
-std::string escape_html(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 // Script text inlined in <script>: "</script" must not occur in it.
 std::string inline_script(std::string_view text) {
@@ -64,7 +51,7 @@ std::string replay_html(const Trajectory& trajectory) {
   std::string html;
   html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
   html += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
-  html += "<title>" + escape_html(title) + "</title>\n";
+  html += "<title>" + xml_escape(title) + "</title>\n";
   html += "<style>\n"
           "html, body { margin: 0; height: 100%; background: #f4f4f4; }\n"
           "#replay { position: absolute; inset: 0; }\n"

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "cli/io.h"
+
 namespace mg::cli {
 namespace {
 
@@ -33,23 +35,6 @@ std::string sig(double v, int digits = 4) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*g", digits, v);
   return buf;
-}
-
-std::string escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default:
-        // XML 1.0 forbids most control characters.
-        if (static_cast<unsigned char>(c) >= 0x20 || c == '\n' || c == '\t') out += c;
-    }
-  }
-  return out;
 }
 
 Vec3 rotate(const std::array<double, 4>& q, const Vec3& v) {
@@ -172,7 +157,7 @@ class Drawer {
     out_ += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" width=\"" + std::to_string(kWidth) +
             "\" height=\"" + std::to_string(kHeight) + "\" viewBox=\"0 0 " + std::to_string(kWidth) + " " +
             std::to_string(kHeight) + "\" font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\">\n";
-    out_ += "<title>" + escape(title()) + "</title>\n";
+    out_ += "<title>" + xml_escape(title()) + "</title>\n";
     out_ += "<rect width=\"100%\" height=\"100%\" fill=\"#ffffff\"/>\n";
     caption();
     const double top = 78.0, w = 525.0, h = kHeight - top - 12.0;
@@ -211,10 +196,10 @@ class Drawer {
       line3 = std::to_string(k) + " poses over " + sig(span, 3) + " s, pale = early, dark = late; red: the path of the root";
       if (t_.light) line3 += "; yellow: the light";
     }
-    out_ += "<text x=\"18\" y=\"26\" font-size=\"17\" font-weight=\"bold\" fill=\"#222\">" + escape(line1) +
+    out_ += "<text x=\"18\" y=\"26\" font-size=\"17\" font-weight=\"bold\" fill=\"#222\">" + xml_escape(line1) +
             "</text>\n";
-    out_ += "<text x=\"18\" y=\"48\" font-size=\"14\" fill=\"#333\">" + escape(line2) + "</text>\n";
-    out_ += "<text x=\"18\" y=\"67\" font-size=\"12\" fill=\"#555\">" + escape(line3) + "</text>\n";
+    out_ += "<text x=\"18\" y=\"48\" font-size=\"14\" fill=\"#333\">" + xml_escape(line2) + "</text>\n";
+    out_ += "<text x=\"18\" y=\"67\" font-size=\"12\" fill=\"#555\">" + xml_escape(line3) + "</text>\n";
   }
 
   // The side view looks across the direction towards the light (or along
@@ -254,7 +239,7 @@ class Drawer {
             num(p.ph) + "\" fill=\"" + (from_above ? "#f4f1ea" : "#f3f6fa") +
             "\" stroke=\"#999\" stroke-width=\"1\"/>\n";
     out_ += "<text x=\"" + num(p.px + 8) + "\" y=\"" + num(p.py + 18) + "\" font-size=\"13\" fill=\"#333\">" +
-            escape(name) + "</text>\n";
+            xml_escape(name) + "</text>\n";
 
     const std::vector<std::size_t> poses = pose_frames(t_.frames.size());
     bool any = false;

@@ -4,16 +4,9 @@
 # two-tier experiment in-process first (replay_db.h).
 find_package(SQLite3 REQUIRED)
 
-add_library(mg_test_replay STATIC
-  ${PROJECT_SOURCE_DIR}/cli/replay.cc
-  ${PROJECT_SOURCE_DIR}/cli/replay_source.cc
-  ${PROJECT_SOURCE_DIR}/cli/replay_html.cc
-  ${PROJECT_SOURCE_DIR}/cli/timelapse_svg.cc
-  ${PROJECT_SOURCE_DIR}/cli/local_evaluator.cc
-  replay_db.cc
-  xml_check.cc)
+add_library(mg_test_replay STATIC replay_db.cc xml_check.cc)
 target_include_directories(mg_test_replay PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mg_test_replay PUBLIC mg_coordinator mg_worker mg_proto mg_web
+target_link_libraries(mg_test_replay PUBLIC mg_cli mg_coordinator mg_worker mg_proto mg_web
                       nlohmann_json::nlohmann_json GTest::gtest)
 mg_target_warnings(mg_test_replay)
 
