@@ -1,6 +1,9 @@
 // Store: the writes, each one transaction.
+#include <algorithm>
 #include <cmath>
 #include <optional>
+#include <string_view>
+#include <vector>
 
 #include "coordinator/store/sqlite_db.h"
 #include "coordinator/store/store.h"
@@ -291,8 +294,23 @@ Status Store::commit_step(const StepRecord& r) {
           ", 1, ?2) ON CONFLICT (name) DO UPDATE SET last_seen = excluded.last_seen, "
           "batches = batches + 1, evaluations = evaluations + excluded.evaluations"));
       MG_RETURN_IF_ERROR(w);
-      (*w)->bind(1, r.worker).bind(2, static_cast<std::int64_t>(r.results.size()));
-      MG_RETURN_IF_ERROR((*w)->run());
+      // A step whose batches went to several workers names them all,
+      // comma-separated: each is counted, the evaluations shared equally
+      // (the remainder to the first named).
+      std::vector<std::string_view> names;
+      for (std::string_view rest = r.worker; !rest.empty();) {
+        const std::size_t comma = rest.find(',');
+        const std::string_view name = rest.substr(0, comma);
+        if (!name.empty() && std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+        rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
+      }
+      const std::int64_t total = static_cast<std::int64_t>(r.results.size());
+      const std::int64_t n = static_cast<std::int64_t>(names.size());
+      for (std::size_t i = 0; i < names.size(); ++i) {
+        const std::int64_t share = total / n + (i == 0 ? total % n : 0);
+        (*w)->bind(1, names[i]).bind(2, share);
+        MG_RETURN_IF_ERROR((*w)->run());
+      }
     }
     return Status::ok();
   });

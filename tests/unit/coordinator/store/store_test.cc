@@ -543,5 +543,23 @@ TEST(Store, ReadsGroundSettingsCurvesWorkersAndTheBestEvaluation) {
   EXPECT_FALSE(none->has_value());
 }
 
+TEST(Store, AStepEvaluatedBySeveralWorkersCountsEachOfThem) {
+  Fixture f;
+  f.setup(0);
+  ASSERT_TRUE(f.step(1, "w1,w2,w1").is_ok());
+  auto rows = f.store->grounds(f.experiment);
+  ASSERT_TRUE(rows.ok());
+  const std::int64_t evaluations = rows->front().evaluations;
+  auto workers = f.store->workers();
+  ASSERT_TRUE(workers.ok());
+  ASSERT_EQ(workers->size(), 2u);
+  EXPECT_EQ((*workers)[0].name, "w1");
+  EXPECT_EQ((*workers)[1].name, "w2");
+  EXPECT_EQ((*workers)[0].batches, 1);
+  EXPECT_EQ((*workers)[1].batches, 1);
+  EXPECT_EQ((*workers)[0].evaluations + (*workers)[1].evaluations, evaluations);
+  EXPECT_EQ((*workers)[1].evaluations, evaluations / 2);
+}
+
 }  // namespace
 }  // namespace mg::coordinator
