@@ -60,7 +60,7 @@ namespace mg::coordinator {
 
 struct RunnerEvent {
   enum class Kind : std::uint8_t {
-    kGroundStarted,       // message: "tier 1, random genotypes" / "tier 2, seed <ground> #<id> from pool <p>"
+    kGroundStarted,       // message: "tier 1, random genotypes" / "tier 2, seed #<id> of <ground> (rank <r>) from pool <p>"
     kStepCommitted,
     kGroundFinished,      // message: the promotions
     kGroundFailed,        // message: why

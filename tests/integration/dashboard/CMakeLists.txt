@@ -14,3 +14,6 @@ mg_add_test(dashboard_browser_test SOURCES dashboard_browser_test.cc ../runtime/
             DEPS mg_coordinator mg_test_chromium PkgConfig::MG_TEST_HTTPLIB nlohmann_json::nlohmann_json
             LABELS integration TIMEOUT 300)
 add_dependencies(dashboard_browser_test morphogrid)
+# One headless Chromium at a time (on 2 cores, two at once starve each
+# other's virtual-time budgets).
+set_tests_properties(dashboard_browser_test PROPERTIES RESOURCE_LOCK chromium)

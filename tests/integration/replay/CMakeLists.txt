@@ -18,3 +18,5 @@ mg_add_test(replay_cli_test
   SOURCES replay_cli_test.cc ${PROJECT_SOURCE_DIR}/tests/integration/cli/cli_test_util.cc
   DEPS mg_test_replay SQLite::SQLite3 LABELS integration TIMEOUT 240)
 add_dependencies(replay_cli_test morphogrid)
+# One headless Chromium at a time (see tests/integration/dashboard).
+set_tests_properties(replay_browser_test PROPERTIES RESOURCE_LOCK chromium)
