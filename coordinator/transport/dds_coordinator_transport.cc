@@ -14,8 +14,6 @@ namespace dds = proto::dds;
 
 namespace {
 
-constexpr std::uint32_t kTakeChunk = 64;
-
 struct WorkerLink {
   dds::Entity publisher;  // in the worker's partition; owns the writer
   dds_entity_t writer = 0;
@@ -23,21 +21,6 @@ struct WorkerLink {
   bool announced = false; // a status was passed on
   std::optional<proto::WorkerStatus> pending;  // latest status not yet passed on
 };
-
-// Takes everything a reader holds, in chunks, calling fn(sample, info) for
-// each; loans are returned before the next chunk.
-template <typename Sample, typename Fn>
-Status take_all(dds_entity_t reader, const char* what, Fn&& fn) {
-  void* samples[kTakeChunk] = {};
-  dds_sample_info_t infos[kTakeChunk];
-  for (;;) {
-    const dds_return_t n = dds_take(reader, samples, infos, kTakeChunk, kTakeChunk);
-    if (n < 0) return dds::check(n, what);
-    for (dds_return_t i = 0; i < n; ++i) fn(*static_cast<const Sample*>(samples[i]), infos[i]);
-    if (n > 0) MG_RETURN_IF_ERROR(dds::check(dds_return_loan(reader, samples, n), "dds_return_loan"));
-    if (n < static_cast<dds_return_t>(kTakeChunk)) return Status::ok();
-  }
-}
 
 }  // namespace
 
@@ -181,7 +164,7 @@ int DdsCoordinatorTransport::notify_fd() const { return impl_->notify.fd(); }
 Status DdsCoordinatorTransport::take_events(std::vector<TransportEvent>& out) {
   Impl& m = *impl_;
   m.notify.drain();
-  MG_RETURN_IF_ERROR(take_all<mg_idl_WorkerStatus>(
+  MG_RETURN_IF_ERROR(dds::take_all<mg_idl_WorkerStatus>(
       m.status_reader, "dds_take mg_worker_status",
       [&](const mg_idl_WorkerStatus& s, const dds_sample_info_t& info) { m.status_sample(s, info, out); }));
   // Pass on statuses of workers whose batch writer has matched.
@@ -202,7 +185,7 @@ Status DdsCoordinatorTransport::take_events(std::vector<TransportEvent>& out) {
       link.announced = true;
     }
   }
-  return take_all<mg_idl_BatchResult>(
+  return dds::take_all<mg_idl_BatchResult>(
       m.result_reader, "dds_take mg_batch_result",
       [&](const mg_idl_BatchResult& sample, const dds_sample_info_t& info) {
         if (!info.valid_data) return;

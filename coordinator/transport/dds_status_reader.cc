@@ -22,22 +22,7 @@ namespace dds = proto::dds;
 
 namespace {
 
-constexpr std::uint32_t kTakeChunk = 64;
 constexpr double kMinRateWindowS = 0.5;
-
-// Takes everything a reader holds, in chunks, calling fn(sample, info).
-template <typename Sample, typename Fn>
-Status take_all(dds_entity_t reader, const char* what, Fn&& fn) {
-  void* samples[kTakeChunk] = {};
-  dds_sample_info_t infos[kTakeChunk];
-  for (;;) {
-    const dds_return_t n = dds_take(reader, samples, infos, kTakeChunk, kTakeChunk);
-    if (n < 0) return dds::check(n, what);
-    for (dds_return_t i = 0; i < n; ++i) fn(*static_cast<const Sample*>(samples[i]), infos[i]);
-    if (n > 0) MG_RETURN_IF_ERROR(dds::check(dds_return_loan(reader, samples, n), "dds_return_loan"));
-    if (n < static_cast<dds_return_t>(kTakeChunk)) return Status::ok();
-  }
-}
 
 // Nanoseconds since the epoch -> "2026-12-13T11:19:24.806Z".
 std::string iso_utc(dds_time_t ns) {
@@ -199,7 +184,7 @@ void DdsStatusReader::Impl::promotion(proto::PromotionEvent event) {
 
 Status DdsStatusReader::Impl::take() {
   notify.drain();
-  MG_RETURN_IF_ERROR(take_all<mg_idl_GroundStatus>(
+  MG_RETURN_IF_ERROR(dds::take_all<mg_idl_GroundStatus>(
       ground_reader, "dds_take mg_ground_status", [&](const mg_idl_GroundStatus& s, const dds_sample_info_t& info) {
         if (!info.valid_data) return;
         auto g = proto::wire::from_wire(s);
@@ -215,7 +200,7 @@ Status DdsStatusReader::Impl::take() {
         if (!g->experiment_name.empty()) experiment_names[g->experiment] = g->experiment_name;
         grounds[std::move(key)] = std::move(g).value();
       }));
-  MG_RETURN_IF_ERROR(take_all<mg_idl_PromotionEvent>(
+  MG_RETURN_IF_ERROR(dds::take_all<mg_idl_PromotionEvent>(
       promotion_reader, "dds_take mg_promotion", [&](const mg_idl_PromotionEvent& s, const dds_sample_info_t& info) {
         if (!info.valid_data) return;
         auto e = proto::wire::from_wire(s);
@@ -225,7 +210,7 @@ Status DdsStatusReader::Impl::take() {
         }
         promotion(std::move(e).value());
       }));
-  return take_all<mg_idl_WorkerStatus>(
+  return dds::take_all<mg_idl_WorkerStatus>(
       worker_reader, "dds_take mg_worker_status",
       [&](const mg_idl_WorkerStatus& s, const dds_sample_info_t& info) { worker_sample(s, info); });
 }

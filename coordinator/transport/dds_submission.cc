@@ -14,8 +14,6 @@ namespace dds = proto::dds;
 
 namespace {
 
-constexpr std::uint32_t kTakeChunk = 16;
-
 std::string text(const char* s) { return s != nullptr ? std::string(s) : std::string(); }
 char* chars(const std::string& s) { return const_cast<char*>(s.c_str()); }
 
@@ -23,22 +21,6 @@ void set_request_qos(const dds::Qos& qos) {
   dds_qset_reliability(qos.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   dds_qset_history(qos.get(), DDS_HISTORY_KEEP_LAST, 1);
   dds_qset_durability(qos.get(), DDS_DURABILITY_VOLATILE);
-}
-
-// Takes every valid sample of `reader`, calling fn(sample) for each.
-template <typename Sample, typename Fn>
-Status take_all(dds_entity_t reader, const char* what, Fn&& fn) {
-  void* samples[kTakeChunk] = {};
-  dds_sample_info_t infos[kTakeChunk];
-  for (;;) {
-    const dds_return_t n = dds_take(reader, samples, infos, kTakeChunk, kTakeChunk);
-    if (n < 0) return dds::check(n, what);
-    for (dds_return_t i = 0; i < n; ++i) {
-      if (infos[i].valid_data) fn(*static_cast<const Sample*>(samples[i]));
-    }
-    if (n > 0) MG_RETURN_IF_ERROR(dds::check(dds_return_loan(reader, samples, n), "dds_return_loan"));
-    if (n < static_cast<dds_return_t>(kTakeChunk)) return Status::ok();
-  }
 }
 
 // A participant with one request topic and one reply topic.
@@ -105,8 +87,8 @@ Result<Reply> request_reply(std::uint32_t domain, const dds_topic_descriptor_t* 
   MG_RETURN_IF_ERROR(dds::check(dds_write(writer, &sample), std::string("dds_write ") + request_name));
   for (;;) {
     std::optional<Reply> got;
-    MG_RETURN_IF_ERROR(take_all<ReplyWire>(reader, "dds_take reply", [&](const ReplyWire& r) {
-      if (text(r.request_id) == request_id) got = from_wire(r);
+    MG_RETURN_IF_ERROR(dds::take_all<ReplyWire>(reader, "dds_take reply", [&](const ReplyWire& r, const dds_sample_info_t& info) {
+      if (info.valid_data && text(r.request_id) == request_id) got = from_wire(r);
     }));
     if (got) return std::move(*got);
     if (std::chrono::steady_clock::now() > deadline) {
@@ -167,10 +149,14 @@ int DdsSubmissionServer::notify_fd() const { return impl_->notify.fd(); }
 
 Status DdsSubmissionServer::take(std::vector<SubmitRequest>& submits, std::vector<CancelRequest>& cancels) {
   impl_->notify.drain();
-  MG_RETURN_IF_ERROR(take_all<mg_idl_Submission>(impl_->submit_reader, "dds_take mg_submission",
-                                                 [&](const mg_idl_Submission& s) { submits.push_back(from_wire(s)); }));
-  return take_all<mg_idl_CancelRequest>(impl_->cancel_reader, "dds_take mg_cancel",
-                                        [&](const mg_idl_CancelRequest& s) { cancels.push_back(from_wire(s)); });
+  MG_RETURN_IF_ERROR(dds::take_all<mg_idl_Submission>(impl_->submit_reader, "dds_take mg_submission",
+                                                 [&](const mg_idl_Submission& s, const dds_sample_info_t& info) {
+                                                   if (info.valid_data) submits.push_back(from_wire(s));
+                                                 }));
+  return dds::take_all<mg_idl_CancelRequest>(impl_->cancel_reader, "dds_take mg_cancel",
+                                        [&](const mg_idl_CancelRequest& s, const dds_sample_info_t& info) {
+                                          if (info.valid_data) cancels.push_back(from_wire(s));
+                                        });
 }
 
 Status DdsSubmissionServer::reply(const SubmitReply& reply) {

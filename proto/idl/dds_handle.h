@@ -6,6 +6,7 @@
 // may be called from any thread (it is what DDS listeners call).
 #pragma once
 
+#include <cstdint>
 #include <string_view>
 
 #include <dds/dds.h>
@@ -86,6 +87,23 @@ class EventFd {
  private:
   int fd_;
 };
+
+// Takes every sample `reader` holds, in chunks of 64, calling
+// fn(sample, info) for each (check info.valid_data for samples that carry
+// data); loans are returned before the next chunk. Errors name `what`.
+template <typename Sample, typename Fn>
+Status take_all(dds_entity_t reader, std::string_view what, Fn&& fn) {
+  constexpr std::uint32_t kChunk = 64;
+  void* samples[kChunk] = {};
+  dds_sample_info_t infos[kChunk];
+  for (;;) {
+    const dds_return_t n = dds_take(reader, samples, infos, kChunk, kChunk);
+    if (n < 0) return check(n, what);
+    for (dds_return_t i = 0; i < n; ++i) fn(*static_cast<const Sample*>(samples[i]), infos[i]);
+    if (n > 0) MG_RETURN_IF_ERROR(check(dds_return_loan(reader, samples, n), "dds_return_loan"));
+    if (n < static_cast<dds_return_t>(kChunk)) return Status::ok();
+  }
+}
 
 // QoS of the runtime's topics (the .idl files document them).
 void set_event_qos(const Qos& qos);   // RELIABLE, KEEP_ALL, VOLATILE (batches, results)
