@@ -214,9 +214,7 @@ void Progress::print_promotions(const coordinator::RunnerEvent& ev) {
     for (const coordinator::PoolRow& r : *pools) {
       if (r.id == p.pool_id) pool = r.name;
     }
-    auto ref = store_.individual_ref(p.ground_id, p.individual);
-    const std::string who = ref.ok() ? std::to_string(ref->id) : "#" + std::to_string(p.individual);
-    message("[" + ev.experiment_name + "] promoted individual " + who + " (fitness " + fixed(p.fitness, 4) +
+    message("[" + ev.experiment_name + "] promoted individual " + std::to_string(p.individual_id) + " (fitness " + fixed(p.fitness, 4) +
             ") from " + ev.ground + " into pool " + pool);
   }
 }

@@ -50,11 +50,9 @@ Result<std::vector<proto::PromotionEvent>> promotion_events(const coordinator::S
     e.ground = ground->label;
     for (const coordinator::PromotionRow& p : *promotions) {
       if (p.pool_id != pool.id || p.ground_id != ground->id) continue;
-      auto ref = store.individual_ref(p.ground_id, p.individual);
-      MG_RETURN_IF_ERROR(ref);
       auto genome = store.genome(p.ground_id, p.individual);
       MG_RETURN_IF_ERROR(genome);
-      e.creatures.push_back({static_cast<std::uint64_t>(ref->id), p.fitness, proto::encode_genome(*genome)});
+      e.creatures.push_back({static_cast<std::uint64_t>(p.individual_id), p.fitness, proto::encode_genome(*genome)});
     }
     if (!e.creatures.empty()) out.push_back(std::move(e));
   }

@@ -62,9 +62,7 @@ Status print_experiment_summary(const coordinator::Store& store, std::int64_t id
   if (!promotions->empty()) {
     out << "  promotions\n";
     for (const coordinator::PromotionRow& p : *promotions) {
-      auto ref = store.individual_ref(p.ground_id, p.individual);
-      MG_RETURN_IF_ERROR(ref);
-      out << "    individual " << ref->id << " (fitness " << fixed(p.fitness) << ") from "
+      out << "    individual " << p.individual_id << " (fitness " << fixed(p.fitness) << ") from "
           << ground_labels[p.ground_id] << " into pool " << pool_names[p.pool_id] << "\n";
     }
   }

@@ -168,10 +168,8 @@ Status Runner::start_ground(Experiment& e, Active& g) {
     for (const Active& f : e.grounds) {
       if (f.row.id == member.ground_id) source_label = f.inst.label;
     }
-    // The user-facing id (individuals row id), as status and the summary print it.
-    auto ref = store_.individual_ref(member.ground_id, member.individual);
-    MG_RETURN_IF_ERROR(ref);
-    how = "tier 2, seed #" + std::to_string(ref->id) + " of " + source_label + " (rank " +
+    // The user-facing id, as status and the summary print it.
+    how = "tier 2, seed #" + std::to_string(member.individual_id) + " of " + source_label + " (rank " +
           std::to_string(member.rank) + ") from pool " + def.source_pool;
     made = Ground::create_from_seed(spec, *seed);
     seed_promotion = member.id;

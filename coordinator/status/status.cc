@@ -55,10 +55,8 @@ Result<ExperimentStatus> experiment_status(const Store& store, const ExperimentR
   // Tier-2 seeds.
   std::map<std::int64_t, std::size_t> promotion_index;
   for (const PromotionRow& p : *promotions) {
-    auto ref = store.individual_ref(p.ground_id, p.individual);
-    MG_RETURN_IF_ERROR(ref);
     PromotionStatus ps;
-    ps.individual = ref->id;
+    ps.individual = p.individual_id;
     ps.number = p.individual;
     ps.from_ground = names.ground(p.ground_id);
     ps.pool = names.pool(p.pool_id).value_or("");

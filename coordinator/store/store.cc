@@ -252,8 +252,9 @@ Result<std::vector<PoolRow>> Store::pools(std::int64_t experiment) const {
 
 Result<std::vector<PromotionRow>> Store::promotions(std::int64_t experiment) const {
   auto st = db_->prepare(
-      "SELECT pr.id, pr.pool_id, pr.ground_id, pr.individual, pr.rank, pr.fitness FROM promotions pr "
+      "SELECT pr.id, pr.pool_id, pr.ground_id, pr.individual, pr.rank, pr.fitness, i.id FROM promotions pr "
       "JOIN pools p ON p.id = pr.pool_id JOIN grounds g ON g.id = pr.ground_id "
+      "LEFT JOIN individuals i ON i.ground_id = pr.ground_id AND i.individual = pr.individual "
       "WHERE p.experiment_id = ?1 ORDER BY p.pool_index, g.ground_index, g.replica, pr.rank");
   MG_RETURN_IF_ERROR(st);
   sqlite::Stmt& s = **st;
@@ -263,8 +264,12 @@ Result<std::vector<PromotionRow>> Store::promotions(std::int64_t experiment) con
     auto row = s.step();
     MG_RETURN_IF_ERROR(row);
     if (!*row) break;
-    out.push_back({s.col_int(0), s.col_int(1), s.col_int(2), s.col_u64(3), static_cast<int>(s.col_int(4)),
-                   s.col_double(5)});
+    if (s.is_null(6)) {
+      return corrupt("promotions", s.col_int(0), "individual " + std::to_string(s.col_u64(3)) +
+                                                     " of ground " + std::to_string(s.col_int(2)) + " is not stored");
+    }
+    out.push_back({s.col_int(0), s.col_int(1), s.col_int(2), s.col_u64(3), s.col_int(6),
+                   static_cast<int>(s.col_int(4)), s.col_double(5)});
   }
   s.reset();
   return out;

@@ -146,6 +146,7 @@ struct PromotionRow {
   std::int64_t pool_id = 0;
   std::int64_t ground_id = 0;
   std::uint64_t individual = 0;  // GA id within its ground
+  std::int64_t individual_id = 0;  // the user-facing id (IndividualRef::id)
   int rank = 0;                  // 0: best of its ground
   double fitness = 0.0;
 };

@@ -464,6 +464,9 @@ TEST(Store, FinishingCommitsPromotionsWithTheLastStep) {
   ASSERT_EQ(promotions->size(), 1u);
   EXPECT_EQ(promotions->front().individual, f.ground->state().population[0].id);
   EXPECT_DOUBLE_EQ(promotions->front().fitness, 1.5);
+  auto ref = f.store->individual_ref(f.ground_id, promotions->front().individual);
+  ASSERT_TRUE(ref.ok());
+  EXPECT_EQ(promotions->front().individual_id, ref->id);
   // A finished ground takes no more steps.
   EXPECT_FALSE(f.store->start_ground({f.ground_id, &f.ground->state(), std::nullopt}).is_ok());
 }
