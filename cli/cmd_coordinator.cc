@@ -65,7 +65,6 @@
 namespace mg::cli {
 namespace {
 
-constexpr int kExitStopped = 130;
 
 struct CoordinatorOptions {
   std::string db;

@@ -75,7 +75,6 @@
 namespace mg::cli {
 namespace {
 
-constexpr int kExitInterrupted = 130;
 constexpr int kMaxWorkers = 1024;
 
 struct RunOptions {
@@ -382,7 +381,7 @@ int run_run(const RunOptions& o) {
   print_summary_footer(db_path, figures, std::cout);
   if (signals.stop_requested() && runner.has_work()) {
     std::cout << "stopped by " << signals.name() << " after the latest commit; run the same command to resume\n";
-    return kExitInterrupted;
+    return kExitStopped;
   }
   return any_failed ? kExitFailure : kExitOk;
 }

@@ -38,7 +38,6 @@
 namespace mg::cli {
 namespace {
 
-constexpr int kExitStopped = 130;
 constexpr std::size_t kRecentPromotions = 12;
 constexpr std::chrono::milliseconds kSlice{100};
 

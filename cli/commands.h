@@ -2,7 +2,7 @@
 // its options and a run function; main() parses and runs the chosen one.
 //
 // Exit statuses (docs/cli.md): 0 done, 1 failed at run time, 2 bad input
-// (command line, genome, topology, unknown id).
+// (command line, genome, topology, unknown id), 130 stopped by a signal.
 #pragma once
 
 #include <functional>
@@ -15,6 +15,7 @@ namespace mg::cli {
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitStopped = 130;  // stopped by SIGINT/SIGTERM (run, coordinator, watch)
 
 inline constexpr const char* kVersion = "0.1.0";  // announced by workers
 
