@@ -144,6 +144,10 @@ class Ground {
   bool census_done() const { return state_.phase == Phase::kEvolving; }
   bool finished() const { return census_done() && state_.tournaments >= spec_.tournaments; }
 
+  // encode_genome() of the genome in `slot` (kept up to date with births).
+  // REQUIRES: 0 <= slot < population.
+  std::span<const std::uint8_t> encoded_genome(int slot) const { return encoded_[static_cast<std::size_t>(slot)]; }
+
   // The evaluations of the next step. REQUIRES: !finished().
   RoundPlan plan() const;
   // Applies a plan's results. Errors (state unchanged): the plan is not the

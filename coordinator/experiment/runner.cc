@@ -1,5 +1,6 @@
 #include "coordinator/experiment/runner.h"
 
+#include <algorithm>
 #include <limits>
 #include <sstream>
 
@@ -46,8 +47,19 @@ struct Runner::Experiment {
   bool running() const { return row.status == ExperimentStage::kRunning; }
 };
 
+struct Runner::Pending {
+  std::uint64_t seq = 0;         // StepWriter sequence number
+  Experiment* experiment = nullptr;
+  std::size_t ground = 0;        // in Experiment::grounds
+  std::int64_t tournaments = 0;  // done after the step
+  std::int64_t evaluations = 0;
+  PopulationStats stats;         // after the step
+  bool finished = false;
+  std::string finish_message;    // kGroundFinished
+};
+
 Runner::Runner(Store& store, EvalBackend& backend, RunnerOptions options)
-    : store_(store), backend_(backend), options_(std::move(options)) {}
+    : store_(store), backend_(backend), options_(std::move(options)), writer_(store, options_.commit_queue) {}
 
 Runner::~Runner() = default;
 
@@ -222,7 +234,7 @@ Status Runner::fill_backend() {
   return Status::ok();
 }
 
-Status Runner::handle(const BatchDone& done) {
+Status Runner::handle(BatchDone& done) {
   auto it = in_flight_.find(done.key);
   if (it == in_flight_.end()) return Status::ok();  // discarded
   Experiment& e = *it->second.first;
@@ -236,7 +248,7 @@ Status Runner::handle(const BatchDone& done) {
     problem = "the backend returned " + std::to_string(done.results->size()) + " results for " +
               std::to_string(n) + " evaluations";
   }
-  if (problem.empty()) return commit(e, g, *done.results, done.worker);
+  if (problem.empty()) return commit(e, g, std::move(done.results).value(), done.worker);
   g.plan.reset();
   g.assigned -= n;
   e.assigned -= n;
@@ -247,68 +259,114 @@ Status Runner::handle(const BatchDone& done) {
   return Status::ok();  // planned and submitted again by the next fill_backend()
 }
 
-Status Runner::commit(Experiment& e, Active& g, const std::vector<proto::EvalResult>& results,
-                      const std::string& worker) {
-  const RoundPlan plan = std::move(*g.plan);
+Status Runner::commit(Experiment& e, Active& g, std::vector<proto::EvalResult> results, const std::string& worker) {
+  RoundPlan plan = std::move(*g.plan);
   g.plan.reset();
   auto outcome = g.ground->apply(plan, results);
   if (!outcome.ok()) return fail(e, g, "applying step " + std::to_string(g.row.steps + 1) + ": " +
                                            outcome.status().message());
-  const bool finished = g.ground->finished();
-  StepRecord rec;
-  rec.ground_id = g.row.id;
-  rec.step = g.row.steps + 1;
-  rec.plan = &plan;
-  rec.results = results;
-  rec.outcome = &*outcome;
-  rec.state = &g.ground->state();
-  rec.worker = worker;
-  rec.finished = finished;
   const GroundDef& def = g.def(e.topology);
-  if (finished && g.promotion_pool) rec.promotions = select_promotions(g.ground->state(), def.promotion, *g.promotion_pool);
-  const Status s = store_.commit_step(rec);
-  if (!s.is_ok()) {
-    // The ground in memory is a step ahead of the database: forget the
-    // experiment, so that attach() reloads it from its last commit.
-    for (auto k = in_flight_.begin(); k != in_flight_.end();) {
-      if (k->second.first == &e) {
-        backend_.discard(k->first);
-        k = in_flight_.erase(k);
-      } else {
-        ++k;
-      }
+  Pending p;
+  p.seq = writer_.pushed();
+  p.experiment = &e;
+  p.ground = g.index;
+  p.tournaments = g.ground->state().tournaments;
+  p.evaluations = static_cast<std::int64_t>(results.size());
+  p.stats = outcome->stats;
+  p.finished = g.ground->finished();
+  auto rec = step_record(g.row.id, g.row.steps + 1, *g.ground, std::move(plan), std::move(results),
+                         std::move(outcome).value());
+  MG_RETURN_IF_ERROR(rec);
+  rec->worker = worker;
+  if (p.finished) {
+    std::ostringstream msg;
+    if (g.promotion_pool) {
+      rec->promotions = select_promotions(g.ground->state(), def.promotion, *g.promotion_pool);
+      msg << rec->promotions.size() << " promoted into pool " << def.promotion.pool;
+      if (!rec->promotions.empty()) msg << " (best " << rec->promotions.front().fitness << ")";
+    } else {
+      msg << "no promotion rule";
     }
-    for (auto x = experiments_.begin(); x != experiments_.end(); ++x) {
-      if (x->get() == &e) {
-        experiments_.erase(x);
-        break;
-      }
-    }
-    return s;
+    p.finish_message = msg.str();
   }
-  const auto n = static_cast<std::int64_t>(results.size());
+  // The ground in memory moves on now; its events wait for the commit.
   g.failures = 0;
-  g.row.steps = rec.step;
-  g.row.tournaments_done = g.ground->state().tournaments;
-  g.row.evaluations += n;
-  e.committed_here += n;
-  emit(e, &g, RunnerEvent::Kind::kStepCommitted);
-  if (!finished) return Status::ok();
-  g.row.status = GroundStage::kFinished;
-  std::ostringstream msg;
-  if (g.promotion_pool) {
-    msg << rec.promotions.size() << " promoted into pool " << def.promotion.pool;
-    if (!rec.promotions.empty()) msg << " (best " << rec.promotions.front().fitness << ")";
-  } else {
-    msg << "no promotion rule";
+  g.row.steps = rec->step;
+  g.row.tournaments_done = p.tournaments;
+  g.row.evaluations += p.evaluations;
+  pending_.push_back(std::move(p));
+  const Status pushed = writer_.push(std::move(rec).value());
+  if (!pushed.is_ok()) {
+    forget_dropped();
+    return pushed;
   }
-  emit(e, &g, RunnerEvent::Kind::kGroundFinished, msg.str());
-  g.ground.reset();  // its state lives in the store now
-  e.dirty = true;
-  return end_if_done(e);
+  return Status::ok();
+}
+
+void Runner::forget_dropped() {
+  // Every experiment with a dropped step is a step (or more) ahead of the
+  // database: forget it, so that attach() reloads it from its last commit.
+  std::vector<const Experiment*> dropped;
+  for (const Pending& p : pending_) {
+    if (p.seq >= writer_.dropped_from() &&
+        std::find(dropped.begin(), dropped.end(), p.experiment) == dropped.end()) {
+      dropped.push_back(p.experiment);
+    }
+  }
+  for (const Experiment* e : dropped) forget(*e);
+}
+
+void Runner::forget(const Experiment& e) {
+  for (auto k = in_flight_.begin(); k != in_flight_.end();) {
+    if (k->second.first == &e) {
+      backend_.discard(k->first);
+      k = in_flight_.erase(k);
+    } else {
+      ++k;
+    }
+  }
+  pending_.erase(std::remove_if(pending_.begin(), pending_.end(), [&](const Pending& p) { return p.experiment == &e; }),
+                 pending_.end());
+  for (auto x = experiments_.begin(); x != experiments_.end(); ++x) {
+    if (x->get() == &e) {
+      experiments_.erase(x);
+      break;
+    }
+  }
+}
+
+Status Runner::settle() {
+  const Status failure = writer_.take_failure();
+  if (!failure.is_ok()) forget_dropped();
+  const std::uint64_t committed = writer_.committed();
+  while (!pending_.empty() && pending_.front().seq < committed) {
+    const Pending p = std::move(pending_.front());
+    pending_.pop_front();
+    Experiment& e = *p.experiment;
+    Active& g = e.grounds[p.ground];
+    e.committed_here += p.evaluations;
+    emit(e, &g, RunnerEvent::Kind::kStepCommitted, {}, &p);
+    if (!p.finished) continue;
+    g.row.status = GroundStage::kFinished;
+    emit(e, &g, RunnerEvent::Kind::kGroundFinished, p.finish_message, &p);
+    g.ground.reset();  // its state lives in the store now
+    e.dirty = true;
+    MG_RETURN_IF_ERROR(end_if_done(e));
+  }
+  return failure;
+}
+
+Status Runner::sync_writes() {
+  const Status drained = writer_.drain();
+  if (!drained.is_ok()) forget_dropped();
+  const Status settled = settle();
+  return drained.is_ok() ? settled : drained;
 }
 
 Status Runner::fail(Experiment& e, Active& g, const std::string& why) {
+  // The ground's earlier steps are committed first (a failed ground takes
+  // no more steps).
+  MG_RETURN_IF_ERROR(sync_writes());
   if (g.plan) {
     backend_.discard(g.key);
     in_flight_.erase(g.key);
@@ -343,6 +401,7 @@ Status Runner::end_if_done(Experiment& e) {
 }
 
 Status Runner::cancel(std::int64_t id) {
+  MG_RETURN_IF_ERROR(sync_writes());
   auto row = store_.experiment(id);
   MG_RETURN_IF_ERROR(row);
   if (row->status != ExperimentStage::kRunning) {
@@ -373,6 +432,7 @@ Status Runner::cancel(std::int64_t id) {
 }
 
 Result<bool> Runner::poll() {
+  MG_RETURN_IF_ERROR(settle());
   for (std::size_t i = 0; i < experiments_.size(); ++i) {
     Experiment& e = *experiments_[i];
     if (e.running() && e.dirty) MG_RETURN_IF_ERROR(start_waiting(e));
@@ -380,6 +440,11 @@ Result<bool> Runner::poll() {
   MG_RETURN_IF_ERROR(fill_backend());
   if (in_flight_.empty()) {
     if (!has_work()) return false;
+    if (!pending_.empty()) {  // only commits to wait for
+      writer_.wait_for_commit(pending_.front().seq, options_.collect_wait);
+      MG_RETURN_IF_ERROR(settle());
+      return has_work();
+    }
     bool runnable = false;  // but the backend has no free slot yet: wait in collect()
     for (const auto& e : experiments_) {
       if (e->dirty) return true;  // something ended just now: look again next pass
@@ -389,7 +454,8 @@ Result<bool> Runner::poll() {
   }
   auto done = backend_.collect(options_.collect_wait);
   MG_RETURN_IF_ERROR(done);
-  for (const BatchDone& d : *done) MG_RETURN_IF_ERROR(handle(d));
+  for (BatchDone& d : *done) MG_RETURN_IF_ERROR(handle(d));
+  MG_RETURN_IF_ERROR(settle());
   return has_work();
 }
 
@@ -397,8 +463,7 @@ Status Runner::run(const std::function<bool()>& stop) {
   for (;;) {
     auto more = poll();
     MG_RETURN_IF_ERROR(more);
-    if (!*more) return Status::ok();
-    if (stop && stop()) return Status::ok();
+    if (!*more || (stop && stop())) return sync_writes();
   }
 }
 
@@ -416,7 +481,8 @@ std::int64_t Runner::evaluations_committed(std::int64_t experiment) const {
   return 0;
 }
 
-void Runner::emit(const Experiment& e, const Active* g, RunnerEvent::Kind kind, std::string message) const {
+void Runner::emit(const Experiment& e, const Active* g, RunnerEvent::Kind kind, std::string message,
+                  const Pending* step) const {
   if (!options_.on_event) return;
   RunnerEvent ev;
   ev.kind = kind;
@@ -424,9 +490,14 @@ void Runner::emit(const Experiment& e, const Active* g, RunnerEvent::Kind kind, 
   ev.experiment_name = e.row.name;
   if (g != nullptr) {
     ev.ground = g->inst.label;
-    ev.tournaments = g->row.tournaments_done;
     ev.total_tournaments = g->def(e.topology).spec.tournaments;
-    if (g->ground) ev.stats = population_stats(g->ground->state());
+    if (step != nullptr) {
+      ev.tournaments = step->tournaments;
+      ev.stats = step->stats;
+    } else {
+      ev.tournaments = g->row.tournaments_done;
+      if (g->ground) ev.stats = population_stats(g->ground->state());
+    }
   }
   ev.message = std::move(message);
   options_.on_event(ev);

@@ -9,11 +9,13 @@
 //                         vision-infused (Ground::create_from_seed); the
 //                         initial population is committed with the seed's
 //                         promotion id (start_ground);
-//   running  -> running   one step per commit: the plan goes to the backend,
+//   running  -> running   one step at a time: the plan goes to the backend,
 //                         the results are applied in plan order and the
 //                         step, its evaluations, tournaments, births,
-//                         statistics and the GA state are committed in one
-//                         transaction (Store::commit_step);
+//                         statistics and the GA state go to the store
+//                         together (StepWriter: a step is never split
+//                         across transactions; several waiting steps may
+//                         share one);
 //   running  -> finished  the last step's commit also holds the ground's
 //                         promotions (pools.h), so a pool never holds part
 //                         of a ground;
@@ -24,6 +26,12 @@
 //   -> cancelled          cancel().
 // An experiment ends when all its grounds have: finished, or failed if any
 // ground failed.
+//
+// Commits (step_writer.h): a step is committed by the writer thread while
+// the runner goes on applying and planning; the step's kStepCommitted
+// event (and kGroundFinished, promotions, Tier-2 starts) come only after
+// its transaction has committed, so every event describes the database.
+// run() returns after everything applied is committed.
 //
 // Restart: attach() rebuilds every running ground with Ground::resume()
 // from its stored GA state; steps in flight when the process died are
@@ -37,11 +45,14 @@
 // several experiments advance round by round, interleaved, and none waits
 // for another to finish. Which ground goes first never changes any result.
 //
-// Thread rules: one thread drives a Runner; it owns neither the store nor
-// the backend.
+// Thread rules: one thread drives a Runner and receives its events; it
+// owns neither the store nor the backend, and its writer thread uses the
+// store (whose methods are serialized) while it runs.
 #pragma once
 
 #include <chrono>
+#include <cstddef>
+#include <deque>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -52,6 +63,7 @@
 
 #include "coordinator/evolution/ground.h"
 #include "coordinator/experiment/backend.h"
+#include "coordinator/experiment/step_writer.h"
 #include "coordinator/store/store.h"
 #include "coordinator/topology/topology.h"
 #include "proto/status.h"
@@ -80,6 +92,9 @@ struct RunnerOptions {
   std::function<void(const RunnerEvent&)> on_event;  // may be empty
   int max_batch_retries = 3;                         // failed batches of one step before the ground fails
   std::chrono::milliseconds collect_wait{200};       // per poll() when nothing is ready
+  // Steps that may wait for the writer thread; 0: no thread, each step is
+  // committed inside poll() before it returns.
+  std::size_t commit_queue = StepWriter::kDefaultQueued;
 };
 
 class Runner {
@@ -118,17 +133,26 @@ class Runner {
  private:
   struct Active;
   struct Experiment;
+  struct Pending;  // a step pushed to the writer, not yet settled
 
   Status start_waiting(Experiment& e);
   Status start_ground(Experiment& e, Active& g);
   Status resume_ground(Experiment& e, Active& g);
   Status fill_backend();
-  Status handle(const BatchDone& done);
-  Status commit(Experiment& e, Active& g, const std::vector<proto::EvalResult>& results,
-                const std::string& worker);
+  Status handle(BatchDone& done);
+  Status commit(Experiment& e, Active& g, std::vector<proto::EvalResult> results, const std::string& worker);
+  // Events and state changes of the steps committed so far; a failed
+  // commit forgets the experiments whose steps it dropped (attach() reloads
+  // them from the database) and returns the error.
+  Status settle();
+  // Waits until every pushed step is committed, then settle().
+  Status sync_writes();
+  void forget(const Experiment& e);
+  void forget_dropped();
   Status fail(Experiment& e, Active& g, const std::string& why);
   Status end_if_done(Experiment& e);
-  void emit(const Experiment& e, const Active* g, RunnerEvent::Kind kind, std::string message = {}) const;
+  void emit(const Experiment& e, const Active* g, RunnerEvent::Kind kind, std::string message = {},
+            const Pending* step = nullptr) const;
 
   Store& store_;
   EvalBackend& backend_;
@@ -136,6 +160,8 @@ class Runner {
   std::vector<std::unique_ptr<Experiment>> experiments_;
   std::map<std::uint64_t, std::pair<Experiment*, std::size_t>> in_flight_;  // key -> ground
   std::uint64_t next_key_ = 1;
+  std::deque<Pending> pending_;  // by sequence number
+  StepWriter writer_;            // declared last, destroyed first: it finishes writing before the rest goes
 };
 
 }  // namespace mg::coordinator

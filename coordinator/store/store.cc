@@ -141,6 +141,7 @@ Status Store::check_schema(bool read_only) {
 }
 
 Status Store::transaction(std::string_view what, const std::function<Status()>& body) {
+  const auto guard = lock();
   if (read_only_) return Status::internal(path_ + ": " + std::string(what) + ": the store is read-only");
   MG_RETURN_IF_ERROR(db_->exec("BEGIN IMMEDIATE"));
   Status s = body();
@@ -155,6 +156,7 @@ Status Store::transaction(std::string_view what, const std::function<Status()>& 
 }
 
 Result<std::vector<ExperimentRow>> Store::experiments() const {
+  const auto guard = lock();
   auto st = db_->prepare(
       "SELECT id, name, seed, topology_file, topology, topology_hash, status, coalesce(error, '') "
       "FROM experiments ORDER BY id");
@@ -183,6 +185,7 @@ Result<std::vector<ExperimentRow>> Store::experiments() const {
 }
 
 Result<ExperimentRow> Store::experiment(std::int64_t id) const {
+  const auto guard = lock();
   auto all = experiments();
   MG_RETURN_IF_ERROR(all);
   for (ExperimentRow& e : *all) {
@@ -192,6 +195,7 @@ Result<ExperimentRow> Store::experiment(std::int64_t id) const {
 }
 
 Result<std::vector<GroundRow>> Store::grounds(std::int64_t experiment) const {
+  const auto guard = lock();
   auto st = db_->prepare(
       "SELECT id, experiment_id, ground_index, replica, label, tier, seed, status, coalesce(error, ''), "
       "seed_promotion_id, steps, tournaments_done, evaluations, name, task, vision, tournaments, source_pool_id, "
@@ -234,6 +238,7 @@ Result<std::vector<GroundRow>> Store::grounds(std::int64_t experiment) const {
 }
 
 Result<std::vector<PoolRow>> Store::pools(std::int64_t experiment) const {
+  const auto guard = lock();
   auto st = db_->prepare(
       "SELECT id, pool_index, name, min_members FROM pools WHERE experiment_id = ?1 ORDER BY pool_index");
   MG_RETURN_IF_ERROR(st);
@@ -251,6 +256,7 @@ Result<std::vector<PoolRow>> Store::pools(std::int64_t experiment) const {
 }
 
 Result<std::vector<PromotionRow>> Store::promotions(std::int64_t experiment) const {
+  const auto guard = lock();
   auto st = db_->prepare(
       "SELECT pr.id, pr.pool_id, pr.ground_id, pr.individual, pr.rank, pr.fitness, i.id FROM promotions pr "
       "JOIN pools p ON p.id = pr.pool_id JOIN grounds g ON g.id = pr.ground_id "
@@ -276,6 +282,7 @@ Result<std::vector<PromotionRow>> Store::promotions(std::int64_t experiment) con
 }
 
 Result<proto::Genome> Store::genome(std::int64_t ground_id, std::uint64_t individual) const {
+  const auto guard = lock();
   auto st = db_->prepare("SELECT id, genome FROM individuals WHERE ground_id = ?1 AND individual = ?2");
   MG_RETURN_IF_ERROR(st);
   sqlite::Stmt& s = **st;
@@ -295,6 +302,7 @@ Result<proto::Genome> Store::genome(std::int64_t ground_id, std::uint64_t indivi
 }
 
 Result<std::optional<StoredState>> Store::ground_state(std::int64_t ground_id) const {
+  const auto guard = lock();
   auto st = db_->prepare("SELECT step, state FROM ground_states WHERE ground_id = ?1");
   MG_RETURN_IF_ERROR(st);
   sqlite::Stmt& s = **st;
@@ -350,6 +358,7 @@ Result<std::optional<StoredState>> Store::ground_state(std::int64_t ground_id) c
 }
 
 Result<std::int64_t> Store::count_rows(std::string_view table) const {
+  const auto guard = lock();
   static constexpr std::string_view kTables[] = {"experiments", "pools", "grounds", "ground_states",
                                                  "rounds", "individuals", "evaluations", "tournaments",
                                                  "tournament_stats", "promotions", "workers"};
@@ -365,6 +374,7 @@ Result<std::int64_t> Store::count_rows(std::string_view table) const {
 }
 
 Result<std::vector<GroundSummary>> Store::summary(std::int64_t experiment) const {
+  const auto guard = lock();
   auto st = db_->prepare(
       "SELECT g.id, g.label, g.tier, g.status, coalesce(g.error, ''), g.tournaments_done, g.evaluations, "
       "(SELECT s.best FROM tournament_stats s WHERE s.ground_id = g.id ORDER BY s.tournaments DESC LIMIT 1), "
@@ -400,6 +410,7 @@ Result<std::vector<GroundSummary>> Store::summary(std::int64_t experiment) const
 }
 
 Result<std::vector<CurvePoint>> Store::fitness_curve(std::int64_t ground_id) const {
+  const auto guard = lock();
   auto st = db_->prepare(
       "SELECT tournaments, evaluated, valid, best, mean FROM tournament_stats WHERE ground_id = ?1 "
       "ORDER BY tournaments");
@@ -424,6 +435,7 @@ Result<std::vector<CurvePoint>> Store::fitness_curve(std::int64_t ground_id) con
 }
 
 Result<std::vector<WorkerRow>> Store::workers() const {
+  const auto guard = lock();
   auto st = db_->prepare("SELECT name, first_seen, last_seen, batches, evaluations FROM workers ORDER BY name");
   MG_RETURN_IF_ERROR(st);
   sqlite::Stmt& s = **st;
@@ -439,6 +451,7 @@ Result<std::vector<WorkerRow>> Store::workers() const {
 }
 
 Result<std::optional<BestEvaluation>> Store::best_evaluation(std::int64_t ground_id) const {
+  const auto guard = lock();
   auto st = db_->prepare(
       "SELECT individual, fitness, step FROM ground_best WHERE ground_id = ?1");
   MG_RETURN_IF_ERROR(st);
@@ -453,6 +466,7 @@ Result<std::optional<BestEvaluation>> Store::best_evaluation(std::int64_t ground
 }
 
 Result<bool> Store::has_individual(std::int64_t ground_id, std::uint64_t individual) const {
+  const auto guard = lock();
   auto st = db_->prepare("SELECT 1 FROM individuals WHERE ground_id = ?1 AND individual = ?2");
   MG_RETURN_IF_ERROR(st);
   sqlite::Stmt& s = **st;
@@ -465,6 +479,7 @@ Result<bool> Store::has_individual(std::int64_t ground_id, std::uint64_t individ
 }
 
 Result<IndividualRef> Store::individual_by_id(std::int64_t id) const {
+  const auto guard = lock();
   auto st = db_->prepare("SELECT ground_id, individual FROM individuals WHERE id = ?1");
   MG_RETURN_IF_ERROR(st);
   sqlite::Stmt& s = **st;
@@ -478,6 +493,7 @@ Result<IndividualRef> Store::individual_by_id(std::int64_t id) const {
 }
 
 Result<IndividualRef> Store::individual_ref(std::int64_t ground_id, std::uint64_t number) const {
+  const auto guard = lock();
   auto st = db_->prepare("SELECT id FROM individuals WHERE ground_id = ?1 AND individual = ?2");
   MG_RETURN_IF_ERROR(st);
   sqlite::Stmt& s = **st;
@@ -497,6 +513,7 @@ Result<IndividualRef> Store::individual_ref(std::int64_t ground_id, std::uint64_
 
 Result<std::vector<EvaluationRow>> Store::evaluations_of(std::int64_t ground_id,
                                                          std::uint64_t individual) const {
+  const auto guard = lock();
   auto st = db_->prepare(
       "SELECT step, item, tournament, env_seed, valid, fitness, failure FROM evaluations "
       "WHERE ground_id = ?1 AND individual = ?2 ORDER BY step, item");

@@ -14,12 +14,15 @@
 // genome) is kCorruption naming the table and row id; SQLite failures are
 // kInternal/kIoError with SQLite's message.
 //
-// Thread rules: a Store belongs to one thread.
+// Thread rules: every public method may be called from any thread; they
+// are serialized by a mutex of the Store, so a read never sees a write
+// half done (experiment/step_writer.h commits on a thread of its own).
 #pragma once
 
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <span>
 #include <string>
@@ -184,18 +187,48 @@ struct NewPromotion {
   double fitness = 0.0;
 };
 
-// One applied step (census pass or round) of one ground.
+// What ground_states holds after a step (ga_state.h encode_snapshot).
+struct StateRow {
+  std::uint64_t ground_key = 0;
+  int census_passes = 0;
+  std::int64_t rounds = 0;
+  std::int64_t tournaments = 0;
+  std::uint64_t next_id = 0;
+  std::vector<std::uint8_t> snapshot;  // encode_snapshot()
+  std::string digest;                  // population_digest() hex: the finishing step only, else empty
+};
+StateRow state_row(const GaState& state, bool with_digest);
+
+// An individual born in a step, with its genome already encoded.
+struct NewIndividual {
+  std::uint64_t id = 0;
+  int slot = 0;
+  Lineage lineage;
+  std::vector<std::uint8_t> genome;  // proto::encode_genome()
+};
+
+// One applied step (census pass or round) of one ground. It owns all it
+// writes, so it can be committed after the ground has moved on
+// (experiment/step_writer.h).
 struct StepRecord {
   std::int64_t ground_id = 0;
-  std::int64_t step = 0;                          // 1, 2, ...: steps applied so far
-  const RoundPlan* plan = nullptr;                // REQUIRES: non-null
-  std::span<const proto::EvalResult> results;     // one per plan item
-  const StepOutcome* outcome = nullptr;           // REQUIRES: non-null
-  const GaState* state = nullptr;                 // after apply; REQUIRES: non-null
-  std::string_view worker;                        // who evaluated (metadata: rounds, workers)
-  bool finished = false;                          // the ground finished with this step
-  std::vector<NewPromotion> promotions;           // when finished
+  std::int64_t step = 0;                   // 1, 2, ...: steps applied so far
+  RoundPlan plan;
+  std::vector<proto::EvalResult> results;  // one per plan item
+  StepOutcome outcome;
+  StateRow state;                          // after apply
+  std::vector<NewIndividual> births;       // outcome.births, in order
+  std::string worker;                      // who evaluated (metadata: rounds, workers)
+  bool finished = false;                   // the ground finished with this step
+  std::vector<NewPromotion> promotions;    // when finished
 };
+
+// The record of the step `ground` has just applied (plan, results and
+// outcome of that apply()): its state row and the births' genomes
+// (Ground::encoded_genome) are taken from the ground now. Errors: a birth
+// that is not in its slot (kInternal).
+Result<StepRecord> step_record(std::int64_t ground_id, std::int64_t step, const Ground& ground, RoundPlan plan,
+                               std::vector<proto::EvalResult> results, StepOutcome outcome);
 
 class Store {
  public:
@@ -259,6 +292,9 @@ class Store {
   Result<std::int64_t> create_experiment(const Topology& topology);
   Status start_ground(const GroundStart& start);
   Status commit_step(const StepRecord& record);
+  // Several steps, in order, in one transaction (group commit): all of
+  // them or none.
+  Status commit_steps(std::span<const StepRecord> records);
   Status fail_ground(std::int64_t ground_id, std::string_view error);
   Status set_experiment_status(std::int64_t id, ExperimentStage status, std::string_view error = {});
   // Marks every unfinished ground of the experiment, and the experiment, cancelled.
@@ -272,14 +308,17 @@ class Store {
   Store(std::unique_ptr<sqlite::Db> db, std::string path, int lock_fd, bool read_only);
   Status check_schema(bool read_only);
   Status transaction(std::string_view what, const std::function<Status()>& body);
-  Status insert_individual(std::int64_t ground_id, const Individual& ind, int slot, std::int64_t step);
-  Status write_state(std::int64_t ground_id, std::int64_t step, const GaState& state, bool finished);
+  Status insert_individual(std::int64_t ground_id, const NewIndividual& ind, std::int64_t step);
+  Status write_state(std::int64_t ground_id, std::int64_t step, const StateRow& state);
+  Status write_step(const StepRecord& record);
+  std::unique_lock<std::recursive_mutex> lock() const { return std::unique_lock<std::recursive_mutex>(mutex_); }
 
   std::unique_ptr<sqlite::Db> db_;
   std::string path_;
   int lock_fd_ = -1;
   bool read_only_ = false;
   std::function<void(std::string_view)> hook_;
+  mutable std::recursive_mutex mutex_;
 };
 
 }  // namespace mg::coordinator

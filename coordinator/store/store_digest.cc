@@ -74,6 +74,7 @@ constexpr std::string_view kPromotionsSql =
 }  // namespace
 
 Result<Digest128> Store::experiment_digest(std::int64_t id) const {
+  const auto guard = lock();
   MG_RETURN_IF_ERROR(experiment(id));
   Digest d;
   d.str("morphogrid experiment digest v1");
@@ -110,6 +111,7 @@ Result<Digest128> Store::experiment_digest(std::int64_t id) const {
 }
 
 Result<Digest128> Store::digest() const {
+  const auto guard = lock();
   auto all = experiments();
   MG_RETURN_IF_ERROR(all);
   if (all->size() == 1) return experiment_digest(all->front().id);

@@ -95,26 +95,61 @@ Result<std::int64_t> Store::create_experiment(const Topology& topology) {
   return experiment_id;
 }
 
-Status Store::insert_individual(std::int64_t ground_id, const Individual& ind, int slot, std::int64_t step) {
+StateRow state_row(const GaState& state, bool with_digest) {
+  StateRow row;
+  row.ground_key = state.ground_key;
+  row.census_passes = state.census_passes;
+  row.rounds = state.rounds;
+  row.tournaments = state.tournaments;
+  row.next_id = state.next_id;
+  row.snapshot = encode_snapshot(state);
+  if (with_digest) row.digest = population_digest(state).hex();
+  return row;
+}
+
+Result<StepRecord> step_record(std::int64_t ground_id, std::int64_t step, const Ground& ground, RoundPlan plan,
+                               std::vector<proto::EvalResult> results, StepOutcome outcome) {
+  const GaState& state = ground.state();
+  StepRecord r;
+  r.ground_id = ground_id;
+  r.step = step;
+  r.finished = ground.finished();
+  r.births.reserve(outcome.births.size());
+  for (const Birth& b : outcome.births) {
+    const auto slot = static_cast<std::size_t>(b.slot);
+    if (b.slot < 0 || slot >= state.population.size() || state.population[slot].id != b.id) {
+      return Status::internal("step " + std::to_string(step) + ": birth of individual " + std::to_string(b.id) +
+                              " is not in slot " + std::to_string(b.slot) + " of the state");
+    }
+    const std::span<const std::uint8_t> genome = ground.encoded_genome(b.slot);
+    r.births.push_back({b.id, b.slot, state.population[slot].lineage, {genome.begin(), genome.end()}});
+  }
+  r.state = state_row(state, r.finished);
+  r.plan = std::move(plan);
+  r.results = std::move(results);
+  r.outcome = std::move(outcome);
+  return r;
+}
+
+Status Store::insert_individual(std::int64_t ground_id, const NewIndividual& ind, std::int64_t step) {
   auto st = db_->prepare(
       "INSERT INTO individuals (ground_id, individual, genome, parent_a, parent_b, operator, birth_tournament, "
       "born_step, slot) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
   MG_RETURN_IF_ERROR(st);
   sqlite::Stmt& s = **st;
-  const std::vector<std::uint8_t> bytes = proto::encode_genome(ind.genome);
-  s.bind(1, ground_id).bind(2, ind.id).bind(3, std::span<const std::uint8_t>(bytes));
+  s.bind(1, ground_id).bind(2, ind.id).bind(3, std::span<const std::uint8_t>(ind.genome));
   if (ind.lineage.parent_a != 0) s.bind(4, ind.lineage.parent_a); else s.bind_null(4);
   if (ind.lineage.parent_b != 0) s.bind(5, ind.lineage.parent_b); else s.bind_null(5);
   s.bind(6, operator_name(ind.lineage.op));
   if (ind.lineage.birth_tournament >= 0) s.bind(7, ind.lineage.birth_tournament); else s.bind_null(7);
-  s.bind(8, step).bind(9, slot);
+  s.bind(8, step).bind(9, ind.slot);
   return s.run();
 }
 
 // The snapshot only (ga_state.h encode_snapshot): genomes and lineages are
 // in `individuals`, written once at birth. The population digest, which
 // needs every genome, is written with the finishing step only.
-Status Store::write_state(std::int64_t ground_id, std::int64_t step, const GaState& state, bool finished) {
+Status Store::write_state(std::int64_t ground_id, std::int64_t step, const StateRow& state) {
   auto st = db_->prepare(
       "INSERT INTO ground_states (ground_id, step, rng_key, census_passes, rounds, tournaments, next_id, state, "
       "state_digest) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9) ON CONFLICT (ground_id) DO UPDATE SET "
@@ -123,11 +158,10 @@ Status Store::write_state(std::int64_t ground_id, std::int64_t step, const GaSta
       "state = excluded.state, state_digest = excluded.state_digest");
   MG_RETURN_IF_ERROR(st);
   sqlite::Stmt& s = **st;
-  const std::vector<std::uint8_t> bytes = encode_snapshot(state);
   s.bind(1, ground_id).bind(2, step).bind(3, state.ground_key).bind(4, state.census_passes);
   s.bind(5, state.rounds).bind(6, state.tournaments).bind(7, state.next_id);
-  s.bind(8, std::span<const std::uint8_t>(bytes));
-  if (finished) s.bind(9, population_digest(state).hex()); else s.bind_null(9);
+  s.bind(8, std::span<const std::uint8_t>(state.snapshot));
+  if (!state.digest.empty()) s.bind(9, state.digest); else s.bind_null(9);
   return s.run();
 }
 
@@ -145,25 +179,35 @@ Status Store::start_ground(const GroundStart& start) {
       return Status::invalid_argument("ground " + std::to_string(start.ground_id) + " is not waiting");
     }
     for (std::size_t slot = 0; slot < start.state->population.size(); ++slot) {
-      MG_RETURN_IF_ERROR(insert_individual(start.ground_id, start.state->population[slot], static_cast<int>(slot), 0));
+      const Individual& ind = start.state->population[slot];
+      MG_RETURN_IF_ERROR(insert_individual(
+          start.ground_id, {ind.id, static_cast<int>(slot), ind.lineage, proto::encode_genome(ind.genome)}, 0));
     }
-    return write_state(start.ground_id, 0, *start.state, false);
+    return write_state(start.ground_id, 0, state_row(*start.state, false));
   });
 }
 
-Status Store::commit_step(const StepRecord& r) {
-  MG_ASSERT(r.plan != nullptr && r.outcome != nullptr && r.state != nullptr, "commit_step: incomplete record");
-  MG_ASSERT(r.results.size() == r.plan->slots.size(), "commit_step: one result per plan item");
-  const RoundPlan& plan = *r.plan;
-  const StepOutcome& out = *r.outcome;
+Status Store::commit_step(const StepRecord& r) { return commit_steps({&r, 1}); }
+
+Status Store::commit_steps(std::span<const StepRecord> records) {
   return transaction("commit_step", [&]() -> Status {
+    for (const StepRecord& r : records) MG_RETURN_IF_ERROR(write_step(r));
+    return Status::ok();
+  });
+}
+
+Status Store::write_step(const StepRecord& r) {
+  MG_ASSERT(r.results.size() == r.plan.slots.size(), "commit_step: one result per plan item");
+  const RoundPlan& plan = r.plan;
+  const StepOutcome& out = r.outcome;
+  {
     auto ground = db_->prepare(with_now(
         "UPDATE grounds SET steps = ?2, tournaments_done = ?3, evaluations = evaluations + ?4, "
         "status = CASE WHEN ?5 THEN 'finished' ELSE status END, "
         "finished_at = CASE WHEN ?5 THEN ", " ELSE finished_at END "
         "WHERE id = ?1 AND status = 'running' AND steps = ?2 - 1"));
     MG_RETURN_IF_ERROR(ground);
-    (*ground)->bind(1, r.ground_id).bind(2, r.step).bind(3, r.state->tournaments);
+    (*ground)->bind(1, r.ground_id).bind(2, r.step).bind(3, r.state.tournaments);
     (*ground)->bind(4, static_cast<std::int64_t>(r.results.size())).bind(5, r.finished);
     MG_RETURN_IF_ERROR((*ground)->run());
     if (db_->changes() != 1) {
@@ -268,15 +312,8 @@ Status Store::commit_step(const StepRecord& r) {
       MG_RETURN_IF_ERROR(write_stat(rec.index + 1, rec.stats));
     }
 
-    for (const Birth& b : out.births) {
-      const auto slot = static_cast<std::size_t>(b.slot);
-      if (slot >= r.state->population.size() || r.state->population[slot].id != b.id) {
-        return Status::internal("commit_step: birth of individual " + std::to_string(b.id) +
-                                " is not in slot " + std::to_string(b.slot) + " of the state");
-      }
-      MG_RETURN_IF_ERROR(insert_individual(r.ground_id, r.state->population[slot], b.slot, r.step));
-    }
-    MG_RETURN_IF_ERROR(write_state(r.ground_id, r.step, *r.state, r.finished));
+    for (const NewIndividual& b : r.births) MG_RETURN_IF_ERROR(insert_individual(r.ground_id, b, r.step));
+    MG_RETURN_IF_ERROR(write_state(r.ground_id, r.step, r.state));
 
     if (r.finished) {
       auto promo = db_->prepare(
@@ -312,8 +349,8 @@ Status Store::commit_step(const StepRecord& r) {
         MG_RETURN_IF_ERROR((*w)->run());
       }
     }
-    return Status::ok();
-  });
+  }
+  return Status::ok();
 }
 
 Status Store::fail_ground(std::int64_t ground_id, std::string_view error) {

@@ -4,12 +4,14 @@
 #include <sqlite3.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
 #include <map>
 #include <set>
 #include <string>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -126,9 +128,12 @@ struct Env {
     ASSERT_TRUE(s.ok()) << s.status().message();
     store = std::move(s).value();
   }
-  RunnerOptions options() {
+  // commit_queue 0: each step is committed inside the poll() that applied
+  // it, so a stop after N commit events leaves exactly N steps stored.
+  RunnerOptions options(std::size_t commit_queue = StepWriter::kDefaultQueued) {
     RunnerOptions o;
     o.on_event = [this](const RunnerEvent& e) { events.push_back(e); };
+    o.commit_queue = commit_queue;
     return o;
   }
   std::string digest(std::int64_t id) {
@@ -335,7 +340,7 @@ TEST(Runner, RestartsFromTheDatabaseAtAnyCommitAndReachesTheSameDigest) {
     {
       // Out of order, three steps in flight: the stop abandons work in flight.
       ReversingBackend backend(3);
-      Runner runner(*env.store, backend, env.options());
+      Runner runner(*env.store, backend, env.options(0));
       auto submitted = runner.submit(topo(t));
       ASSERT_TRUE(submitted.ok());
       id = *submitted;
@@ -353,6 +358,69 @@ TEST(Runner, RestartsFromTheDatabaseAtAnyCommitAndReachesTheSameDigest) {
     ASSERT_TRUE(again.run().is_ok());
     EXPECT_EQ(env.digest(id), undisturbed) << "stopped after " << stop_after << " commits";
     EXPECT_EQ(env.store->experiment(id)->status, ExperimentStage::kFinished);
+  }
+}
+
+TEST(Runner, RestartsAfterAStopWithStepsStillQueuedForTheWriter) {
+  const std::string t = text();
+  const std::string undisturbed = run_alone(t);
+  for (int stop_after : {1, 5, 20}) {
+    Env env;
+    std::int64_t id = 0;
+    int seen = 0;
+    {
+      ReversingBackend backend(3);
+      Runner runner(*env.store, backend, env.options());
+      auto submitted = runner.submit(topo(t));
+      ASSERT_TRUE(submitted.ok());
+      id = *submitted;
+      ASSERT_TRUE(runner.run([&] {
+                          seen = 0;
+                          for (const RunnerEvent& e : env.events) seen += e.kind == RunnerEvent::Kind::kStepCommitted;
+                          return seen >= stop_after;
+                        }).is_ok());
+    }
+    // run() returned after the writer had committed every step applied,
+    // the ones whose events came before the stop and any queued behind them.
+    const auto stored = env.query("SELECT count(*) FROM rounds");
+    ASSERT_EQ(stored.size(), 1u);
+    EXPECT_GE(std::stoi(stored[0][0]), seen);
+    env.reopen();
+    Runner again(*env.store, env.backend, env.options());
+    ASSERT_TRUE(again.attach(id).is_ok());
+    ASSERT_TRUE(again.run().is_ok());
+    EXPECT_EQ(env.digest(id), undisturbed) << "stopped after " << stop_after << " commits";
+  }
+}
+
+TEST(Runner, StepsWaitingForTheWriterAreCommittedTogetherWithTheSameDigest) {
+  const std::string t = text();
+  const std::string undisturbed = run_alone(t);
+  for (std::size_t queue : {std::size_t{0}, std::size_t{1}, std::size_t{4}, StepWriter::kDefaultQueued}) {
+    Env env;
+    int transactions = 0;
+    // The first step's transaction is held for 100 ms, so the runner (whose
+    // backend answers at once) queues more steps behind it.
+    env.store->set_commit_hook([&](std::string_view what) {
+      if (what != "commit_step") return;
+      if (transactions++ == 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    });
+    ReversingBackend backend(3);
+    Runner runner(*env.store, backend, env.options(queue));
+    auto id = runner.submit(topo(t));
+    ASSERT_TRUE(id.ok());
+    ASSERT_TRUE(runner.run().is_ok());
+    env.store->set_commit_hook({});
+    EXPECT_EQ(env.digest(*id), undisturbed) << "queue " << queue;
+    int steps = 0;
+    for (const RunnerEvent& e : env.events) steps += e.kind == RunnerEvent::Kind::kStepCommitted;
+    const auto rounds = env.query("SELECT count(*) FROM rounds");
+    EXPECT_EQ(std::stoi(rounds[0][0]), steps) << "one kStepCommitted per stored step";
+    if (queue <= 1) {
+      EXPECT_EQ(transactions, steps) << "queue " << queue;
+    } else {
+      EXPECT_LT(transactions, steps) << "queue " << queue << ": no step shared a transaction";
+    }
   }
 }
 

@@ -120,6 +120,9 @@ Outcome distributed(int workers, std::uint64_t order_seed,
   RuntimeBackend backend(runtime);
   int steps = 0;
   RunnerOptions options;
+  // Commits in step with the runner, so `hook` sees the runtime at the
+  // step it is called for (the fake transport answers at once).
+  options.commit_queue = 0;
   options.on_event = [&](const RunnerEvent& e) {
     if (e.kind == RunnerEvent::Kind::kStepCommitted && hook) hook(transport, ++steps);
   };

@@ -92,15 +92,10 @@ struct Fixture {
     auto results = eval.evaluate(plan.batch);
     auto out = ground->apply(plan, *results);
     MG_RETURN_IF_ERROR(out);
-    StepRecord r;
-    r.ground_id = ground_id;
-    r.step = number;
-    r.plan = &plan;
-    r.results = *results;
-    r.outcome = &*out;
-    r.state = &ground->state();
+    auto made = step_record(ground_id, number, *ground, plan, *results, *out);
+    MG_RETURN_IF_ERROR(made);
+    StepRecord r = std::move(made).value();
     r.worker = worker;
-    r.finished = ground->finished();
     return store->commit_step(r);
   }
 
@@ -254,13 +249,9 @@ TEST(Store, EvaluationRowsKeepTheSimulationDigestAsHex) {
   }
   auto out = f.ground->apply(plan, *results);
   ASSERT_TRUE(out.ok());
-  StepRecord r;
-  r.ground_id = f.ground_id;
-  r.step = 1;
-  r.plan = &plan;
-  r.results = *results;
-  r.outcome = &*out;
-  r.state = &f.ground->state();
+  auto made = step_record(f.ground_id, 1, *f.ground, plan, *results, *out);
+  ASSERT_TRUE(made.ok()) << made.status().message();
+  StepRecord r = std::move(made).value();
   ASSERT_TRUE(f.store->commit_step(r).is_ok());
   for (std::size_t i = 0; i < results->size(); ++i) {
     EXPECT_EQ(sql_value(f.path, "SELECT sim_digest FROM evaluations WHERE step = 1 AND item = " + std::to_string(i)),
@@ -304,14 +295,9 @@ TEST(Store, BestEvaluationIsTheEarliestOfTheFittestValidOnes) {
     }
     auto out = f.ground->apply(plan, *results);
     ASSERT_TRUE(out.ok());
-    StepRecord r;
-    r.ground_id = f.ground_id;
-    r.step = number;
-    r.plan = &plan;
-    r.results = *results;
-    r.outcome = &*out;
-    r.state = &f.ground->state();
-    r.finished = f.ground->finished();
+    auto made = step_record(f.ground_id, number, *f.ground, plan, *results, *out);
+    ASSERT_TRUE(made.ok()) << made.status().message();
+    StepRecord r = std::move(made).value();
     ASSERT_TRUE(f.store->commit_step(r).is_ok());
   };
   EXPECT_EQ(best_text(), "none");
@@ -446,14 +432,9 @@ TEST(Store, FinishingCommitsPromotionsWithTheLastStep) {
     auto results = eval.evaluate(plan.batch);
     auto out = f.ground->apply(plan, *results);
     ASSERT_TRUE(out.ok());
-    StepRecord r;
-    r.ground_id = f.ground_id;
-    r.step = ++step;
-    r.plan = &plan;
-    r.results = *results;
-    r.outcome = &*out;
-    r.state = &f.ground->state();
-    r.finished = f.ground->finished();
+    auto made = step_record(f.ground_id, ++step, *f.ground, plan, *results, *out);
+    ASSERT_TRUE(made.ok()) << made.status().message();
+    StepRecord r = std::move(made).value();
     if (r.finished) r.promotions = {{pools->front().id, f.ground->state().population[0].id, 0, 1.5}};
     ASSERT_TRUE(f.store->commit_step(r).is_ok());
   }
