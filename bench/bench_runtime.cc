@@ -195,9 +195,10 @@ class RecordingBackend : public coordinator::EvalBackend {
  public:
   explicit RecordingBackend(coordinator::EvalBackend& inner) : inner_(inner) {}
   std::size_t free_slots() const override { return inner_.free_slots(); }
-  Status submit(std::uint64_t key, const coordinator::RoundPlan& plan) override {
+  Status submit(std::uint64_t key, coordinator::RoundPlan& plan) override {
+    coordinator::EvalBatch batch = plan.batch;  // before the inner backend takes the genomes
     MG_RETURN_IF_ERROR(inner_.submit(key, plan));
-    pending_[key] = plan.batch;
+    pending_[key] = std::move(batch);
     return Status::ok();
   }
   Result<std::vector<coordinator::BatchDone>> collect(std::chrono::milliseconds max_wait) override {

@@ -42,15 +42,30 @@ class EvalBackend {
   virtual ~EvalBackend() = default;
   // How many more steps the backend takes now; 0: collect first.
   virtual std::size_t free_slots() const = 0;
-  // Hands over a step; the backend keeps what it needs. Errors: the
-  // backend cannot take it (nothing was queued).
-  virtual Status submit(std::uint64_t key, const RoundPlan& plan) = 0;
+  // Hands over a step; the backend keeps what it needs, and may move the
+  // genome bytes out of plan.batch.items (take_batch) rather than copy
+  // them: the runner keeps the rest of the plan (ids, slots, seeds) for
+  // Ground::apply, which needs no genome. Errors: the backend cannot take
+  // it (nothing was queued).
+  virtual Status submit(std::uint64_t key, RoundPlan& plan) = 0;
   // The steps completed since the last call; waits at most `max_wait` for
   // the first one when none is ready (an empty vector then).
   virtual Result<std::vector<BatchDone>> collect(std::chrono::milliseconds max_wait) = 0;
   // Forgets a submitted step; it is never returned.
   virtual void discard(std::uint64_t key) = 0;
 };
+
+// plan.batch with its genome bytes moved out of the plan (left empty there)
+// and everything else copied.
+inline EvalBatch take_batch(RoundPlan& plan) {
+  EvalBatch batch;
+  batch.task = plan.batch.task;
+  batch.physics = plan.batch.physics;
+  batch.budget = plan.batch.budget;
+  batch.items.reserve(plan.batch.items.size());
+  for (EvalItem& item : plan.batch.items) batch.items.push_back({std::move(item.genome), item.env_seed});
+  return batch;
+}
 
 // Evaluates in this process with an Evaluator, one step per collect() call
 // in submission order (collect does the work, so it may take longer than
@@ -63,7 +78,7 @@ class InProcessBackend : public EvalBackend {
   InProcessBackend(Evaluator& evaluator, std::string worker_name, std::size_t capacity = 1);
 
   std::size_t free_slots() const override;
-  Status submit(std::uint64_t key, const RoundPlan& plan) override;
+  Status submit(std::uint64_t key, RoundPlan& plan) override;
   Result<std::vector<BatchDone>> collect(std::chrono::milliseconds max_wait) override;
   void discard(std::uint64_t key) override;
 

@@ -13,9 +13,9 @@ std::size_t InProcessBackend::free_slots() const {
   return queue_.size() >= capacity_ ? 0 : capacity_ - queue_.size();
 }
 
-Status InProcessBackend::submit(std::uint64_t key, const RoundPlan& plan) {
+Status InProcessBackend::submit(std::uint64_t key, RoundPlan& plan) {
   if (free_slots() == 0) return Status::internal("in-process backend: no free slot");
-  queue_.emplace_back(key, plan.batch);
+  queue_.emplace_back(key, take_batch(plan));
   return Status::ok();
 }
 

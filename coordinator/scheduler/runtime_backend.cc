@@ -25,7 +25,7 @@ std::size_t RuntimeBackend::free_slots() const {
   return queued < target ? target - queued : 0;
 }
 
-Status RuntimeBackend::submit(std::uint64_t key, const RoundPlan& plan) {
+Status RuntimeBackend::submit(std::uint64_t key, RoundPlan& plan) {
   if (plan.batch.items.empty()) {
     done_.push_back({key, std::vector<proto::EvalResult>{}, ""});
     return Status::ok();
@@ -33,7 +33,7 @@ Status RuntimeBackend::submit(std::uint64_t key, const RoundPlan& plan) {
   RoundWork work;
   work.round = plan.number;
   work.census = plan.census;
-  work.batch = plan.batch;
+  work.batch = take_batch(plan);
   for (const PlannedTournament& t : plan.tournaments) work.tournaments.push_back({t.index, t.slots.size()});
   Scheduler& scheduler = runtime_.scheduler();
   const JobId job = scheduler.add_job("step " + std::to_string(key));

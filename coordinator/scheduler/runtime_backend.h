@@ -38,7 +38,7 @@ class RuntimeBackend : public EvalBackend {
 
   std::size_t free_slots() const override;
   // Errors: a malformed plan (batching.h), nothing queued.
-  Status submit(std::uint64_t key, const RoundPlan& plan) override;
+  Status submit(std::uint64_t key, RoundPlan& plan) override;
   // Errors: the transport failed.
   Result<std::vector<BatchDone>> collect(std::chrono::milliseconds max_wait) override;
   void discard(std::uint64_t key) override;

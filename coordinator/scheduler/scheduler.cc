@@ -105,7 +105,7 @@ Status Scheduler::submit(JobId job, RoundWork work, RoundDone done) {
       t.env_seed = s.env_seed;
       for (std::size_t i = s.first; i < s.first + s.count; ++i) {
         const auto item = static_cast<std::uint32_t>(i);
-        t.creatures.push_back({item, work.batch.items[i].genome});
+        t.creatures.push_back({item, std::move(work.batch.items[i].genome)});  // `work` is ours
         b.items.push_back(item);
       }
       b.msg.tournaments.push_back(std::move(t));

@@ -1,5 +1,7 @@
 #include "coordinator/store/sqlite_db.h"
 
+#include <mutex>
+
 namespace mg::coordinator::sqlite {
 
 Stmt::~Stmt() { sqlite3_finalize(stmt_); }
@@ -81,6 +83,12 @@ std::vector<std::uint8_t> Stmt::col_blob(int col) const {
 }
 
 Result<std::unique_ptr<Db>> Db::open(const std::string& path, bool read_only) {
+  // No memory statistics: they take a global mutex on every SQLite
+  // allocation, and nothing here reads them. Must precede SQLite's
+  // initialization; once SQLite is initialized the call is refused
+  // (SQLITE_MISUSE) and changes nothing, so its result is not checked.
+  static std::once_flag configured;
+  std::call_once(configured, [] { (void)sqlite3_config(SQLITE_CONFIG_MEMSTATUS, 0); });
   sqlite3* handle = nullptr;
   const int flags = read_only ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   const int rc = sqlite3_open_v2(path.c_str(), &handle, flags | SQLITE_OPEN_NOMUTEX, nullptr);

@@ -78,7 +78,7 @@ class ReversingBackend : public EvalBackend {
  public:
   explicit ReversingBackend(std::size_t capacity) : capacity_(capacity) {}
   std::size_t free_slots() const override { return capacity_ - queue_.size(); }
-  Status submit(std::uint64_t key, const RoundPlan& plan) override {
+  Status submit(std::uint64_t key, RoundPlan& plan) override {
     queue_.emplace_back(key, plan.batch);
     ++submitted;
     return Status::ok();

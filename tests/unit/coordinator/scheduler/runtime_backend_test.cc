@@ -63,7 +63,8 @@ TEST(RuntimeBackend, ReturnsEveryStepOnceWithResultsInPlanOrder) {
   transport.add_worker("w1", 2);
   Runtime runtime(transport, settings());
   RuntimeBackend backend(runtime);
-  const std::vector<RoundPlan> plans = first_plans();
+  std::vector<RoundPlan> plans = first_plans();
+  const std::vector<RoundPlan> sent = plans;  // submit() may take the genome bytes
   for (std::size_t k = 0; k < plans.size(); ++k) ASSERT_TRUE(backend.submit(100 + k, plans[k]).is_ok());
   const std::vector<BatchDone> done = collect_all(backend, plans.size());
   ASSERT_EQ(done.size(), plans.size());
@@ -73,9 +74,9 @@ TEST(RuntimeBackend, ReturnsEveryStepOnceWithResultsInPlanOrder) {
   for (std::size_t k = 0; k < plans.size(); ++k) {
     const BatchDone& d = *by_key.at(100 + k);
     ASSERT_TRUE(d.results.ok()) << d.results.status().to_string();
-    ASSERT_EQ(d.results->size(), plans[k].batch.items.size());
-    for (std::size_t i = 0; i < plans[k].batch.items.size(); ++i) {
-      const EvalItem& item = plans[k].batch.items[i];
+    ASSERT_EQ(d.results->size(), sent[k].batch.items.size());
+    for (std::size_t i = 0; i < sent[k].batch.items.size(); ++i) {
+      const EvalItem& item = sent[k].batch.items[i];
       EXPECT_EQ((*d.results)[i].state_digest, fake_eval(item.genome, item.env_seed).state_digest);
     }
     EXPECT_FALSE(d.worker.empty());
@@ -88,7 +89,7 @@ TEST(RuntimeBackend, ADiscardedStepIsNeverReturned) {
   transport.add_worker("w0", 1);
   Runtime runtime(transport, settings());
   RuntimeBackend backend(runtime);
-  const std::vector<RoundPlan> plans = first_plans();
+  std::vector<RoundPlan> plans = first_plans();
   ASSERT_TRUE(backend.submit(1, plans[0]).is_ok());
   ASSERT_TRUE(backend.submit(2, plans[1]).is_ok());
   backend.discard(1);
@@ -107,7 +108,7 @@ TEST(RuntimeBackend, TakesStepsWhileFewBatchesWait) {
   s.min_queued_batches = 5;
   RuntimeBackend backend(runtime, s);
   EXPECT_EQ(backend.free_slots(), 5u);  // no worker yet: the minimum
-  const std::vector<RoundPlan> plans = first_plans();  // census passes of 12 creatures: 4 batches each
+  std::vector<RoundPlan> plans = first_plans();  // census passes of 12 creatures: 4 batches each
   ASSERT_TRUE(backend.submit(1, plans[0]).is_ok());
   EXPECT_EQ(backend.free_slots(), 1u);
   ASSERT_TRUE(backend.submit(2, plans[1]).is_ok());
