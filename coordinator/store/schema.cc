@@ -180,8 +180,6 @@ CREATE TABLE workers (
 );
 
 CREATE INDEX grounds_by_experiment ON grounds (experiment_id, status);
-CREATE INDEX evaluations_by_individual ON evaluations (ground_id, individual);
-CREATE INDEX individuals_by_parent ON individuals (ground_id, parent_a);
 CREATE INDEX promotions_by_ground ON promotions (ground_id);
 
 CREATE VIEW fitness_curve AS

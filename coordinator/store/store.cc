@@ -511,12 +511,16 @@ Result<IndividualRef> Store::individual_ref(std::int64_t ground_id, std::uint64_
 
 // ---- reads for export and replay
 
+// There is no index by individual (its random inserts cost the writer a
+// page per evaluation): the (ground_id, step, item) key is scanned from the
+// individual's birth step.
 Result<std::vector<EvaluationRow>> Store::evaluations_of(std::int64_t ground_id,
                                                          std::uint64_t individual) const {
   const auto guard = lock();
   auto st = db_->prepare(
       "SELECT step, item, tournament, env_seed, valid, fitness, failure FROM evaluations "
-      "WHERE ground_id = ?1 AND individual = ?2 ORDER BY step, item");
+      "WHERE ground_id = ?1 AND individual = ?2 AND step >= coalesce((SELECT born_step FROM individuals "
+      "WHERE ground_id = ?1 AND individual = ?2), 0) ORDER BY step, item");
   MG_RETURN_IF_ERROR(st);
   sqlite::Stmt& s = **st;
   s.bind(1, ground_id).bind(2, individual);
