@@ -1,0 +1,172 @@
+// StepWriter: order, group commit, failure and backpressure.
+#include "coordinator/experiment/step_writer.h"
+
+#include <atomic>
+#include <chrono>
+#include <future>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "coordinator/evolution/ground.h"
+#include "coordinator/store/store.h"
+#include "coordinator/topology/topology.h"
+#include "tests/unit/coordinator/store/temp_dir.h"
+#include "tests/unit/coordinator/test_util.h"
+
+namespace mg::coordinator {
+namespace {
+
+using namespace std::chrono_literals;
+
+constexpr const char* kTopology = R"(
+[experiment]
+name = "writer"
+seed = 5
+
+[[grounds]]
+name = "walk"
+tier = 1
+task = "walk"
+population = 9
+tournaments = 60
+eval_seconds = 1
+)";
+
+// A database with one started ground, and the records of its next steps
+// (applied in memory, not yet committed).
+struct Rig {
+  testing::TempDir dir;
+  std::string path = dir.file("w.db");
+  std::unique_ptr<Store> store;
+  std::int64_t experiment = 0;
+  std::int64_t ground_id = 0;
+  std::optional<Ground> ground;
+  std::int64_t applied = 0;
+
+  Rig() {
+    auto s = Store::open(path, Store::Mode::kReadWrite, Store::Sync::kNormal);
+    EXPECT_TRUE(s.ok()) << s.status().message();
+    store = std::move(s).value();
+    auto topo = parse_topology(kTopology, "writer.toml");
+    EXPECT_TRUE(topo.ok()) << topo.status().message();
+    experiment = *store->create_experiment(*topo);
+    ground_id = store->grounds(experiment)->front().id;
+    auto g = Ground::create(instance_spec(*topo, expand_instances(*topo).front()));
+    EXPECT_TRUE(g.ok());
+    ground.emplace(std::move(g).value());
+    EXPECT_TRUE(store->start_ground({ground_id, &ground->state(), std::nullopt}).is_ok());
+  }
+
+  StepRecord next() {
+    testing::FakeEvaluator eval;
+    RoundPlan plan = ground->plan();
+    auto results = eval.evaluate(plan.batch);
+    EXPECT_TRUE(results.ok());
+    auto out = ground->apply(plan, *results);
+    EXPECT_TRUE(out.ok());
+    auto r = step_record(ground_id, ++applied, *ground, std::move(plan), std::move(results).value(),
+                         std::move(out).value());
+    EXPECT_TRUE(r.ok()) << r.status().message();
+    return std::move(r).value();
+  }
+
+  std::int64_t rounds() { return *store->count_rows("rounds"); }
+};
+
+TEST(StepWriter, CommitsInOrderAndGroupsTheStepsThatWait) {
+  // Reference: every step in a transaction of its own.
+  std::string reference;
+  {
+    Rig rig;
+    StepWriter sync(*rig.store, 0);
+    for (int i = 0; i < 8; ++i) ASSERT_TRUE(sync.push(rig.next()).is_ok());
+    EXPECT_EQ(sync.committed(), 8u);
+    reference = rig.store->experiment_digest(rig.experiment)->hex();
+  }
+  Rig rig;
+  int transactions = 0;
+  rig.store->set_commit_hook([&](std::string_view) {
+    if (transactions++ == 0) std::this_thread::sleep_for(50ms);  // the others queue up behind
+  });
+  {
+    StepWriter writer(*rig.store, 32, 16);
+    for (int i = 0; i < 8; ++i) ASSERT_TRUE(writer.push(rig.next()).is_ok());
+    EXPECT_EQ(writer.pushed(), 8u);
+    ASSERT_TRUE(writer.drain().is_ok());
+    EXPECT_EQ(writer.committed(), 8u);
+  }
+  rig.store->set_commit_hook({});
+  EXPECT_EQ(rig.rounds(), 8);
+  EXPECT_LT(transactions, 8);
+  EXPECT_EQ(rig.store->experiment_digest(rig.experiment)->hex(), reference);
+}
+
+TEST(StepWriter, TheDestructorCommitsWhatIsQueued) {
+  Rig rig;
+  {
+    StepWriter writer(*rig.store);
+    for (int i = 0; i < 5; ++i) ASSERT_TRUE(writer.push(rig.next()).is_ok());
+  }
+  EXPECT_EQ(rig.rounds(), 5);
+}
+
+TEST(StepWriter, AFailedCommitDropsItsStepAndTheFollowingOnesAndIsReportedOnce) {
+  Rig rig;
+  StepWriter writer(*rig.store);
+  ASSERT_TRUE(writer.push(rig.next()).is_ok());
+  ASSERT_TRUE(writer.drain().is_ok());
+  StepRecord bad = rig.next();
+  bad.step = 7;  // does not follow step 1
+  ASSERT_TRUE(writer.push(std::move(bad)).is_ok());
+  const Status late = writer.push(rig.next());  // may be queued behind it, or refused with its error
+  const Status s = late.is_ok() ? writer.drain() : late;
+  ASSERT_FALSE(s.is_ok());
+  EXPECT_NE(s.message().find("step 7 does not follow"), std::string::npos) << s.message();
+  EXPECT_EQ(writer.dropped_from(), 1u);
+  EXPECT_EQ(rig.rounds(), 1);  // only the step before the failure
+  EXPECT_TRUE(writer.drain().is_ok());  // reported once
+  EXPECT_EQ(writer.committed(), writer.pushed());
+}
+
+TEST(StepWriter, WithoutAThreadPushCommitsBeforeItReturns) {
+  Rig rig;
+  StepWriter writer(*rig.store, 0);
+  ASSERT_TRUE(writer.push(rig.next()).is_ok());
+  EXPECT_EQ(rig.rounds(), 1);
+  StepRecord bad = rig.next();
+  bad.step = 9;
+  const Status s = writer.push(std::move(bad));
+  EXPECT_FALSE(s.is_ok());
+  EXPECT_EQ(writer.dropped_from(), 1u);
+  EXPECT_EQ(rig.rounds(), 1);
+}
+
+TEST(StepWriter, PushBlocksWhileTheQueueIsFull) {
+  Rig rig;
+  std::atomic<bool> entered{false};
+  std::atomic<bool> release{false};
+  rig.store->set_commit_hook([&](std::string_view) {
+    entered = true;
+    for (int i = 0; i < 1000 && !release; ++i) std::this_thread::sleep_for(10ms);  // at most 10 s
+  });
+  StepWriter writer(*rig.store, 2, 16);
+  ASSERT_TRUE(writer.push(rig.next()).is_ok());
+  for (int i = 0; i < 500 && !entered; ++i) std::this_thread::sleep_for(10ms);
+  ASSERT_TRUE(entered);  // the writer holds step 1 alone, inside its transaction
+  ASSERT_TRUE(writer.push(rig.next()).is_ok());
+  ASSERT_TRUE(writer.push(rig.next()).is_ok());  // the queue (2) is full now
+  StepRecord fourth = rig.next();
+  auto blocked = std::async(std::launch::async, [&] { return writer.push(std::move(fourth)); });
+  EXPECT_EQ(blocked.wait_for(200ms), std::future_status::timeout);
+  release = true;
+  ASSERT_TRUE(blocked.get().is_ok());
+  ASSERT_TRUE(writer.drain().is_ok());
+  rig.store->set_commit_hook({});
+  EXPECT_EQ(rig.rounds(), 4);
+}
+
+}  // namespace
+}  // namespace mg::coordinator
