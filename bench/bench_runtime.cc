@@ -428,10 +428,12 @@ void BM_CoordinatorCapacity(benchmark::State& state) {
     state.counters["db_bytes_per_evaluation"] = run.db_bytes / static_cast<double>(run.counters.creatures_completed);
   }
 }
-// Args: most creatures per batch; 1: synchronous=FULL commits (fsync), 0: NORMAL.
+// Args: most creatures per batch (24: the default limit); 1: synchronous=FULL
+// commits (fsync), 0: NORMAL.
 BENCHMARK(BM_CoordinatorCapacity)
     ->Args({150, 0})
     ->Args({150, 1})
+    ->Args({24, 1})
     ->Iterations(1)
     ->UseManualTime()
     ->Unit(benchmark::kSecond);
