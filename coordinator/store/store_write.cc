@@ -191,12 +191,20 @@ Status Store::commit_step(const StepRecord& r) { return commit_steps({&r, 1}); }
 
 Status Store::commit_steps(std::span<const StepRecord> records) {
   return transaction("commit_step", [&]() -> Status {
-    for (const StepRecord& r : records) MG_RETURN_IF_ERROR(write_step(r));
+    for (std::size_t i = 0; i < records.size(); ++i) {
+      // A ground's state row is written by its last step in the group: the
+      // one that is current when the transaction commits.
+      bool last_of_ground = true;
+      for (std::size_t j = i + 1; j < records.size(); ++j) {
+        if (records[j].ground_id == records[i].ground_id) last_of_ground = false;
+      }
+      MG_RETURN_IF_ERROR(write_step(records[i], last_of_ground));
+    }
     return Status::ok();
   });
 }
 
-Status Store::write_step(const StepRecord& r) {
+Status Store::write_step(const StepRecord& r, bool with_state) {
   MG_ASSERT(r.results.size() == r.plan.slots.size(), "commit_step: one result per plan item");
   const RoundPlan& plan = r.plan;
   const StepOutcome& out = r.outcome;
@@ -313,7 +321,7 @@ Status Store::write_step(const StepRecord& r) {
     }
 
     for (const NewIndividual& b : r.births) MG_RETURN_IF_ERROR(insert_individual(r.ground_id, b, r.step));
-    MG_RETURN_IF_ERROR(write_state(r.ground_id, r.step, r.state));
+    if (with_state) MG_RETURN_IF_ERROR(write_state(r.ground_id, r.step, r.state));
 
     if (r.finished) {
       auto promo = db_->prepare(

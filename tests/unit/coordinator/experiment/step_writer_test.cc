@@ -102,6 +102,11 @@ TEST(StepWriter, CommitsInOrderAndGroupsTheStepsThatWait) {
   EXPECT_EQ(rig.rounds(), 8);
   EXPECT_LT(transactions, 8);
   EXPECT_EQ(rig.store->experiment_digest(rig.experiment)->hex(), reference);
+  // The state row written by a group is that of its ground's last step.
+  auto stored = rig.store->ground_state(rig.ground_id);
+  ASSERT_TRUE(stored.ok() && stored->has_value());
+  EXPECT_EQ((*stored)->step, 8);
+  EXPECT_TRUE((*stored)->state == rig.ground->state());
 }
 
 TEST(StepWriter, TheDestructorCommitsWhatIsQueued) {
