@@ -308,7 +308,7 @@ class Store {
   Store(std::unique_ptr<sqlite::Db> db, std::string path, int lock_fd, bool read_only);
   Status check_schema(bool read_only);
   Status transaction(std::string_view what, const std::function<Status()>& body);
-  Status insert_individual(std::int64_t ground_id, const NewIndividual& ind, std::int64_t step);
+  Status insert_individuals(std::int64_t ground_id, std::span<const NewIndividual> individuals, std::int64_t step);
   Status write_state(std::int64_t ground_id, std::int64_t step, const StateRow& state);
   Status write_step(const StepRecord& record, bool with_state);
   std::unique_lock<std::recursive_mutex> lock() const { return std::unique_lock<std::recursive_mutex>(mutex_); }

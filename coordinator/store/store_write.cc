@@ -29,6 +29,34 @@ std::string_view hex_into(const Digest128& d, char (&out)[32]) {
   return {out, sizeof out};
 }
 
+// Inserts `count` rows with multi-row INSERT statements of up to
+// kRowsPerInsert rows each (far fewer statement executions than one per
+// row). `head` is "INSERT INTO table (columns...)"; bind(stmt, p, row)
+// binds the row's `columns` values from parameter p on.
+constexpr std::size_t kRowsPerInsert = 32;
+
+template <typename Bind>
+Status insert_rows(sqlite::Db& db, std::string_view head, int columns, std::size_t count, Bind&& bind) {
+  for (std::size_t first = 0; first < count;) {
+    const std::size_t n = std::min(kRowsPerInsert, count - first);
+    std::string sql(head);
+    sql += " VALUES ";
+    for (std::size_t row = 0; row < n; ++row) {
+      sql += row == 0 ? "(" : ", (";
+      for (int c = 0; c < columns; ++c) sql += c == 0 ? "?" : ", ?";
+      sql += ")";
+    }
+    auto st = db.prepare(sql);
+    MG_RETURN_IF_ERROR(st);
+    for (std::size_t row = 0; row < n; ++row) {
+      MG_RETURN_IF_ERROR(bind(**st, 1 + static_cast<int>(row) * columns, first + row));
+    }
+    MG_RETURN_IF_ERROR((*st)->run());
+    first += n;
+  }
+  return Status::ok();
+}
+
 void bind_stat(sqlite::Stmt& s, int i, const PopulationStats& stats, double v) {
   if (stats.valid > 0) {
     s.bind(i, v);
@@ -131,19 +159,22 @@ Result<StepRecord> step_record(std::int64_t ground_id, std::int64_t step, const 
   return r;
 }
 
-Status Store::insert_individual(std::int64_t ground_id, const NewIndividual& ind, std::int64_t step) {
-  auto st = db_->prepare(
+Status Store::insert_individuals(std::int64_t ground_id, std::span<const NewIndividual> individuals,
+                                 std::int64_t step) {
+  return insert_rows(
+      *db_,
       "INSERT INTO individuals (ground_id, individual, genome, parent_a, parent_b, operator, birth_tournament, "
-      "born_step, slot) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
-  MG_RETURN_IF_ERROR(st);
-  sqlite::Stmt& s = **st;
-  s.bind(1, ground_id).bind(2, ind.id).bind(3, std::span<const std::uint8_t>(ind.genome));
-  if (ind.lineage.parent_a != 0) s.bind(4, ind.lineage.parent_a); else s.bind_null(4);
-  if (ind.lineage.parent_b != 0) s.bind(5, ind.lineage.parent_b); else s.bind_null(5);
-  s.bind(6, operator_name(ind.lineage.op));
-  if (ind.lineage.birth_tournament >= 0) s.bind(7, ind.lineage.birth_tournament); else s.bind_null(7);
-  s.bind(8, step).bind(9, ind.slot);
-  return s.run();
+      "born_step, slot)",
+      9, individuals.size(), [&](sqlite::Stmt& s, int p, std::size_t i) -> Status {
+        const NewIndividual& ind = individuals[i];
+        s.bind(p, ground_id).bind(p + 1, ind.id).bind(p + 2, std::span<const std::uint8_t>(ind.genome));
+        if (ind.lineage.parent_a != 0) s.bind(p + 3, ind.lineage.parent_a); else s.bind_null(p + 3);
+        if (ind.lineage.parent_b != 0) s.bind(p + 4, ind.lineage.parent_b); else s.bind_null(p + 4);
+        s.bind(p + 5, operator_name(ind.lineage.op));
+        if (ind.lineage.birth_tournament >= 0) s.bind(p + 6, ind.lineage.birth_tournament); else s.bind_null(p + 6);
+        s.bind(p + 7, step).bind(p + 8, ind.slot);
+        return Status::ok();
+      });
 }
 
 // The snapshot only (ga_state.h encode_snapshot): genomes and lineages are
@@ -178,11 +209,13 @@ Status Store::start_ground(const GroundStart& start) {
     if (db_->changes() != 1) {
       return Status::invalid_argument("ground " + std::to_string(start.ground_id) + " is not waiting");
     }
+    std::vector<NewIndividual> population;
+    population.reserve(start.state->population.size());
     for (std::size_t slot = 0; slot < start.state->population.size(); ++slot) {
       const Individual& ind = start.state->population[slot];
-      MG_RETURN_IF_ERROR(insert_individual(
-          start.ground_id, {ind.id, static_cast<int>(slot), ind.lineage, proto::encode_genome(ind.genome)}, 0));
+      population.push_back({ind.id, static_cast<int>(slot), ind.lineage, proto::encode_genome(ind.genome)});
     }
+    MG_RETURN_IF_ERROR(insert_individuals(start.ground_id, population, 0));
     return write_state(start.ground_id, 0, state_row(*start.state, false));
   });
 }
@@ -235,34 +268,47 @@ Status Store::write_step(const StepRecord& r, bool with_state) {
     if (r.worker.empty()) rs.bind_null(8); else rs.bind(8, r.worker);
     MG_RETURN_IF_ERROR(rs.run());
 
-    auto eval = db_->prepare(
-        "INSERT INTO evaluations (ground_id, step, item, individual, tournament, rank, env_seed, valid, fitness, "
-        "failure, detail, sim_steps, sim_digest) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13)");
-    MG_RETURN_IF_ERROR(eval);
-    std::size_t item = 0;
-    auto write_eval = [&](std::int64_t tournament, const TournamentRecord* rec) -> Status {
-      const proto::EvalResult& res = r.results[item];
-      const bool valid = res.valid && std::isfinite(res.fitness);
-      sqlite::Stmt& es = **eval;
-      es.bind(1, r.ground_id).bind(2, r.step).bind(3, static_cast<std::int64_t>(item)).bind(4, plan.ids[item]);
-      if (rec != nullptr) {
-        es.bind(5, tournament);
-        std::int64_t rank = -1;
-        for (std::size_t k = 0; k < rec->ranked.size(); ++k) {
-          if (rec->ranked[k].id == plan.ids[item]) rank = static_cast<std::int64_t>(k);
-        }
-        if (rank < 0) return Status::internal("tournament " + std::to_string(tournament) + " lacks a participant");
-        es.bind(6, rank);
-      } else {
-        es.bind_null(5).bind_null(6);
+    // Each item's tournament (index and record), in item order.
+    std::vector<std::pair<std::int64_t, const TournamentRecord*>> item_tournament(plan.slots.size(), {-1, nullptr});
+    if (!plan.census) {
+      if (out.tournaments.size() != plan.tournaments.size()) {
+        return Status::internal("commit_step: outcome and plan disagree on the tournament count");
       }
-      es.bind(7, plan.batch.items[item].env_seed).bind(8, valid).bind(9, valid ? res.fitness : 0.0);
-      es.bind(10, proto::failure_name(res.failure)).bind(11, res.detail).bind(12, res.steps);
-      char digest[32];
-      es.bind(13, hex_into(res.state_digest, digest));
-      ++item;
-      return es.run();
-    };
+      std::size_t item = 0;
+      for (std::size_t t = 0; t < plan.tournaments.size(); ++t) {
+        for (std::size_t m = 0; m < plan.tournaments[t].slots.size() && item < item_tournament.size(); ++m) {
+          item_tournament[item++] = {plan.tournaments[t].index, &out.tournaments[t]};
+        }
+      }
+      if (item != item_tournament.size()) return Status::internal("commit_step: tournaments do not cover the plan");
+    }
+    MG_RETURN_IF_ERROR(insert_rows(
+        *db_,
+        "INSERT INTO evaluations (ground_id, step, item, individual, tournament, rank, env_seed, valid, fitness, "
+        "failure, detail, sim_steps, sim_digest)",
+        13, r.results.size(), [&](sqlite::Stmt& es, int p, std::size_t item) -> Status {
+          const proto::EvalResult& res = r.results[item];
+          const bool valid = res.valid && std::isfinite(res.fitness);
+          es.bind(p, r.ground_id).bind(p + 1, r.step).bind(p + 2, static_cast<std::int64_t>(item));
+          es.bind(p + 3, plan.ids[item]);
+          const auto [tournament, rec] = item_tournament[item];
+          if (rec != nullptr) {
+            es.bind(p + 4, tournament);
+            std::int64_t rank = -1;
+            for (std::size_t k = 0; k < rec->ranked.size(); ++k) {
+              if (rec->ranked[k].id == plan.ids[item]) rank = static_cast<std::int64_t>(k);
+            }
+            if (rank < 0) return Status::internal("tournament " + std::to_string(tournament) + " lacks a participant");
+            es.bind(p + 5, rank);
+          } else {
+            es.bind_null(p + 4).bind_null(p + 5);
+          }
+          es.bind(p + 6, plan.batch.items[item].env_seed).bind(p + 7, valid).bind(p + 8, valid ? res.fitness : 0.0);
+          es.bind(p + 9, proto::failure_name(res.failure)).bind(p + 10, res.detail).bind(p + 11, res.steps);
+          char digest[32];
+          es.bind(p + 12, hex_into(res.state_digest, digest));
+          return Status::ok();
+        }));
     // The ground's best valid evaluation ever (ground_best): this step's
     // best (the first of equals) replaces it only when strictly fitter, so
     // ties keep the earliest, as ORDER BY fitness DESC, step, item would.
@@ -282,45 +328,35 @@ Status Store::write_step(const StepRecord& r, bool with_state) {
       (*best)->bind(4, r.step).bind(5, static_cast<std::int64_t>(*step_best));
       MG_RETURN_IF_ERROR((*best)->run());
     }
-    if (plan.census) {
-      while (item < plan.slots.size()) MG_RETURN_IF_ERROR(write_eval(-1, nullptr));
-    } else {
-      if (out.tournaments.size() != plan.tournaments.size()) {
-        return Status::internal("commit_step: outcome and plan disagree on the tournament count");
-      }
-      for (std::size_t t = 0; t < plan.tournaments.size(); ++t) {
-        for (std::size_t m = 0; m < plan.tournaments[t].slots.size(); ++m) {
-          MG_RETURN_IF_ERROR(write_eval(plan.tournaments[t].index, &out.tournaments[t]));
-        }
-      }
-    }
 
-    auto tour = db_->prepare(
+    const std::vector<TournamentRecord>& tours = out.tournaments;
+    MG_RETURN_IF_ERROR(insert_rows(
+        *db_,
         "INSERT INTO tournaments (ground_id, tournament, round, env_seed, winner, loser, offspring, operator, "
-        "fell_back) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
-    MG_RETURN_IF_ERROR(tour);
-    auto stat = db_->prepare(
-        "INSERT INTO tournament_stats (ground_id, tournaments, evaluated, valid, best, mean) "
-        "VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
-    MG_RETURN_IF_ERROR(stat);
-    auto write_stat = [&](std::int64_t tournaments, const PopulationStats& ps) {
-      sqlite::Stmt& ss = **stat;
-      ss.bind(1, r.ground_id).bind(2, tournaments).bind(3, ps.evaluated).bind(4, ps.valid);
-      bind_stat(ss, 5, ps, ps.best);
-      bind_stat(ss, 6, ps, ps.mean);
-      return ss.run();
-    };
-    if (out.census && out.census_done) MG_RETURN_IF_ERROR(write_stat(0, out.stats));
-    for (const TournamentRecord& rec : out.tournaments) {
-      sqlite::Stmt& ts = **tour;
-      ts.bind(1, r.ground_id).bind(2, rec.index).bind(3, rec.round).bind(4, rec.env_seed);
-      ts.bind(5, rec.ranked.front().id).bind(6, rec.loser).bind(7, rec.offspring);
-      ts.bind(8, operator_name(rec.op)).bind(9, rec.fell_back);
-      MG_RETURN_IF_ERROR(ts.run());
-      MG_RETURN_IF_ERROR(write_stat(rec.index + 1, rec.stats));
-    }
+        "fell_back)",
+        9, tours.size(), [&](sqlite::Stmt& ts, int p, std::size_t i) -> Status {
+          const TournamentRecord& rec = tours[i];
+          ts.bind(p, r.ground_id).bind(p + 1, rec.index).bind(p + 2, rec.round).bind(p + 3, rec.env_seed);
+          ts.bind(p + 4, rec.ranked.front().id).bind(p + 5, rec.loser).bind(p + 6, rec.offspring);
+          ts.bind(p + 7, operator_name(rec.op)).bind(p + 8, rec.fell_back);
+          return Status::ok();
+        }));
+    // tournament_stats: the census's (at 0 tournaments) when it ends, then
+    // one per tournament.
+    const bool census_stat = out.census && out.census_done;
+    MG_RETURN_IF_ERROR(insert_rows(
+        *db_, "INSERT INTO tournament_stats (ground_id, tournaments, evaluated, valid, best, mean)", 6,
+        tours.size() + (census_stat ? 1 : 0), [&](sqlite::Stmt& ss, int p, std::size_t i) -> Status {
+          const bool census_row = census_stat && i == 0;
+          const std::int64_t tournaments = census_row ? 0 : tours[i - (census_stat ? 1 : 0)].index + 1;
+          const PopulationStats& ps = census_row ? out.stats : tours[i - (census_stat ? 1 : 0)].stats;
+          ss.bind(p, r.ground_id).bind(p + 1, tournaments).bind(p + 2, ps.evaluated).bind(p + 3, ps.valid);
+          bind_stat(ss, p + 4, ps, ps.best);
+          bind_stat(ss, p + 5, ps, ps.mean);
+          return Status::ok();
+        }));
 
-    for (const NewIndividual& b : r.births) MG_RETURN_IF_ERROR(insert_individual(r.ground_id, b, r.step));
+    MG_RETURN_IF_ERROR(insert_individuals(r.ground_id, r.births, r.step));
     if (with_state) MG_RETURN_IF_ERROR(write_state(r.ground_id, r.step, r.state));
 
     if (r.finished) {
