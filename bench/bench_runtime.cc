@@ -99,6 +99,14 @@ double process_cpu_seconds() {
   return s(u.ru_utime) + s(u.ru_stime);
 }
 
+// CPU seconds of the calling thread (the runner's: GA, planning, DDS).
+double thread_cpu_seconds() {
+  rusage u {};
+  getrusage(RUSAGE_THREAD, &u);
+  auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return s(u.ru_utime) + s(u.ru_stime);
+}
+
 // ---- child processes
 
 class Spawned {
@@ -229,6 +237,7 @@ struct RunStats {
   std::string error;
   double seconds = 0.0;      // all workers known -> last commit
   double cpu_seconds = 0.0;  // of the coordinator process over the same span
+  double main_cpu_seconds = 0.0;  // of its main thread (the runner's)
   double db_bytes = 0.0;     // database and WAL file at the end
   coordinator::SchedulerCounters counters;
   std::vector<coordinator::EvalBatch> evaluated;
@@ -272,9 +281,11 @@ RunStats run_distributed(const std::string& topology_text, std::uint32_t domain,
     }
     const auto t0 = Clock::now();
     const double cpu0 = process_cpu_seconds();
+    const double main0 = thread_cpu_seconds();
     const Status s = runner.run();
     out.seconds = since(t0);
     out.cpu_seconds = process_cpu_seconds() - cpu0;
+    out.main_cpu_seconds = thread_cpu_seconds() - main0;
     std::error_code ec;
     for (const char* f : {"bench.db", "bench.db-wal"}) {
       const auto size = std::filesystem::file_size(dir / f, ec);
@@ -426,6 +437,9 @@ void BM_CoordinatorCapacity(benchmark::State& state) {
     report_capacity(state, static_cast<double>(run.counters.creatures_completed), run.seconds,
                     static_cast<double>(run.counters.batches_completed), run.cpu_seconds);
     state.counters["db_bytes_per_evaluation"] = run.db_bytes / static_cast<double>(run.counters.creatures_completed);
+    // The runner's thread; the rest of cpu_seconds is the store's writer
+    // thread and DDS's threads.
+    state.counters["main_thread_cpu_seconds"] = run.main_cpu_seconds;
   }
 }
 // Args: most creatures per batch (24: the default limit); 1: synchronous=FULL
