@@ -276,7 +276,10 @@ Status Runner::commit(Experiment& e, Active& g, std::vector<proto::EvalResult> r
   p.finished = g.ground->finished();
   auto rec = step_record(g.row.id, g.row.steps + 1, *g.ground, std::move(plan), std::move(results),
                          std::move(outcome).value());
-  MG_RETURN_IF_ERROR(rec);
+  if (!rec.ok()) {
+    forget(e);  // the ground in memory is a step ahead of the database
+    return rec.status();
+  }
   rec->worker = worker;
   if (p.finished) {
     std::ostringstream msg;

@@ -241,157 +241,155 @@ Status Store::write_step(const StepRecord& r, bool with_state) {
   MG_ASSERT(r.results.size() == r.plan.slots.size(), "commit_step: one result per plan item");
   const RoundPlan& plan = r.plan;
   const StepOutcome& out = r.outcome;
-  {
-    auto ground = db_->prepare(with_now(
-        "UPDATE grounds SET steps = ?2, tournaments_done = ?3, evaluations = evaluations + ?4, "
-        "status = CASE WHEN ?5 THEN 'finished' ELSE status END, "
-        "finished_at = CASE WHEN ?5 THEN ", " ELSE finished_at END "
-        "WHERE id = ?1 AND status = 'running' AND steps = ?2 - 1"));
-    MG_RETURN_IF_ERROR(ground);
-    (*ground)->bind(1, r.ground_id).bind(2, r.step).bind(3, r.state.tournaments);
-    (*ground)->bind(4, static_cast<std::int64_t>(r.results.size())).bind(5, r.finished);
-    MG_RETURN_IF_ERROR((*ground)->run());
-    if (db_->changes() != 1) {
-      return Status::invalid_argument("ground " + std::to_string(r.ground_id) + ": step " +
-                                      std::to_string(r.step) + " does not follow a running ground's last step");
-    }
+  auto ground = db_->prepare(with_now(
+      "UPDATE grounds SET steps = ?2, tournaments_done = ?3, evaluations = evaluations + ?4, "
+      "status = CASE WHEN ?5 THEN 'finished' ELSE status END, "
+      "finished_at = CASE WHEN ?5 THEN ", " ELSE finished_at END "
+      "WHERE id = ?1 AND status = 'running' AND steps = ?2 - 1"));
+  MG_RETURN_IF_ERROR(ground);
+  (*ground)->bind(1, r.ground_id).bind(2, r.step).bind(3, r.state.tournaments);
+  (*ground)->bind(4, static_cast<std::int64_t>(r.results.size())).bind(5, r.finished);
+  MG_RETURN_IF_ERROR((*ground)->run());
+  if (db_->changes() != 1) {
+    return Status::invalid_argument("ground " + std::to_string(r.ground_id) + ": step " +
+                                    std::to_string(r.step) + " does not follow a running ground's last step");
+  }
 
-    auto round = db_->prepare(with_now(
-        "INSERT INTO rounds (ground_id, step, kind, number, evaluations, best, mean, worker, committed_at) "
-        "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ", ")"));
-    MG_RETURN_IF_ERROR(round);
-    sqlite::Stmt& rs = **round;
-    rs.bind(1, r.ground_id).bind(2, r.step).bind(3, plan.census ? "census" : "round").bind(4, plan.number);
-    rs.bind(5, static_cast<std::int64_t>(r.results.size()));
-    bind_stat(rs, 6, out.stats, out.stats.best);
-    bind_stat(rs, 7, out.stats, out.stats.mean);
-    if (r.worker.empty()) rs.bind_null(8); else rs.bind(8, r.worker);
-    MG_RETURN_IF_ERROR(rs.run());
+  auto round = db_->prepare(with_now(
+      "INSERT INTO rounds (ground_id, step, kind, number, evaluations, best, mean, worker, committed_at) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ", ")"));
+  MG_RETURN_IF_ERROR(round);
+  sqlite::Stmt& rs = **round;
+  rs.bind(1, r.ground_id).bind(2, r.step).bind(3, plan.census ? "census" : "round").bind(4, plan.number);
+  rs.bind(5, static_cast<std::int64_t>(r.results.size()));
+  bind_stat(rs, 6, out.stats, out.stats.best);
+  bind_stat(rs, 7, out.stats, out.stats.mean);
+  if (r.worker.empty()) rs.bind_null(8); else rs.bind(8, r.worker);
+  MG_RETURN_IF_ERROR(rs.run());
 
-    // Each item's tournament (index and record), in item order.
-    std::vector<std::pair<std::int64_t, const TournamentRecord*>> item_tournament(plan.slots.size(), {-1, nullptr});
-    if (!plan.census) {
-      if (out.tournaments.size() != plan.tournaments.size()) {
-        return Status::internal("commit_step: outcome and plan disagree on the tournament count");
-      }
-      std::size_t item = 0;
-      for (std::size_t t = 0; t < plan.tournaments.size(); ++t) {
-        for (std::size_t m = 0; m < plan.tournaments[t].slots.size() && item < item_tournament.size(); ++m) {
-          item_tournament[item++] = {plan.tournaments[t].index, &out.tournaments[t]};
-        }
-      }
-      if (item != item_tournament.size()) return Status::internal("commit_step: tournaments do not cover the plan");
+  // Each item's tournament (index and record), in item order.
+  std::vector<std::pair<std::int64_t, const TournamentRecord*>> item_tournament(plan.slots.size(), {-1, nullptr});
+  if (!plan.census) {
+    if (out.tournaments.size() != plan.tournaments.size()) {
+      return Status::internal("commit_step: outcome and plan disagree on the tournament count");
     }
-    MG_RETURN_IF_ERROR(insert_rows(
-        *db_,
-        "INSERT INTO evaluations (ground_id, step, item, individual, tournament, rank, env_seed, valid, fitness, "
-        "failure, detail, sim_steps, sim_digest)",
-        13, r.results.size(), [&](sqlite::Stmt& es, int p, std::size_t item) -> Status {
-          const proto::EvalResult& res = r.results[item];
-          const bool valid = res.valid && std::isfinite(res.fitness);
-          es.bind(p, r.ground_id).bind(p + 1, r.step).bind(p + 2, static_cast<std::int64_t>(item));
-          es.bind(p + 3, plan.ids[item]);
-          const auto [tournament, rec] = item_tournament[item];
-          if (rec != nullptr) {
-            es.bind(p + 4, tournament);
-            std::int64_t rank = -1;
-            for (std::size_t k = 0; k < rec->ranked.size(); ++k) {
-              if (rec->ranked[k].id == plan.ids[item]) rank = static_cast<std::int64_t>(k);
-            }
-            if (rank < 0) return Status::internal("tournament " + std::to_string(tournament) + " lacks a participant");
-            es.bind(p + 5, rank);
-          } else {
-            es.bind_null(p + 4).bind_null(p + 5);
+    std::size_t item = 0;
+    for (std::size_t t = 0; t < plan.tournaments.size(); ++t) {
+      for (std::size_t m = 0; m < plan.tournaments[t].slots.size() && item < item_tournament.size(); ++m) {
+        item_tournament[item++] = {plan.tournaments[t].index, &out.tournaments[t]};
+      }
+    }
+    if (item != item_tournament.size()) return Status::internal("commit_step: tournaments do not cover the plan");
+  }
+  MG_RETURN_IF_ERROR(insert_rows(
+      *db_,
+      "INSERT INTO evaluations (ground_id, step, item, individual, tournament, rank, env_seed, valid, fitness, "
+      "failure, detail, sim_steps, sim_digest)",
+      13, r.results.size(), [&](sqlite::Stmt& es, int p, std::size_t item) -> Status {
+        const proto::EvalResult& res = r.results[item];
+        const bool valid = res.valid && std::isfinite(res.fitness);
+        es.bind(p, r.ground_id).bind(p + 1, r.step).bind(p + 2, static_cast<std::int64_t>(item));
+        es.bind(p + 3, plan.ids[item]);
+        const auto [tournament, rec] = item_tournament[item];
+        if (rec != nullptr) {
+          es.bind(p + 4, tournament);
+          std::int64_t rank = -1;
+          for (std::size_t k = 0; k < rec->ranked.size(); ++k) {
+            if (rec->ranked[k].id == plan.ids[item]) rank = static_cast<std::int64_t>(k);
           }
-          es.bind(p + 6, plan.batch.items[item].env_seed).bind(p + 7, valid).bind(p + 8, valid ? res.fitness : 0.0);
-          es.bind(p + 9, proto::failure_name(res.failure)).bind(p + 10, res.detail).bind(p + 11, res.steps);
-          char digest[32];
-          es.bind(p + 12, hex_into(res.state_digest, digest));
-          return Status::ok();
-        }));
-    // The ground's best valid evaluation ever (ground_best): this step's
-    // best (the first of equals) replaces it only when strictly fitter, so
-    // ties keep the earliest, as ORDER BY fitness DESC, step, item would.
-    std::optional<std::size_t> step_best;
-    for (std::size_t i = 0; i < r.results.size(); ++i) {
-      const proto::EvalResult& res = r.results[i];
-      if (!res.valid || !std::isfinite(res.fitness)) continue;
-      if (!step_best || res.fitness > r.results[*step_best].fitness) step_best = i;
-    }
-    if (step_best) {
-      auto best = db_->prepare(
-          "INSERT INTO ground_best (ground_id, individual, fitness, step, item) VALUES (?1, ?2, ?3, ?4, ?5) "
-          "ON CONFLICT (ground_id) DO UPDATE SET individual = excluded.individual, fitness = excluded.fitness, "
-          "step = excluded.step, item = excluded.item WHERE excluded.fitness > ground_best.fitness");
-      MG_RETURN_IF_ERROR(best);
-      (*best)->bind(1, r.ground_id).bind(2, plan.ids[*step_best]).bind(3, r.results[*step_best].fitness);
-      (*best)->bind(4, r.step).bind(5, static_cast<std::int64_t>(*step_best));
-      MG_RETURN_IF_ERROR((*best)->run());
-    }
+          if (rank < 0) return Status::internal("tournament " + std::to_string(tournament) + " lacks a participant");
+          es.bind(p + 5, rank);
+        } else {
+          es.bind_null(p + 4).bind_null(p + 5);
+        }
+        es.bind(p + 6, plan.batch.items[item].env_seed).bind(p + 7, valid).bind(p + 8, valid ? res.fitness : 0.0);
+        es.bind(p + 9, proto::failure_name(res.failure)).bind(p + 10, res.detail).bind(p + 11, res.steps);
+        char digest[32];
+        es.bind(p + 12, hex_into(res.state_digest, digest));
+        return Status::ok();
+      }));
+  // The ground's best valid evaluation ever (ground_best): this step's
+  // best (the first of equals) replaces it only when strictly fitter, so
+  // ties keep the earliest, as ORDER BY fitness DESC, step, item would.
+  std::optional<std::size_t> step_best;
+  for (std::size_t i = 0; i < r.results.size(); ++i) {
+    const proto::EvalResult& res = r.results[i];
+    if (!res.valid || !std::isfinite(res.fitness)) continue;
+    if (!step_best || res.fitness > r.results[*step_best].fitness) step_best = i;
+  }
+  if (step_best) {
+    auto best = db_->prepare(
+        "INSERT INTO ground_best (ground_id, individual, fitness, step, item) VALUES (?1, ?2, ?3, ?4, ?5) "
+        "ON CONFLICT (ground_id) DO UPDATE SET individual = excluded.individual, fitness = excluded.fitness, "
+        "step = excluded.step, item = excluded.item WHERE excluded.fitness > ground_best.fitness");
+    MG_RETURN_IF_ERROR(best);
+    (*best)->bind(1, r.ground_id).bind(2, plan.ids[*step_best]).bind(3, r.results[*step_best].fitness);
+    (*best)->bind(4, r.step).bind(5, static_cast<std::int64_t>(*step_best));
+    MG_RETURN_IF_ERROR((*best)->run());
+  }
 
-    const std::vector<TournamentRecord>& tours = out.tournaments;
-    MG_RETURN_IF_ERROR(insert_rows(
-        *db_,
-        "INSERT INTO tournaments (ground_id, tournament, round, env_seed, winner, loser, offspring, operator, "
-        "fell_back)",
-        9, tours.size(), [&](sqlite::Stmt& ts, int p, std::size_t i) -> Status {
-          const TournamentRecord& rec = tours[i];
-          ts.bind(p, r.ground_id).bind(p + 1, rec.index).bind(p + 2, rec.round).bind(p + 3, rec.env_seed);
-          ts.bind(p + 4, rec.ranked.front().id).bind(p + 5, rec.loser).bind(p + 6, rec.offspring);
-          ts.bind(p + 7, operator_name(rec.op)).bind(p + 8, rec.fell_back);
-          return Status::ok();
-        }));
-    // tournament_stats: the census's (at 0 tournaments) when it ends, then
-    // one per tournament.
-    const bool census_stat = out.census && out.census_done;
-    MG_RETURN_IF_ERROR(insert_rows(
-        *db_, "INSERT INTO tournament_stats (ground_id, tournaments, evaluated, valid, best, mean)", 6,
-        tours.size() + (census_stat ? 1 : 0), [&](sqlite::Stmt& ss, int p, std::size_t i) -> Status {
-          const bool census_row = census_stat && i == 0;
-          const std::int64_t tournaments = census_row ? 0 : tours[i - (census_stat ? 1 : 0)].index + 1;
-          const PopulationStats& ps = census_row ? out.stats : tours[i - (census_stat ? 1 : 0)].stats;
-          ss.bind(p, r.ground_id).bind(p + 1, tournaments).bind(p + 2, ps.evaluated).bind(p + 3, ps.valid);
-          bind_stat(ss, p + 4, ps, ps.best);
-          bind_stat(ss, p + 5, ps, ps.mean);
-          return Status::ok();
-        }));
+  const std::vector<TournamentRecord>& tours = out.tournaments;
+  MG_RETURN_IF_ERROR(insert_rows(
+      *db_,
+      "INSERT INTO tournaments (ground_id, tournament, round, env_seed, winner, loser, offspring, operator, "
+      "fell_back)",
+      9, tours.size(), [&](sqlite::Stmt& ts, int p, std::size_t i) -> Status {
+        const TournamentRecord& rec = tours[i];
+        ts.bind(p, r.ground_id).bind(p + 1, rec.index).bind(p + 2, rec.round).bind(p + 3, rec.env_seed);
+        ts.bind(p + 4, rec.ranked.front().id).bind(p + 5, rec.loser).bind(p + 6, rec.offspring);
+        ts.bind(p + 7, operator_name(rec.op)).bind(p + 8, rec.fell_back);
+        return Status::ok();
+      }));
+  // tournament_stats: the census's (at 0 tournaments) when it ends, then
+  // one per tournament.
+  const bool census_stat = out.census && out.census_done;
+  MG_RETURN_IF_ERROR(insert_rows(
+      *db_, "INSERT INTO tournament_stats (ground_id, tournaments, evaluated, valid, best, mean)", 6,
+      tours.size() + (census_stat ? 1 : 0), [&](sqlite::Stmt& ss, int p, std::size_t i) -> Status {
+        const bool census_row = census_stat && i == 0;
+        const std::int64_t tournaments = census_row ? 0 : tours[i - (census_stat ? 1 : 0)].index + 1;
+        const PopulationStats& ps = census_row ? out.stats : tours[i - (census_stat ? 1 : 0)].stats;
+        ss.bind(p, r.ground_id).bind(p + 1, tournaments).bind(p + 2, ps.evaluated).bind(p + 3, ps.valid);
+        bind_stat(ss, p + 4, ps, ps.best);
+        bind_stat(ss, p + 5, ps, ps.mean);
+        return Status::ok();
+      }));
 
-    MG_RETURN_IF_ERROR(insert_individuals(r.ground_id, r.births, r.step));
-    if (with_state) MG_RETURN_IF_ERROR(write_state(r.ground_id, r.step, r.state));
+  MG_RETURN_IF_ERROR(insert_individuals(r.ground_id, r.births, r.step));
+  if (with_state) MG_RETURN_IF_ERROR(write_state(r.ground_id, r.step, r.state));
 
-    if (r.finished) {
-      auto promo = db_->prepare(
-          "INSERT INTO promotions (pool_id, ground_id, individual, rank, fitness) VALUES (?1, ?2, ?3, ?4, ?5)");
-      MG_RETURN_IF_ERROR(promo);
-      for (const NewPromotion& p : r.promotions) {
-        (*promo)->bind(1, p.pool_id).bind(2, r.ground_id).bind(3, p.individual).bind(4, p.rank).bind(5, p.fitness);
-        MG_RETURN_IF_ERROR((*promo)->run());
-      }
+  if (r.finished) {
+    auto promo = db_->prepare(
+        "INSERT INTO promotions (pool_id, ground_id, individual, rank, fitness) VALUES (?1, ?2, ?3, ?4, ?5)");
+    MG_RETURN_IF_ERROR(promo);
+    for (const NewPromotion& p : r.promotions) {
+      (*promo)->bind(1, p.pool_id).bind(2, r.ground_id).bind(3, p.individual).bind(4, p.rank).bind(5, p.fitness);
+      MG_RETURN_IF_ERROR((*promo)->run());
     }
-    if (!r.worker.empty()) {
-      auto w = db_->prepare(with_now(
-          "INSERT INTO workers (name, first_seen, last_seen, batches, evaluations) VALUES (?1, " +
-              std::string(kNow) + ", ",
-          ", 1, ?2) ON CONFLICT (name) DO UPDATE SET last_seen = excluded.last_seen, "
-          "batches = batches + 1, evaluations = evaluations + excluded.evaluations"));
-      MG_RETURN_IF_ERROR(w);
-      // A step whose batches went to several workers names them all,
-      // comma-separated: each is counted, the evaluations shared equally
-      // (the remainder to the first named).
-      std::vector<std::string_view> names;
-      for (std::string_view rest = r.worker; !rest.empty();) {
-        const std::size_t comma = rest.find(',');
-        const std::string_view name = rest.substr(0, comma);
-        if (!name.empty() && std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
-        rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
-      }
-      const std::int64_t total = static_cast<std::int64_t>(r.results.size());
-      const std::int64_t n = static_cast<std::int64_t>(names.size());
-      for (std::size_t i = 0; i < names.size(); ++i) {
-        const std::int64_t share = total / n + (i == 0 ? total % n : 0);
-        (*w)->bind(1, names[i]).bind(2, share);
-        MG_RETURN_IF_ERROR((*w)->run());
-      }
+  }
+  if (!r.worker.empty()) {
+    auto w = db_->prepare(with_now(
+        "INSERT INTO workers (name, first_seen, last_seen, batches, evaluations) VALUES (?1, " +
+            std::string(kNow) + ", ",
+        ", 1, ?2) ON CONFLICT (name) DO UPDATE SET last_seen = excluded.last_seen, "
+        "batches = batches + 1, evaluations = evaluations + excluded.evaluations"));
+    MG_RETURN_IF_ERROR(w);
+    // A step whose batches went to several workers names them all,
+    // comma-separated: each is counted, the evaluations shared equally
+    // (the remainder to the first named).
+    std::vector<std::string_view> names;
+    for (std::string_view rest = r.worker; !rest.empty();) {
+      const std::size_t comma = rest.find(',');
+      const std::string_view name = rest.substr(0, comma);
+      if (!name.empty() && std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+      rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
+    }
+    const std::int64_t total = static_cast<std::int64_t>(r.results.size());
+    const std::int64_t n = static_cast<std::int64_t>(names.size());
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      const std::int64_t share = total / n + (i == 0 ? total % n : 0);
+      (*w)->bind(1, names[i]).bind(2, share);
+      MG_RETURN_IF_ERROR((*w)->run());
     }
   }
   return Status::ok();
