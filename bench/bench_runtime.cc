@@ -23,6 +23,8 @@
 //                           most B creatures per batch.
 //   BM_GaCapacity/B         the same grounds without the store: scheduled
 //                           and applied (GA) per second.
+//   BM_GroundSteps          the GA alone (plan and apply with stand-in
+//                           results), in this process: no DDS, no store.
 //   BM_SchedulerCapacity/B  fixed rounds without GA or store: what the
 //                           scheduler and the DDS transport alone sustain.
 //   BM_EncodeGenome/0|1     the 300 genomes of a fresh capacity ground
@@ -79,6 +81,7 @@
 #include "worker/service/eval_pipe.h"
 #include "worker/service/process_pool.h"
 #include "worker/service/service.h"
+#include "worker/service/stand_in.h"
 #include "worker/transport/dds_worker_transport.h"
 
 extern char** environ;
@@ -537,6 +540,41 @@ void BM_GaCapacity(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_GaCapacity)->Arg(150)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
+
+// The GA alone, in this process: the capacity topology's grounds planned
+// and applied with stand-in results (worker::stand_in_result) until they
+// finish; no DDS, no store. Deterministic, so its instruction count
+// (valgrind --tool=callgrind) compares builds.
+void BM_GroundSteps(benchmark::State& state) {
+  for (auto _ : state) {
+    auto topo = coordinator::parse_topology(capacity_topology(), "capacity.toml");
+    std::vector<coordinator::Ground> grounds;
+    for (const coordinator::GroundInstance& inst : coordinator::expand_instances(*topo)) {
+      auto g = coordinator::Ground::create(coordinator::instance_spec(*topo, inst));
+      if (!g.ok()) return state.SkipWithError(g.status().message().c_str());
+      grounds.push_back(std::move(g).value());
+    }
+    double evaluations = 0.0;
+    for (bool running = true; running;) {
+      running = false;
+      for (coordinator::Ground& g : grounds) {
+        if (g.finished()) continue;
+        running = true;
+        const coordinator::RoundPlan plan = g.plan();
+        std::vector<proto::EvalResult> results;
+        results.reserve(plan.batch.items.size());
+        for (const coordinator::EvalItem& item : plan.batch.items) {
+          results.push_back(worker::stand_in_result(item.genome, item.env_seed));
+        }
+        if (!g.apply(plan, results).ok()) return state.SkipWithError("apply failed");
+        evaluations += static_cast<double>(results.size());
+      }
+    }
+    state.counters["evaluations"] = evaluations;
+    state.counters["evaluations_per_s"] = benchmark::Counter(evaluations, benchmark::Counter::kIsRate);
+  }
+}
+BENCHMARK(BM_GroundSteps)->Iterations(1)->Unit(benchmark::kSecond);
 
 void BM_SchedulerCapacity(benchmark::State& state) {
   const auto batch_creatures = static_cast<std::size_t>(state.range(0));
