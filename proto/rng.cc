@@ -9,13 +9,8 @@
 namespace mg {
 namespace {
 
-constexpr std::uint64_t kGamma = 0x9e3779b97f4a7c15ULL;
-
-std::uint64_t mix64(std::uint64_t z) {
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
+constexpr std::uint64_t kGamma = Rng::kGamma;
+constexpr std::uint64_t mix64(std::uint64_t z) { return Rng::mix64(z); }
 
 std::uint64_t absorb(std::uint64_t h, std::uint64_t part) {
   return mix64(h ^ mix64(part + kGamma));
@@ -37,15 +32,6 @@ std::uint64_t Rng::derive(std::uint64_t parent, std::string_view purpose,
   std::uint64_t h = absorb(mix64(parent ^ 0x6d6f7270686f6772ULL), name);
   for (std::uint64_t p : parts) h = absorb(h, p);
   return absorb(h, parts.size());
-}
-
-std::uint64_t Rng::next_u64() {
-  const std::uint64_t n = state_.counter++;
-  return mix64(state_.key + (n + 1) * kGamma);
-}
-
-double Rng::uniform() {
-  return static_cast<double>(next_u64() >> 11) * 0x1.0p-53;
 }
 
 double Rng::uniform(double lo, double hi) {
@@ -74,12 +60,6 @@ double Rng::normal() {
   const double u1 = 1.0 - uniform();
   const double u2 = uniform();
   return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
-}
-
-bool Rng::bernoulli(double p) {
-  if (p <= 0.0) return false;
-  if (p >= 1.0) return true;
-  return uniform() < p;
 }
 
 }  // namespace mg

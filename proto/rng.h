@@ -44,9 +44,13 @@ class Rng {
     return Rng(derive(state_.key, purpose, parts));
   }
 
-  std::uint64_t next_u64();
+  // (Inline: the GA draws millions per run, most through bernoulli().)
+  std::uint64_t next_u64() {
+    const std::uint64_t n = state_.counter++;
+    return mix64(state_.key + (n + 1) * kGamma);
+  }
   // Uniform in [0, 1) with 53 random bits.
-  double uniform();
+  double uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
   // Uniform in [lo, hi). REQUIRES: lo <= hi.
   double uniform(double lo, double hi);
   // Uniform integer in [0, n). REQUIRES: n > 0. Unbiased (rejection sampling).
@@ -56,9 +60,21 @@ class Rng {
   // Standard normal deviate (Box-Muller; draws two uniforms per call).
   double normal();
   // True with probability p (p outside [0,1] is clamped).
-  bool bernoulli(double p);
+  bool bernoulli(double p) {
+    if (p <= 0.0) return false;
+    if (p >= 1.0) return true;
+    return uniform() < p;
+  }
 
   const RngState& state() const { return state_; }
+
+  // SplitMix64's finaliser and its increment.
+  static constexpr std::uint64_t kGamma = 0x9e3779b97f4a7c15ULL;
+  static constexpr std::uint64_t mix64(std::uint64_t z) {
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
 
  private:
   RngState state_;
