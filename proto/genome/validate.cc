@@ -73,15 +73,18 @@ Status check_count(const Path& path, std::size_t count, int max, std::string_vie
                              std::string(budget_name) + ")");
 }
 
-Status check_range(const Path& path, double v, double lo, double hi) {
+[[gnu::cold, gnu::noinline]] Status range_error(const Path& path, double v, double lo, double hi) {
   if (!std::isfinite(v)) {
     return Status::invalid_argument(path.str() + ": must be finite, got " + format_double(v));
   }
-  if (v < lo || v > hi) {
-    return Status::invalid_argument(path.str() + ": must be in [" + format_double(lo) + ", " +
-                                    format_double(hi) + "], got " + format_double(v));
-  }
-  return Status::ok();
+  return Status::invalid_argument(path.str() + ": must be in [" + format_double(lo) + ", " +
+                                  format_double(hi) + "], got " + format_double(v));
+}
+
+// Inline for the values that pass (nearly all): no Status is built for them.
+inline Status check_range(const Path& path, double v, double lo, double hi) {
+  if (std::isfinite(v) && v >= lo && v <= hi) [[likely]] return Status::ok();
+  return range_error(path, v, lo, hi);
 }
 
 // --- structure: counts against the budget ---------------------------------
