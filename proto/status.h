@@ -86,14 +86,20 @@ class Result {
 }  // namespace mg
 
 // Returns early from the enclosing function with the Status of a failed
-// expression (Status or Result<T>).
-#define MG_RETURN_IF_ERROR(expr)                      \
-  do {                                                \
-    auto mg_status_tmp_ = ::mg::detail::status_of(expr); \
-    if (!mg_status_tmp_.is_ok()) return mg_status_tmp_; \
+// expression (Status or Result<T>). The expression's value is looked at in
+// place; a Status is copied only when it is returned.
+#define MG_RETURN_IF_ERROR(expr)                                  \
+  do {                                                            \
+    const auto& mg_status_tmp_ = (expr);                          \
+    if (!::mg::detail::is_ok(mg_status_tmp_)) {                   \
+      return ::mg::detail::status_of(mg_status_tmp_);             \
+    }                                                             \
   } while (false)
 
 namespace mg::detail {
+inline bool is_ok(const Status& s) { return s.is_ok(); }
+template <typename T>
+bool is_ok(const Result<T>& r) { return r.ok(); }
 inline Status status_of(const Status& s) { return s; }
 template <typename T>
 Status status_of(const Result<T>& r) { return r.ok() ? Status::ok() : r.status(); }
