@@ -81,11 +81,15 @@ Status check_count(const Path& path, std::size_t count, int max, std::string_vie
                                   format_double(hi) + "], got " + format_double(v));
 }
 
-// Inline for the values that pass (nearly all): no Status is built for them.
-inline Status check_range(const Path& path, double v, double lo, double hi) {
-  if (std::isfinite(v) && v >= lo && v <= hi) [[likely]] return Status::ok();
-  return range_error(path, v, lo, hi);
-}
+inline bool in_range(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
+
+// Returns range_error() from the enclosing function when `v` is out of
+// range. No Status is built for the values that pass (nearly all), and
+// `path` is evaluated only for the ones that fail.
+#define MG_CHECK_RANGE(path, v, lo, hi)                                   \
+  do {                                                                    \
+    if (!in_range((v), (lo), (hi))) return range_error((path), (v), (lo), (hi)); \
+  } while (false)
 
 // --- structure: counts against the budget ---------------------------------
 
@@ -124,11 +128,10 @@ Status check_subnetwork_values(const Path& path, const Subnetwork& net) {
       return Status::invalid_argument(p.child("kind").str() + ": unknown neuron kind " +
                                       describe(n.kind));
     }
-    MG_RETURN_IF_ERROR(check_range(p.child("bias"), n.bias, -kMaxBias, kMaxBias));
-    MG_RETURN_IF_ERROR(
-        check_range(p.child("frequency"), n.frequency, kMinFrequency, kMaxFrequency));
-    MG_RETURN_IF_ERROR(check_range(p.child("phase"), n.phase, -kMaxPhase, kMaxPhase));
-    MG_RETURN_IF_ERROR(check_range(p.child("amplitude"), n.amplitude, 0.0, 1.0));
+    MG_CHECK_RANGE(p.child("bias"), n.bias, -kMaxBias, kMaxBias);
+    MG_CHECK_RANGE(p.child("frequency"), n.frequency, kMinFrequency, kMaxFrequency);
+    MG_CHECK_RANGE(p.child("phase"), n.phase, -kMaxPhase, kMaxPhase);
+    MG_CHECK_RANGE(p.child("amplitude"), n.amplitude, 0.0, 1.0);
   }
   for (std::size_t i = 0; i < net.links.size(); ++i) {
     const NeuralLink& l = net.links[i];
@@ -137,25 +140,23 @@ Status check_subnetwork_values(const Path& path, const Subnetwork& net) {
       return Status::invalid_argument(p.child("source.scope").str() + ": unknown scope " +
                                       describe(l.source.scope));
     }
-    MG_RETURN_IF_ERROR(check_range(p.child("weight"), l.weight, -kMaxWeight, kMaxWeight));
+    MG_CHECK_RANGE(p.child("weight"), l.weight, -kMaxWeight, kMaxWeight);
   }
   return Status::ok();
 }
 
 Status check_node_values(const Path& path, const Node& node, const GenomeBudget& budget) {
   for (std::size_t k = 0; k < node.size.size(); ++k) {
-    MG_RETURN_IF_ERROR(check_range(path.child("size", k), node.size[k], kMinBoxSize, kMaxBoxSize));
+    MG_CHECK_RANGE(path.child("size", k), node.size[k], kMinBoxSize, kMaxBoxSize);
   }
   const Path joint = path.child("joint");
   if (static_cast<int>(node.joint.axis) >= internal::kAxisCount) {
     return Status::invalid_argument(joint.child("axis").str() + ": unknown axis " +
                                     describe(node.joint.axis));
   }
-  MG_RETURN_IF_ERROR(
-      check_range(joint.child("limit_lo"), node.joint.limit_lo, -kMaxJointAngle, 0.0));
-  MG_RETURN_IF_ERROR(
-      check_range(joint.child("limit_hi"), node.joint.limit_hi, 0.0, kMaxJointAngle));
-  MG_RETURN_IF_ERROR(check_range(joint.child("strength"), node.joint.strength, 0.0, 1.0));
+  MG_CHECK_RANGE(joint.child("limit_lo"), node.joint.limit_lo, -kMaxJointAngle, 0.0);
+  MG_CHECK_RANGE(joint.child("limit_hi"), node.joint.limit_hi, 0.0, kMaxJointAngle);
+  MG_CHECK_RANGE(joint.child("strength"), node.joint.strength, 0.0, 1.0);
   if (node.recursion_limit < 1) {
     return Status::invalid_argument(path.child("recursion_limit").str() +
                                     ": must be at least 1, got " +
@@ -172,12 +173,12 @@ Status check_node_values(const Path& path, const Node& node, const GenomeBudget&
     if (static_cast<int>(l.face) >= internal::kFaceCount) {
       return Status::invalid_argument(p.child("face").str() + ": unknown face " + describe(l.face));
     }
-    MG_RETURN_IF_ERROR(check_range(p.child("u"), l.u, -1.0, 1.0));
-    MG_RETURN_IF_ERROR(check_range(p.child("v"), l.v, -1.0, 1.0));
-    MG_RETURN_IF_ERROR(check_range(p.child("roll"), l.roll, -kMaxAngle, kMaxAngle));
-    MG_RETURN_IF_ERROR(check_range(p.child("pitch"), l.pitch, -kMaxAngle, kMaxAngle));
-    MG_RETURN_IF_ERROR(check_range(p.child("yaw"), l.yaw, -kMaxAngle, kMaxAngle));
-    MG_RETURN_IF_ERROR(check_range(p.child("scale"), l.scale, kMinScale, kMaxScale));
+    MG_CHECK_RANGE(p.child("u"), l.u, -1.0, 1.0);
+    MG_CHECK_RANGE(p.child("v"), l.v, -1.0, 1.0);
+    MG_CHECK_RANGE(p.child("roll"), l.roll, -kMaxAngle, kMaxAngle);
+    MG_CHECK_RANGE(p.child("pitch"), l.pitch, -kMaxAngle, kMaxAngle);
+    MG_CHECK_RANGE(p.child("yaw"), l.yaw, -kMaxAngle, kMaxAngle);
+    MG_CHECK_RANGE(p.child("scale"), l.scale, kMinScale, kMaxScale);
   }
   return check_subnetwork_values(path.child("brain"), node.brain);
 }
