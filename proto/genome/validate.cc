@@ -413,3 +413,5 @@ Status validate_genome(const Genome& genome, const GenomeBudget& budget) {
 }
 
 }  // namespace mg::proto
+
+#undef MG_CHECK_RANGE
