@@ -298,15 +298,11 @@ Status Runner::commit(Experiment& e, Active& g, std::vector<proto::EvalResult> r
   g.row.tournaments_done = p.tournaments;
   g.row.evaluations += p.evaluations;
   pending_.push_back(std::move(p));
-  const Status pushed = writer_.push(std::move(rec).value());
-  if (!pushed.is_ok()) {
-    forget_dropped();
-    return pushed;
-  }
-  return Status::ok();
+  return forget_dropped(writer_.push(std::move(rec).value()));
 }
 
-void Runner::forget_dropped() {
+Status Runner::forget_dropped(Status failure) {
+  if (failure.is_ok()) return failure;
   // Every experiment with a dropped step is a step (or more) ahead of the
   // database: forget it, so that attach() reloads it from its last commit.
   std::vector<const Experiment*> dropped;
@@ -317,6 +313,7 @@ void Runner::forget_dropped() {
     }
   }
   for (const Experiment* e : dropped) forget(*e);
+  return failure;
 }
 
 void Runner::forget(const Experiment& e) {
@@ -339,8 +336,7 @@ void Runner::forget(const Experiment& e) {
 }
 
 Status Runner::settle() {
-  const Status failure = writer_.take_failure();
-  if (!failure.is_ok()) forget_dropped();
+  const Status failure = forget_dropped(writer_.take_failure());
   const std::uint64_t committed = writer_.committed();
   while (!pending_.empty() && pending_.front().seq < committed) {
     const Pending p = std::move(pending_.front());
@@ -360,8 +356,7 @@ Status Runner::settle() {
 }
 
 Status Runner::sync_writes() {
-  const Status drained = writer_.drain();
-  if (!drained.is_ok()) forget_dropped();
+  const Status drained = forget_dropped(writer_.drain());
   const Status settled = settle();
   return drained.is_ok() ? settled : drained;
 }

@@ -148,7 +148,9 @@ class Runner {
   // Waits until every pushed step is committed, then settle().
   Status sync_writes();
   void forget(const Experiment& e);
-  void forget_dropped();
+  // A failed commit (from the writer) forgets the experiments whose steps
+  // it dropped; returns `failure` unchanged.
+  Status forget_dropped(Status failure);
   Status fail(Experiment& e, Active& g, const std::string& why);
   Status end_if_done(Experiment& e);
   void emit(const Experiment& e, const Active* g, RunnerEvent::Kind kind, std::string message = {},

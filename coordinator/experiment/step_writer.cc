@@ -53,7 +53,6 @@ Status StepWriter::take_failure() {
   if (!failure_) return Status::ok();
   Status s = std::move(*failure_);
   failure_.reset();
-  dropped_from_ = failed_at_;
   committed_ = pushed_;  // the dropped steps count as settled
   return s;
 }
@@ -63,7 +62,7 @@ Status StepWriter::push(StepRecord record) {
     const std::uint64_t seq = pushed_++;
     Status s = store_.commit_step(record);
     std::lock_guard<std::mutex> lock(mutex_);
-    if (!s.is_ok()) dropped_from_ = seq;
+    if (!s.is_ok()) failed_at_ = seq;
     committed_ = pushed_;
     return s;
   }
@@ -79,6 +78,11 @@ Status StepWriter::push(StepRecord record) {
     }
   }
   return take_failure();
+}
+
+std::uint64_t StepWriter::dropped_from() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return failed_at_;
 }
 
 std::uint64_t StepWriter::committed() const {

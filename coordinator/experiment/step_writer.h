@@ -61,7 +61,7 @@ class StepWriter {
   Status take_failure();
   // Sequence number of the first step that was dropped by the latest
   // failure (valid after a failure was reported).
-  std::uint64_t dropped_from() const { return dropped_from_; }
+  std::uint64_t dropped_from() const;
 
  private:
   void run();
@@ -70,7 +70,6 @@ class StepWriter {
   const std::size_t max_queued_;
   const std::size_t max_group_;
   std::uint64_t pushed_ = 0;          // runner thread only
-  std::uint64_t dropped_from_ = 0;    // runner thread only
 
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;
