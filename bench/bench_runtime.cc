@@ -25,6 +25,8 @@
 //                           and applied (GA) per second.
 //   BM_GroundSteps          the GA alone (plan and apply with stand-in
 //                           results), in this process: no DDS, no store.
+//   BM_StoreCommit/G        the store's writer alone: the same steps'
+//                           records committed G steps per transaction.
 //   BM_SchedulerCapacity/B  fixed rounds without GA or store: what the
 //                           scheduler and the DDS transport alone sustain.
 //   BM_EncodeGenome/0|1     the 300 genomes of a fresh capacity ground
@@ -575,6 +577,79 @@ void BM_GroundSteps(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_GroundSteps)->Iterations(1)->Unit(benchmark::kSecond);
+
+// The store's writer alone: every step of the capacity topology (records
+// built as in BM_GroundSteps, before the clock starts) committed in groups
+// of G steps per transaction, as the step writer groups them when it falls
+// behind (synchronous=NORMAL, database in TMPDIR). Its user-space
+// instruction count is deterministic (valgrind --tool=callgrind
+// --toggle-collect='*Store::commit_steps*'), so it compares builds.
+void BM_StoreCommit(benchmark::State& state) {
+  const auto group = static_cast<std::size_t>(state.range(0));
+  for (auto _ : state) {
+    state.PauseTiming();
+    const std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / ("mg-bench-store-" + std::to_string(getpid()));
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    auto topo = coordinator::parse_topology(capacity_topology(), "capacity.toml");
+    auto store = coordinator::Store::open((dir / "bench.db").string(), coordinator::Store::Mode::kReadWrite,
+                                          coordinator::Store::Sync::kNormal);
+    if (!topo.ok() || !store.ok()) return state.SkipWithError("topology or store");
+    auto id = (*store)->create_experiment(*topo);
+    auto rows = id.ok() ? (*store)->grounds(*id) : Result<std::vector<coordinator::GroundRow>>(id.status());
+    if (!rows.ok()) return state.SkipWithError(rows.status().message().c_str());
+    const std::vector<coordinator::GroundInstance> instances = coordinator::expand_instances(*topo);
+    std::vector<coordinator::Ground> grounds;
+    for (std::size_t i = 0; i < instances.size(); ++i) {
+      auto g = coordinator::Ground::create(coordinator::instance_spec(*topo, instances[i]));
+      if (!g.ok()) return state.SkipWithError(g.status().message().c_str());
+      if (!(*store)->start_ground({(*rows)[i].id, &g->state(), std::nullopt}).is_ok()) {
+        return state.SkipWithError("start_ground");
+      }
+      grounds.push_back(std::move(g).value());
+    }
+    std::vector<coordinator::StepRecord> records;
+    std::vector<std::int64_t> steps(grounds.size(), 0);
+    for (bool running = true; running;) {
+      running = false;
+      for (std::size_t i = 0; i < grounds.size(); ++i) {
+        coordinator::Ground& g = grounds[i];
+        if (g.finished()) continue;
+        running = true;
+        coordinator::RoundPlan plan = g.plan();
+        std::vector<proto::EvalResult> results;
+        results.reserve(plan.batch.items.size());
+        for (const coordinator::EvalItem& item : plan.batch.items) {
+          results.push_back(worker::stand_in_result(item.genome, item.env_seed));
+        }
+        auto outcome = g.apply(plan, results);
+        if (!outcome.ok()) return state.SkipWithError("apply failed");
+        auto record = coordinator::step_record((*rows)[i].id, ++steps[i], g, std::move(plan), std::move(results),
+                                               std::move(outcome).value());
+        if (!record.ok()) return state.SkipWithError(record.status().message().c_str());
+        record->finished = g.finished();
+        records.push_back(std::move(record).value());
+      }
+    }
+    double evaluations = 0.0;
+    for (const coordinator::StepRecord& r : records) evaluations += static_cast<double>(r.results.size());
+    state.ResumeTiming();
+    for (std::size_t i = 0; i < records.size(); i += group) {
+      const std::size_t n = std::min(group, records.size() - i);
+      const Status s = (*store)->commit_steps(std::span<const coordinator::StepRecord>(records).subspan(i, n));
+      if (!s.is_ok()) return state.SkipWithError(s.message().c_str());
+    }
+    state.PauseTiming();
+    state.counters["evaluations"] = evaluations;
+    state.counters["evaluations_per_s"] = benchmark::Counter(evaluations, benchmark::Counter::kIsRate);
+    store->reset();
+    std::filesystem::remove_all(dir);
+    state.ResumeTiming();
+  }
+}
+// Arg: steps per transaction.
+BENCHMARK(BM_StoreCommit)->Arg(1)->Arg(4)->Iterations(1)->Unit(benchmark::kSecond);
 
 void BM_SchedulerCapacity(benchmark::State& state) {
   const auto batch_creatures = static_cast<std::size_t>(state.range(0));

@@ -7,8 +7,15 @@ namespace mg::coordinator::sqlite {
 Stmt::~Stmt() { sqlite3_finalize(stmt_); }
 
 void Stmt::note(int rc) {
+  bound_ = true;
   if (rc != SQLITE_OK && bind_error_ == SQLITE_OK) bind_error_ = rc;
 }
+
+namespace {
+// A zero-length blob is still a blob, not NULL.
+constexpr std::uint8_t kEmptyBlob = 0;
+const void* blob_data(std::span<const std::uint8_t> v) { return v.empty() ? &kEmptyBlob : v.data(); }
+}  // namespace
 
 Stmt& Stmt::bind(int i, std::int64_t v) {
   note(sqlite3_bind_int64(stmt_, i, v));
@@ -26,9 +33,17 @@ Stmt& Stmt::bind(int i, std::string_view v) {
 }
 
 Stmt& Stmt::bind(int i, std::span<const std::uint8_t> v) {
-  // A zero-length blob is still a blob, not NULL.
-  static constexpr std::uint8_t kEmpty = 0;
-  note(sqlite3_bind_blob64(stmt_, i, v.empty() ? &kEmpty : v.data(), v.size(), SQLITE_TRANSIENT));
+  note(sqlite3_bind_blob64(stmt_, i, blob_data(v), v.size(), SQLITE_TRANSIENT));
+  return *this;
+}
+
+Stmt& Stmt::bind_static(int i, std::string_view v) {
+  note(sqlite3_bind_text64(stmt_, i, v.data(), v.size(), SQLITE_STATIC, SQLITE_UTF8));
+  return *this;
+}
+
+Stmt& Stmt::bind_static(int i, std::span<const std::uint8_t> v) {
+  note(sqlite3_bind_blob64(stmt_, i, blob_data(v), v.size(), SQLITE_STATIC));
   return *this;
 }
 
@@ -60,7 +75,8 @@ Status Stmt::run() {
 
 void Stmt::reset() {
   sqlite3_reset(stmt_);
-  sqlite3_clear_bindings(stmt_);
+  if (bound_) sqlite3_clear_bindings(stmt_);
+  bound_ = false;
   bind_error_ = SQLITE_OK;
 }
 

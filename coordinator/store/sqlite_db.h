@@ -37,12 +37,19 @@ class Stmt {
   Stmt& bind(int i, const char* v) { return bind(i, std::string_view(v)); }
   Stmt& bind(int i, std::span<const std::uint8_t> v);
   Stmt& bind_null(int i);
+  // Binds text or bytes without copying them (SQLITE_STATIC): for the row
+  // writes of a step, whose data outlives the statement's run.
+  // REQUIRES: `v` stays valid and unchanged until the next reset() (run()
+  // resets).
+  Stmt& bind_static(int i, std::string_view v);
+  Stmt& bind_static(int i, std::span<const std::uint8_t> v);
 
   // One step: true when a row is ready, false when done.
   Result<bool> step();
   // Steps to completion (for statements returning no rows), then resets.
   Status run();
-  // Resets and clears the bindings, ready for the next use.
+  // Resets and clears the bindings, ready for the next use (a statement
+  // with nothing bound since its last reset is only reset).
   void reset();
 
   bool is_null(int col) const;
@@ -60,6 +67,7 @@ class Stmt {
   sqlite3_stmt* stmt_;
   std::string sql_;
   int bind_error_ = SQLITE_OK;
+  bool bound_ = false;  // a parameter was bound since the last reset()
 };
 
 class Db {

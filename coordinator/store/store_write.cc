@@ -1,5 +1,6 @@
 // Store: the writes, each one transaction.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <string_view>
@@ -18,21 +19,23 @@ std::string with_now(std::string_view sql_before, std::string_view sql_after) {
   return std::string(sql_before) + std::string(kNow) + std::string(sql_after);
 }
 
-// Digest128::hex() into a caller's buffer: one evaluation row each, so no
-// heap string per row.
-std::string_view hex_into(const Digest128& d, char (&out)[32]) {
+// Digest128::hex() into a caller's buffer: no heap string per row.
+using HexDigest = std::array<char, 32>;
+std::string_view hex_into(const Digest128& d, HexDigest& out) {
   constexpr char kDigits[] = "0123456789abcdef";
   for (int i = 0; i < 16; ++i) {
-    out[i] = kDigits[(d.high >> (60 - 4 * i)) & 0xF];
-    out[16 + i] = kDigits[(d.low >> (60 - 4 * i)) & 0xF];
+    out[static_cast<std::size_t>(i)] = kDigits[(d.high >> (60 - 4 * i)) & 0xF];
+    out[static_cast<std::size_t>(16 + i)] = kDigits[(d.low >> (60 - 4 * i)) & 0xF];
   }
-  return {out, sizeof out};
+  return {out.data(), out.size()};
 }
 
 // Inserts `count` rows with multi-row INSERT statements of up to
 // kRowsPerInsert rows each (far fewer statement executions than one per
 // row). `head` is "INSERT INTO table (columns...)"; bind(stmt, p, row)
-// binds the row's `columns` values from parameter p on.
+// binds the row's `columns` values from parameter p on. Text and bytes
+// that live as long as the call may be bound with bind_static: each
+// statement runs before insert_rows returns.
 constexpr std::size_t kRowsPerInsert = 32;
 
 template <typename Bind>
@@ -167,10 +170,10 @@ Status Store::insert_individuals(std::int64_t ground_id, std::span<const NewIndi
       "born_step, slot)",
       9, individuals.size(), [&](sqlite::Stmt& s, int p, std::size_t i) -> Status {
         const NewIndividual& ind = individuals[i];
-        s.bind(p, ground_id).bind(p + 1, ind.id).bind(p + 2, std::span<const std::uint8_t>(ind.genome));
+        s.bind(p, ground_id).bind(p + 1, ind.id).bind_static(p + 2, std::span<const std::uint8_t>(ind.genome));
         if (ind.lineage.parent_a != 0) s.bind(p + 3, ind.lineage.parent_a); else s.bind_null(p + 3);
         if (ind.lineage.parent_b != 0) s.bind(p + 4, ind.lineage.parent_b); else s.bind_null(p + 4);
-        s.bind(p + 5, operator_name(ind.lineage.op));
+        s.bind_static(p + 5, operator_name(ind.lineage.op));
         if (ind.lineage.birth_tournament >= 0) s.bind(p + 6, ind.lineage.birth_tournament); else s.bind_null(p + 6);
         s.bind(p + 7, step).bind(p + 8, ind.slot);
         return Status::ok();
@@ -281,6 +284,7 @@ Status Store::write_step(const StepRecord& r, bool with_state) {
     }
     if (item != item_tournament.size()) return Status::internal("commit_step: tournaments do not cover the plan");
   }
+  std::vector<HexDigest> sim_digests(r.results.size());
   MG_RETURN_IF_ERROR(insert_rows(
       *db_,
       "INSERT INTO evaluations (ground_id, step, item, individual, tournament, rank, env_seed, valid, fitness, "
@@ -303,9 +307,8 @@ Status Store::write_step(const StepRecord& r, bool with_state) {
           es.bind_null(p + 4).bind_null(p + 5);
         }
         es.bind(p + 6, plan.batch.items[item].env_seed).bind(p + 7, valid).bind(p + 8, valid ? res.fitness : 0.0);
-        es.bind(p + 9, proto::failure_name(res.failure)).bind(p + 10, res.detail).bind(p + 11, res.steps);
-        char digest[32];
-        es.bind(p + 12, hex_into(res.state_digest, digest));
+        es.bind_static(p + 9, proto::failure_name(res.failure)).bind_static(p + 10, res.detail).bind(p + 11, res.steps);
+        es.bind_static(p + 12, hex_into(res.state_digest, sim_digests[item]));
         return Status::ok();
       }));
   // The ground's best valid evaluation ever (ground_best): this step's
@@ -337,7 +340,7 @@ Status Store::write_step(const StepRecord& r, bool with_state) {
         const TournamentRecord& rec = tours[i];
         ts.bind(p, r.ground_id).bind(p + 1, rec.index).bind(p + 2, rec.round).bind(p + 3, rec.env_seed);
         ts.bind(p + 4, rec.ranked.front().id).bind(p + 5, rec.loser).bind(p + 6, rec.offspring);
-        ts.bind(p + 7, operator_name(rec.op)).bind(p + 8, rec.fell_back);
+        ts.bind_static(p + 7, operator_name(rec.op)).bind(p + 8, rec.fell_back);
         return Status::ok();
       }));
   // tournament_stats: the census's (at 0 tournaments) when it ends, then
