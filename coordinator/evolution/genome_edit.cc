@@ -21,13 +21,16 @@ std::uint16_t to_u16(std::size_t i) { return static_cast<std::uint16_t>(i); }
 // `fix` returns false is dropped. `owner` is the subnetwork selector.
 template <typename Fix>
 void for_each_link(Genome& genome, Fix fix) {
+  // In place: the links kept move down over the dropped ones, in order.
   auto apply = [&](Subnetwork& net, int owner) {
-    std::vector<NeuralLink> kept;
-    kept.reserve(net.links.size());
-    for (NeuralLink& l : net.links) {
-      if (fix(owner, l)) kept.push_back(l);
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < net.links.size(); ++i) {
+      if (fix(owner, net.links[i])) {
+        if (kept != i) net.links[kept] = net.links[i];
+        ++kept;
+      }
     }
-    net.links = std::move(kept);
+    net.links.resize(kept);
   };
   for (std::size_t i = 0; i < genome.nodes.size(); ++i) {
     apply(genome.nodes[i].brain, static_cast<int>(i));
