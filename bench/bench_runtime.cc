@@ -604,7 +604,7 @@ void BM_StoreCommit(benchmark::State& state) {
     for (std::size_t i = 0; i < instances.size(); ++i) {
       auto g = coordinator::Ground::create(coordinator::instance_spec(*topo, instances[i]));
       if (!g.ok()) return state.SkipWithError(g.status().message().c_str());
-      if (!(*store)->start_ground({(*rows)[i].id, &g->state(), std::nullopt}).is_ok()) {
+      if (!(*store)->start_ground({(*rows)[i].id, &g->state(), std::nullopt, g->encoded_population()}).is_ok()) {
         return state.SkipWithError("start_ground");
       }
       grounds.push_back(std::move(g).value());

@@ -147,6 +147,8 @@ class Ground {
   // encode_genome() of the genome in `slot` (kept up to date with births).
   // REQUIRES: 0 <= slot < population.
   std::span<const std::uint8_t> encoded_genome(int slot) const { return encoded_[static_cast<std::size_t>(slot)]; }
+  // Every slot's encode_genome(), by slot.
+  std::span<const std::vector<std::uint8_t>> encoded_population() const { return encoded_; }
 
   // The evaluations of the next step. REQUIRES: !finished().
   RoundPlan plan() const;

@@ -1,8 +1,11 @@
 #include "coordinator/experiment/runner.h"
 
 #include <algorithm>
+#include <atomic>
 #include <limits>
 #include <sstream>
+#include <system_error>
+#include <thread>
 
 #include "coordinator/experiment/pools.h"
 
@@ -15,6 +18,30 @@ bool ended(GroundStage s) {
 
 Status corrupt(std::string_view table, std::int64_t row, const std::string& message) {
   return Status::corruption(std::string(table) + " row " + std::to_string(row) + ": " + message);
+}
+
+// Ground::create of each spec, on up to one thread per core.
+std::vector<Result<Ground>> create_grounds(const std::vector<GroundSpec>& specs) {
+  std::vector<std::optional<Result<Ground>>> made(specs.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i = next++; i < specs.size(); i = next++) made[i].emplace(Ground::create(specs[i]));
+  };
+  const std::size_t threads = std::min<std::size_t>(specs.size(), std::max(1U, std::thread::hardware_concurrency()));
+  std::vector<std::thread> helpers;
+  for (std::size_t t = 1; t < threads; ++t) {
+    try {
+      helpers.emplace_back(work);
+    } catch (const std::system_error&) {
+      break;  // no more threads: the ones running do the rest
+    }
+  }
+  work();
+  for (std::thread& t : helpers) t.join();
+  std::vector<Result<Ground>> out;
+  out.reserve(specs.size());
+  for (auto& m : made) out.push_back(std::move(*m));
+  return out;
 }
 
 }  // namespace
@@ -147,59 +174,97 @@ Status Runner::resume_ground(Experiment& e, Active& g) {
   return Status::ok();
 }
 
-Status Runner::start_ground(Experiment& e, Active& g) {
-  const GroundDef& def = g.def(e.topology);
-  const GroundSpec spec = instance_spec(e.topology, g.inst);
+// A ground made and not yet stored (start_waiting).
+struct Runner::Made {
+  Active* active = nullptr;
+  Ground ground;
   std::optional<std::int64_t> seed_promotion;
-  std::string how = "tier 1, random genotypes";
-  Result<Ground> made = Status::internal("not made");
-  if (def.tier == 1) {
-    made = Ground::create(spec);
-  } else {
-    auto promotions = store_.promotions(e.row.id);
-    MG_RETURN_IF_ERROR(promotions);
-    std::vector<PoolFiller> fillers;
-    for (const Active& f : e.grounds) {
-      if (f.promotion_pool != g.source_pool) continue;
-      PoolFiller pf;
-      pf.ended = ended(f.row.status);
-      for (const PromotionRow& p : *promotions) {
-        if (p.ground_id == f.row.id && p.pool_id == *g.source_pool) pf.members.push_back(p);
-      }
-      fillers.push_back(std::move(pf));
+  std::string how;  // kGroundStarted's message
+};
+
+Result<std::optional<Runner::Made>> Runner::make_tier2(Experiment& e, Active& g) {
+  const GroundDef& def = g.def(e.topology);
+  auto promotions = store_.promotions(e.row.id);
+  MG_RETURN_IF_ERROR(promotions);
+  std::vector<PoolFiller> fillers;
+  for (const Active& f : e.grounds) {
+    if (f.promotion_pool != g.source_pool) continue;
+    PoolFiller pf;
+    pf.ended = ended(f.row.status);
+    for (const PromotionRow& p : *promotions) {
+      if (p.ground_id == f.row.id && p.pool_id == *g.source_pool) pf.members.push_back(p);
     }
-    const PoolReadiness ready = pool_readiness(*e.topology.find_pool(def.source_pool), fillers);
-    if (!ready.ready) return Status::ok();
-    if (ready.members.empty()) {
-      return fail(e, g, "pool \"" + def.source_pool + "\" is empty: the grounds filling it promoted nobody");
-    }
-    const PromotionRow& member = ready.members[choose_seed_member(g.inst.seed, ready.members.size())];
-    auto seed = store_.genome(member.ground_id, member.individual);
-    MG_RETURN_IF_ERROR(seed);
-    std::string source_label;
-    for (const Active& f : e.grounds) {
-      if (f.row.id == member.ground_id) source_label = f.inst.label;
-    }
-    // The user-facing id, as status and the summary print it.
-    how = "tier 2, seed #" + std::to_string(member.individual_id) + " of " + source_label + " (rank " +
-          std::to_string(member.rank) + ") from pool " + def.source_pool;
-    made = Ground::create_from_seed(spec, *seed);
-    seed_promotion = member.id;
+    fillers.push_back(std::move(pf));
   }
-  if (!made.ok()) return fail(e, g, made.status().message());
-  MG_RETURN_IF_ERROR(store_.start_ground({g.row.id, &made->state(), seed_promotion}));
-  g.row.status = GroundStage::kRunning;
-  g.row.seed_promotion = seed_promotion;
-  g.ground.emplace(std::move(made).value());
-  emit(e, &g, RunnerEvent::Kind::kGroundStarted, how);
-  return Status::ok();
+  const PoolReadiness ready = pool_readiness(*e.topology.find_pool(def.source_pool), fillers);
+  if (!ready.ready) return std::optional<Made>();
+  if (ready.members.empty()) {
+    MG_RETURN_IF_ERROR(fail(e, g, "pool \"" + def.source_pool + "\" is empty: the grounds filling it promoted nobody"));
+    return std::optional<Made>();
+  }
+  const PromotionRow& member = ready.members[choose_seed_member(g.inst.seed, ready.members.size())];
+  auto seed = store_.genome(member.ground_id, member.individual);
+  MG_RETURN_IF_ERROR(seed);
+  std::string source_label;
+  for (const Active& f : e.grounds) {
+    if (f.row.id == member.ground_id) source_label = f.inst.label;
+  }
+  auto made = Ground::create_from_seed(instance_spec(e.topology, g.inst), *seed);
+  if (!made.ok()) {
+    MG_RETURN_IF_ERROR(fail(e, g, made.status().message()));
+    return std::optional<Made>();
+  }
+  // The user-facing id, as status and the summary print it.
+  std::string how = "tier 2, seed #" + std::to_string(member.individual_id) + " of " + source_label + " (rank " +
+                    std::to_string(member.rank) + ") from pool " + def.source_pool;
+  return std::optional<Made>(Made{&g, std::move(made).value(), member.id, std::move(how)});
 }
 
 Status Runner::start_waiting(Experiment& e) {
   e.dirty = false;
+  // Tier-1 grounds depend on their spec alone: they are made together, on
+  // the machine's cores (each the same as when made alone).
+  std::vector<Active*> tier1;
+  std::vector<GroundSpec> specs;
+  for (Active& g : e.grounds) {
+    if (g.row.status == GroundStage::kWaiting && g.def(e.topology).tier == 1) {
+      tier1.push_back(&g);
+      specs.push_back(instance_spec(e.topology, g.inst));
+    }
+  }
+  std::vector<Result<Ground>> tier1_made = create_grounds(specs);
+  std::vector<Made> made;
   for (Active& g : e.grounds) {
     if (!e.running()) break;
-    if (g.row.status == GroundStage::kWaiting) MG_RETURN_IF_ERROR(start_ground(e, g));
+    if (g.row.status != GroundStage::kWaiting) continue;
+    if (g.def(e.topology).tier == 1) {
+      const auto at = static_cast<std::size_t>(std::find(tier1.begin(), tier1.end(), &g) - tier1.begin());
+      Result<Ground>& r = tier1_made[at];
+      if (!r.ok()) {
+        MG_RETURN_IF_ERROR(fail(e, g, r.status().message()));
+        continue;
+      }
+      made.push_back(Made{&g, std::move(r).value(), std::nullopt, "tier 1, random genotypes"});
+    } else {
+      auto m = make_tier2(e, g);
+      MG_RETURN_IF_ERROR(m);
+      if (*m) made.push_back(std::move(**m));
+    }
+  }
+  if (made.empty()) return Status::ok();
+  // One transaction for all of them.
+  std::vector<GroundStart> starts;
+  starts.reserve(made.size());
+  for (const Made& m : made) {
+    starts.push_back({m.active->row.id, &m.ground.state(), m.seed_promotion, m.ground.encoded_population()});
+  }
+  MG_RETURN_IF_ERROR(store_.start_grounds(starts));
+  for (Made& m : made) {
+    Active& g = *m.active;
+    g.row.status = GroundStage::kRunning;
+    g.row.seed_promotion = m.seed_promotion;
+    g.ground.emplace(std::move(m.ground));
+    emit(e, &g, RunnerEvent::Kind::kGroundStarted, m.how);
   }
   return Status::ok();
 }

@@ -134,9 +134,14 @@ class Runner {
   struct Active;
   struct Experiment;
   struct Pending;  // a step pushed to the writer, not yet settled
+  struct Made;     // a ground made, not yet stored
 
+  // Starts the experiment's waiting grounds that can start (Tier 2: when
+  // their source pool is ready), all in one transaction.
   Status start_waiting(Experiment& e);
-  Status start_ground(Experiment& e, Active& g);
+  // A Tier-2 ground made from its pool's seed; none when the pool is not
+  // ready, or when the ground failed (then marked so).
+  Result<std::optional<Made>> make_tier2(Experiment& e, Active& g);
   Status resume_ground(Experiment& e, Active& g);
   Status fill_backend();
   Status handle(BatchDone& done);

@@ -178,6 +178,9 @@ struct GroundStart {
   std::int64_t ground_id = 0;
   const GaState* state = nullptr;              // REQUIRES: non-null
   std::optional<std::int64_t> seed_promotion;  // Tier 2
+  // The population's genomes in the binary codec, by slot
+  // (Ground::encoded_population()); empty: encoded here from `state`.
+  std::span<const std::vector<std::uint8_t>> genomes;
 };
 
 struct NewPromotion {
@@ -291,6 +294,8 @@ class Store {
   // The experiment, its pools and its ground instances (all "waiting").
   Result<std::int64_t> create_experiment(const Topology& topology);
   Status start_ground(const GroundStart& start);
+  // Several grounds' starts in one transaction: all of them or none.
+  Status start_grounds(std::span<const GroundStart> starts);
   Status commit_step(const StepRecord& record);
   // Several steps, in order, in one transaction (group commit): all of
   // them or none.

@@ -199,27 +199,36 @@ Status Store::write_state(std::int64_t ground_id, std::int64_t step, const State
   return s.run();
 }
 
-Status Store::start_ground(const GroundStart& start) {
-  MG_ASSERT(start.state != nullptr, "start_ground without a state");
+Status Store::start_ground(const GroundStart& start) { return start_grounds({&start, 1}); }
+
+Status Store::start_grounds(std::span<const GroundStart> starts) {
   return transaction("start_ground", [&]() -> Status {
-    auto up = db_->prepare(with_now(
-        "UPDATE grounds SET status = 'running', seed_promotion_id = ?2, started_at = ",
-        " WHERE id = ?1 AND status = 'waiting'"));
-    MG_RETURN_IF_ERROR(up);
-    (*up)->bind(1, start.ground_id);
-    if (start.seed_promotion) (*up)->bind(2, *start.seed_promotion); else (*up)->bind_null(2);
-    MG_RETURN_IF_ERROR((*up)->run());
-    if (db_->changes() != 1) {
-      return Status::invalid_argument("ground " + std::to_string(start.ground_id) + " is not waiting");
+    for (const GroundStart& start : starts) {
+      MG_ASSERT(start.state != nullptr, "start_ground without a state");
+      const std::vector<Individual>& members = start.state->population;
+      MG_ASSERT(start.genomes.empty() || start.genomes.size() == members.size(),
+                "start_ground: one encoded genome per slot");
+      auto up = db_->prepare(with_now(
+          "UPDATE grounds SET status = 'running', seed_promotion_id = ?2, started_at = ",
+          " WHERE id = ?1 AND status = 'waiting'"));
+      MG_RETURN_IF_ERROR(up);
+      (*up)->bind(1, start.ground_id);
+      if (start.seed_promotion) (*up)->bind(2, *start.seed_promotion); else (*up)->bind_null(2);
+      MG_RETURN_IF_ERROR((*up)->run());
+      if (db_->changes() != 1) {
+        return Status::invalid_argument("ground " + std::to_string(start.ground_id) + " is not waiting");
+      }
+      std::vector<NewIndividual> population;
+      population.reserve(members.size());
+      for (std::size_t slot = 0; slot < members.size(); ++slot) {
+        const Individual& ind = members[slot];
+        population.push_back({ind.id, static_cast<int>(slot), ind.lineage,
+                              start.genomes.empty() ? proto::encode_genome(ind.genome) : start.genomes[slot]});
+      }
+      MG_RETURN_IF_ERROR(insert_individuals(start.ground_id, population, 0));
+      MG_RETURN_IF_ERROR(write_state(start.ground_id, 0, state_row(*start.state, false)));
     }
-    std::vector<NewIndividual> population;
-    population.reserve(start.state->population.size());
-    for (std::size_t slot = 0; slot < start.state->population.size(); ++slot) {
-      const Individual& ind = start.state->population[slot];
-      population.push_back({ind.id, static_cast<int>(slot), ind.lineage, proto::encode_genome(ind.genome)});
-    }
-    MG_RETURN_IF_ERROR(insert_individuals(start.ground_id, population, 0));
-    return write_state(start.ground_id, 0, state_row(*start.state, false));
+    return Status::ok();
   });
 }
 

@@ -57,7 +57,7 @@ struct Rig {
     auto g = Ground::create(instance_spec(*topo, expand_instances(*topo).front()));
     EXPECT_TRUE(g.ok());
     ground.emplace(std::move(g).value());
-    EXPECT_TRUE(store->start_ground({ground_id, &ground->state(), std::nullopt}).is_ok());
+    EXPECT_TRUE(store->start_ground({ground_id, &ground->state(), std::nullopt, ground->encoded_population()}).is_ok());
   }
 
   StepRecord next() {

@@ -13,6 +13,7 @@
 #include "coordinator/evolution/ground.h"
 #include "coordinator/store/store.h"
 #include "coordinator/topology/topology.h"
+#include "proto/genome/binary_codec.h"
 #include "tests/unit/coordinator/store/temp_dir.h"
 #include "tests/unit/coordinator/test_util.h"
 
@@ -82,7 +83,7 @@ struct Fixture {
     auto g = Ground::create(instance_spec(topo, inst));
     ASSERT_TRUE(g.ok());
     ground.emplace(std::move(g).value());
-    ASSERT_TRUE(store->start_ground({ground_id, &ground->state(), std::nullopt}).is_ok());
+    ASSERT_TRUE(store->start_ground({ground_id, &ground->state(), std::nullopt, {}}).is_ok());
     for (int i = 0; i < steps; ++i) ASSERT_TRUE(step(i + 1, "w1").is_ok());
   }
 
@@ -449,7 +450,65 @@ TEST(Store, FinishingCommitsPromotionsWithTheLastStep) {
   ASSERT_TRUE(ref.ok());
   EXPECT_EQ(promotions->front().individual_id, ref->id);
   // A finished ground takes no more steps.
-  EXPECT_FALSE(f.store->start_ground({f.ground_id, &f.ground->state(), std::nullopt}).is_ok());
+  EXPECT_FALSE(f.store->start_ground({f.ground_id, &f.ground->state(), std::nullopt, f.ground->encoded_population()}).is_ok());
+}
+
+// Several grounds start in one transaction, all or none; the genomes the
+// ground has already encoded are stored as encoding them here would.
+TEST(Store, StartGroundsTogetherAllOrNone) {
+  testing::TempDir dir;
+  const std::string path = dir.file("s.db");
+  auto store = open_rw(path);
+  std::string text = kTopology;
+  text.replace(text.find("population = 9"), 14, "population = 9\nreplicas = 3");
+  auto topo = parse_topology(text, "store.toml");
+  ASSERT_TRUE(topo.ok()) << topo.status().message();
+  auto id = store->create_experiment(*topo);
+  ASSERT_TRUE(id.ok());
+  auto rows = store->grounds(*id);
+  ASSERT_TRUE(rows.ok());
+  ASSERT_EQ(rows->size(), 3u);
+  std::vector<Ground> grounds;
+  for (const GroundInstance& inst : expand_instances(*topo)) {
+    auto g = Ground::create(instance_spec(*topo, inst));
+    ASSERT_TRUE(g.ok());
+    grounds.push_back(std::move(g).value());
+  }
+  // Ground 0 started alone first: starting 1 and 0 together fails, and 1 stays waiting.
+  ASSERT_TRUE(store->start_ground({(*rows)[0].id, &grounds[0].state(), std::nullopt, {}}).is_ok());
+  const std::vector<GroundStart> clash = {
+      {(*rows)[1].id, &grounds[1].state(), std::nullopt, grounds[1].encoded_population()},
+      {(*rows)[0].id, &grounds[0].state(), std::nullopt, grounds[0].encoded_population()}};
+  EXPECT_FALSE(store->start_grounds(clash).is_ok());
+  auto after = store->grounds(*id);
+  ASSERT_TRUE(after.ok());
+  EXPECT_EQ((*after)[1].status, GroundStage::kWaiting);
+  EXPECT_EQ(sql_value(path, "SELECT count(*) FROM individuals WHERE ground_id = " + std::to_string((*rows)[1].id)), "0");
+  // 1 and 2 together.
+  const std::vector<GroundStart> both = {
+      {(*rows)[1].id, &grounds[1].state(), std::nullopt, grounds[1].encoded_population()},
+      {(*rows)[2].id, &grounds[2].state(), std::nullopt, grounds[2].encoded_population()}};
+  ASSERT_TRUE(store->start_grounds(both).is_ok());
+  after = store->grounds(*id);
+  ASSERT_TRUE(after.ok());
+  for (const GroundRow& r : *after) EXPECT_EQ(r.status, GroundStage::kRunning);
+  for (std::size_t g = 0; g < 3; ++g) {
+    for (int slot = 0; slot < 9; ++slot) {
+      const Individual& ind = grounds[g].state().population[static_cast<std::size_t>(slot)];
+      auto stored = store->genome((*rows)[g].id, ind.id);
+      ASSERT_TRUE(stored.ok()) << stored.status().message();
+      EXPECT_EQ(*stored, ind.genome) << "ground " << g << " slot " << slot;
+      std::string hex;
+      for (std::uint8_t b : proto::encode_genome(ind.genome)) {
+        constexpr char kDigits[] = "0123456789ABCDEF";
+        hex += kDigits[b >> 4];
+        hex += kDigits[b & 0xF];
+      }
+      EXPECT_EQ(sql_value(path, "SELECT hex(genome) FROM individuals WHERE ground_id = " +
+                                    std::to_string((*rows)[g].id) + " AND individual = " + std::to_string(ind.id)),
+                hex);
+    }
+  }
 }
 
 // The max of a column by plain SQL, to check the store's reads against.
