@@ -11,6 +11,11 @@ option(MG_ENABLE_ASSERTS "Enable MG_ASSERT programmer-error checks" ON)
 option(MG_BUILD_TESTS "Build the test suite" ON)
 option(MG_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(MG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The allocator of the executables (docs/performance.md, "Allocator"):
+# jemalloc (Debian libjemalloc-dev), or the C library's. Sanitizer builds
+# always use the C library's, whose malloc the sanitizers replace.
+set(MG_MALLOC "jemalloc" CACHE STRING "Allocator linked into the executables: jemalloc or system")
+set_property(CACHE MG_MALLOC PROPERTY STRINGS jemalloc system)
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(MgHelpers)
@@ -35,6 +40,22 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 find_package(CycloneDDS REQUIRED)
+
+add_library(mg_malloc INTERFACE)
+if(MG_SANITIZE OR "${CMAKE_CXX_FLAGS}" MATCHES "-fsanitize")
+  set(MG_MALLOC_USED system)
+else()
+  set(MG_MALLOC_USED ${MG_MALLOC})
+endif()
+if(MG_MALLOC_USED STREQUAL "jemalloc")
+  pkg_check_modules(JEMALLOC REQUIRED IMPORTED_TARGET jemalloc)
+  # --no-as-needed: nothing names a jemalloc symbol, it replaces malloc.
+  target_link_libraries(mg_malloc INTERFACE "-Wl,--push-state,--no-as-needed" PkgConfig::JEMALLOC "-Wl,--pop-state")
+  target_compile_definitions(mg_malloc INTERFACE MG_MALLOC_JEMALLOC=1)
+elseif(NOT MG_MALLOC_USED STREQUAL "system")
+  message(FATAL_ERROR "MG_MALLOC must be jemalloc or system, not ${MG_MALLOC}")
+endif()
+message(STATUS "morphogrid allocator: ${MG_MALLOC_USED}")
 
 add_subdirectory(proto)
 add_subdirectory(proto/idl)

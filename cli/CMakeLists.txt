@@ -10,5 +10,5 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 target_link_libraries(mg_cli PUBLIC PkgConfig::CAIRO)
 
 add_executable(morphogrid main.cc)
-target_link_libraries(morphogrid PRIVATE mg_cli)
+target_link_libraries(morphogrid PRIVATE mg_cli mg_malloc)
 mg_target_warnings(morphogrid)

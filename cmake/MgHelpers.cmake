@@ -36,7 +36,8 @@ endfunction()
 function(mg_add_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main GTest::gmock)
+  # The tests run on the executables' allocator (mg_malloc).
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main GTest::gmock mg_malloc)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   mg_target_warnings(${name})
   target_compile_definitions(${name} PRIVATE

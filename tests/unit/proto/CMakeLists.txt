@@ -1,4 +1,5 @@
 # proto unit tests (the unroll/ subfolder registers its own).
+mg_add_test(allocator_test SOURCES allocator_test.cc DEPS mg_proto ${CMAKE_DL_LIBS} LABELS unit)
 mg_add_test(proto_rng_test SOURCES rng_test.cc DEPS mg_proto LABELS unit)
 mg_add_test(proto_digest_test SOURCES digest_test.cc DEPS mg_proto LABELS unit)
 mg_add_test(genome_validate_test SOURCES genome_validate_test.cc DEPS mg_proto LABELS unit)
