@@ -11,7 +11,7 @@ option(MG_ENABLE_ASSERTS "Enable MG_ASSERT programmer-error checks" ON)
 option(MG_BUILD_TESTS "Build the test suite" ON)
 option(MG_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(MG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-# The allocator of the executables (docs/performance.md, "Allocator"):
+# The allocator of the executables (docs/performance.md, "Allocator, row binds and ground starts"):
 # jemalloc (Debian libjemalloc-dev), or the C library's. Sanitizer builds
 # always use the C library's, whose malloc the sanitizers replace.
 set(MG_MALLOC "jemalloc" CACHE STRING "Allocator linked into the executables: jemalloc or system")

@@ -9,7 +9,7 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools  # DDS transport (C API, idlc)
   libeigen3-dev              # small vector algebra in the worker
   libsqlite3-dev sqlite3     # the store
-  libjemalloc-dev            # the executables' allocator (docs/performance.md, "Allocator")
+  libjemalloc-dev            # the executables' allocator (docs/performance.md, "Allocator, row binds and ground starts")
   libgtest-dev libgmock-dev  # tests
   libbenchmark-dev           # bench/
   libcli11-dev               # command line

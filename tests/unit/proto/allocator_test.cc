@@ -1,6 +1,7 @@
-// The executables' allocator (CMake MG_MALLOC, docs/performance.md,
-// "Allocator"): when it is jemalloc, jemalloc's malloc is the one every
-// allocation in the process goes to, not merely a library that is loaded.
+// The executables' allocator (CMake MG_MALLOC; docs/performance.md,
+// "Allocator, row binds and ground starts"): when it is jemalloc,
+// jemalloc's malloc is the one every allocation in the process goes to,
+// not merely a library that is loaded.
 #include <dlfcn.h>
 
 #include <cstddef>
