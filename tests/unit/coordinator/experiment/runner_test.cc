@@ -205,6 +205,41 @@ TEST(Runner, RunsATwoTierTopologyToTheEnd) {
   EXPECT_NE(run_alone(text("a", 6)), run_alone(text()));
 }
 
+// The Tier-1 grounds are made together, on several threads: each stored
+// initial population is the one Ground::create makes alone, on this thread.
+TEST(Runner, GroundsMadeTogetherStoreThePopulationsMadeAlone) {
+  Env env;
+  Runner runner(*env.store, env.backend, env.options());
+  const Topology t = topo(text());
+  auto id = runner.submit(t);
+  ASSERT_TRUE(id.ok()) << id.status().message();
+  ASSERT_TRUE(runner.run().is_ok());
+  auto grounds = env.store->grounds(*id);
+  ASSERT_TRUE(grounds.ok());
+  const std::vector<GroundInstance> instances = expand_instances(t);
+  int checked = 0;
+  for (std::size_t i = 0; i < instances.size(); ++i) {
+    if (t.grounds[static_cast<std::size_t>(instances[i].ground)].tier != 1) continue;
+    auto alone = Ground::create(instance_spec(t, instances[i]));
+    ASSERT_TRUE(alone.ok());
+    for (const Individual& ind : alone->state().population) {
+      const auto stored = env.query("SELECT hex(genome), born_step FROM individuals WHERE ground_id = " +
+                                    std::to_string((*grounds)[i].id) + " AND individual = " + std::to_string(ind.id));
+      ASSERT_EQ(stored.size(), 1u);
+      std::string hex;
+      for (std::uint8_t b : proto::encode_genome(ind.genome)) {
+        constexpr char kDigits[] = "0123456789ABCDEF";
+        hex += kDigits[b >> 4];
+        hex += kDigits[b & 0xF];
+      }
+      EXPECT_EQ(stored[0][0], hex) << instances[i].label << " individual " << ind.id;
+      EXPECT_EQ(stored[0][1], "0");
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 3 * 9);  // three walk replicas of nine
+}
+
 TEST(Runner, APoolHoldsExactlyTheTopKOfEachFinishedTier1Ground) {
   Env env;
   Runner runner(*env.store, env.backend, env.options());
