@@ -27,25 +27,20 @@ Stmt& Stmt::bind(int i, double v) {
   return *this;
 }
 
-Stmt& Stmt::bind(int i, std::string_view v) {
-  note(sqlite3_bind_text64(stmt_, i, v.data(), v.size(), SQLITE_TRANSIENT, SQLITE_UTF8));
+Stmt& Stmt::bind_text(int i, std::string_view v, sqlite3_destructor_type copy) {
+  note(sqlite3_bind_text64(stmt_, i, v.data(), v.size(), copy, SQLITE_UTF8));
   return *this;
 }
 
-Stmt& Stmt::bind(int i, std::span<const std::uint8_t> v) {
-  note(sqlite3_bind_blob64(stmt_, i, blob_data(v), v.size(), SQLITE_TRANSIENT));
+Stmt& Stmt::bind_blob(int i, std::span<const std::uint8_t> v, sqlite3_destructor_type copy) {
+  note(sqlite3_bind_blob64(stmt_, i, blob_data(v), v.size(), copy));
   return *this;
 }
 
-Stmt& Stmt::bind_static(int i, std::string_view v) {
-  note(sqlite3_bind_text64(stmt_, i, v.data(), v.size(), SQLITE_STATIC, SQLITE_UTF8));
-  return *this;
-}
-
-Stmt& Stmt::bind_static(int i, std::span<const std::uint8_t> v) {
-  note(sqlite3_bind_blob64(stmt_, i, blob_data(v), v.size(), SQLITE_STATIC));
-  return *this;
-}
+Stmt& Stmt::bind(int i, std::string_view v) { return bind_text(i, v, SQLITE_TRANSIENT); }
+Stmt& Stmt::bind(int i, std::span<const std::uint8_t> v) { return bind_blob(i, v, SQLITE_TRANSIENT); }
+Stmt& Stmt::bind_static(int i, std::string_view v) { return bind_text(i, v, SQLITE_STATIC); }
+Stmt& Stmt::bind_static(int i, std::span<const std::uint8_t> v) { return bind_blob(i, v, SQLITE_STATIC); }
 
 Stmt& Stmt::bind_null(int i) {
   note(sqlite3_bind_null(stmt_, i));

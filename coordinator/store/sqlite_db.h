@@ -63,6 +63,9 @@ class Stmt {
 
  private:
   void note(int rc);
+  // `copy`: SQLITE_TRANSIENT (SQLite copies the bytes) or SQLITE_STATIC.
+  Stmt& bind_text(int i, std::string_view v, sqlite3_destructor_type copy);
+  Stmt& bind_blob(int i, std::span<const std::uint8_t> v, sqlite3_destructor_type copy);
   sqlite3* db_;
   sqlite3_stmt* stmt_;
   std::string sql_;

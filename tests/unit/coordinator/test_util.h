@@ -18,6 +18,17 @@
 
 namespace mg::coordinator::testing {
 
+// encode_genome(g) in upper-case hex, as SQLite's hex() prints a blob.
+inline std::string encoded_hex(const proto::Genome& g) {
+  constexpr char kDigits[] = "0123456789ABCDEF";
+  std::string hex;
+  for (std::uint8_t b : proto::encode_genome(g)) {
+    hex += kDigits[b >> 4];
+    hex += kDigits[b & 0xF];
+  }
+  return hex;
+}
+
 // Validation plus the budgets re-checked here after unrolling, so a test
 // does not rest on validate_genome() alone. Empty string: all fine.
 inline std::string budget_problem(const proto::Genome& g, const proto::GenomeBudget& b) {

@@ -226,13 +226,7 @@ TEST(Runner, GroundsMadeTogetherStoreThePopulationsMadeAlone) {
       const auto stored = env.query("SELECT hex(genome), born_step FROM individuals WHERE ground_id = " +
                                     std::to_string((*grounds)[i].id) + " AND individual = " + std::to_string(ind.id));
       ASSERT_EQ(stored.size(), 1u);
-      std::string hex;
-      for (std::uint8_t b : proto::encode_genome(ind.genome)) {
-        constexpr char kDigits[] = "0123456789ABCDEF";
-        hex += kDigits[b >> 4];
-        hex += kDigits[b & 0xF];
-      }
-      EXPECT_EQ(stored[0][0], hex) << instances[i].label << " individual " << ind.id;
+      EXPECT_EQ(stored[0][0], testing::encoded_hex(ind.genome)) << instances[i].label << " individual " << ind.id;
       EXPECT_EQ(stored[0][1], "0");
       ++checked;
     }

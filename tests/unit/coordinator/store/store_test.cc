@@ -13,7 +13,6 @@
 #include "coordinator/evolution/ground.h"
 #include "coordinator/store/store.h"
 #include "coordinator/topology/topology.h"
-#include "proto/genome/binary_codec.h"
 #include "tests/unit/coordinator/store/temp_dir.h"
 #include "tests/unit/coordinator/test_util.h"
 
@@ -498,15 +497,9 @@ TEST(Store, StartGroundsTogetherAllOrNone) {
       auto stored = store->genome((*rows)[g].id, ind.id);
       ASSERT_TRUE(stored.ok()) << stored.status().message();
       EXPECT_EQ(*stored, ind.genome) << "ground " << g << " slot " << slot;
-      std::string hex;
-      for (std::uint8_t b : proto::encode_genome(ind.genome)) {
-        constexpr char kDigits[] = "0123456789ABCDEF";
-        hex += kDigits[b >> 4];
-        hex += kDigits[b & 0xF];
-      }
       EXPECT_EQ(sql_value(path, "SELECT hex(genome) FROM individuals WHERE ground_id = " +
                                     std::to_string((*rows)[g].id) + " AND individual = " + std::to_string(ind.id)),
-                hex);
+                testing::encoded_hex(ind.genome));
     }
   }
 }
