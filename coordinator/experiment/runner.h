@@ -47,7 +47,9 @@
 //
 // Thread rules: one thread drives a Runner and receives its events; it
 // owns neither the store nor the backend, and its writer thread uses the
-// store (whose methods are serialized) while it runs.
+// store (whose methods are serialized) while it runs. Tier-1 grounds that
+// start together are made on short-lived threads of their own (one per
+// core), which touch nothing but the ground each makes.
 #pragma once
 
 #include <chrono>
