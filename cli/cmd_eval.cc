@@ -1,5 +1,7 @@
-// `morphogrid eval GENOME.json --task walk|jump|light [--seed N] [--json]`:
-// evaluates one genome in this process and prints its result.
+// `morphogrid eval GENOME.json --task walk|jump|light [--seed N] [--json]
+// [--light-* ...]`: evaluates one genome in this process and prints its
+// result. The --light-* options are the keys of a topology's `light` table,
+// with the same ranges, so a light ground's evaluation can be repeated.
 #include <cstdint>
 #include <iostream>
 #include <memory>
@@ -23,10 +25,30 @@ struct EvalOptions {
   std::uint64_t seed = 0;
   double eval_seconds = 10.0;
   bool json = false;
+  proto::LightSpec light;  // --light-*: used by the light task only
 };
 
-nlohmann::json result_json(const proto::EvalResult& r, const EvalOptions& o) {
-  return nlohmann::json{
+// A --light-* value outside the range a topology's `light` table accepts
+// (topology_parse.cc read_light): the message names the option.
+std::string light_problem(const proto::LightSpec& l) {
+  auto outside = [](const char* option, double v, const char* range) {
+    return std::string(option) + ": must lie in " + range + ", got " + std::to_string(v);
+  };
+  if (!(l.start_distance_m > 0.0 && l.start_distance_m <= 1e4)) {
+    return outside("--light-start-distance", l.start_distance_m, "(0, 1e4]");
+  }
+  if (!(l.height_m >= 0.0 && l.height_m <= 1e3)) return outside("--light-height", l.height_m, "[0, 1e3]");
+  if (!(l.sensing_radius_m > 1.0 && l.sensing_radius_m <= 1e5)) {
+    return outside("--light-sensing-radius", l.sensing_radius_m, "(1, 1e5]");
+  }
+  if (!(l.relocation_period_s >= 0.0 && l.relocation_period_s <= 3600.0)) {
+    return outside("--light-relocation-period", l.relocation_period_s, "[0, 3600]");
+  }
+  return "";
+}
+
+nlohmann::json result_json(const proto::EvalResult& r, const EvalOptions& o, proto::TaskKind kind) {
+  nlohmann::json j{
       {"task", o.task},
       {"seed", o.seed},
       {"eval_seconds", o.eval_seconds},
@@ -39,6 +61,14 @@ nlohmann::json result_json(const proto::EvalResult& r, const EvalOptions& o) {
       {"bodies", r.bodies},
       {"state_digest", r.state_digest.hex()},
   };
+  if (kind == proto::TaskKind::kLight) {
+    j["light"] = {{"start_distance", o.light.start_distance_m},
+                  {"height", o.light.height_m},
+                  {"sensing_radius", o.light.sensing_radius_m},
+                  {"angles_beyond_radius", o.light.angles_beyond_radius},
+                  {"relocation_period", o.light.relocation_period_s}};
+  }
+  return j;
 }
 
 int run_eval(const EvalOptions& o) {
@@ -49,6 +79,10 @@ int run_eval(const EvalOptions& o) {
   }
   if (!(o.eval_seconds > 0.0 && o.eval_seconds <= 3600.0)) {
     print_error("eval", "--eval-seconds: must be in (0, 3600], got " + std::to_string(o.eval_seconds));
+    return kExitBadInput;
+  }
+  if (const std::string problem = light_problem(o.light); !problem.empty()) {
+    print_error("eval", problem);
     return kExitBadInput;
   }
   auto text = read_text_file(o.genome_path);
@@ -65,10 +99,11 @@ int run_eval(const EvalOptions& o) {
   proto::TaskSpec task;
   task.kind = *kind;
   task.eval_seconds = o.eval_seconds;
+  task.light = o.light;
   const proto::EvalResult r = worker::evaluate(*genome, task, proto::PhysicsSettings{}, o.seed);
 
   if (o.json) {
-    std::cout << result_json(r, o).dump() << "\n";
+    std::cout << result_json(r, o, *kind).dump() << "\n";
   } else {
     std::cout << "task " << o.task << ", seed " << o.seed << ": ";
     if (r.valid) {
@@ -93,6 +128,21 @@ void add_eval_command(CLI::App& app, CommandList& commands) {
   sub->add_option("--eval-seconds", opts->eval_seconds, "Measured simulated seconds after settling")
       ->capture_default_str();
   sub->add_flag("--json", opts->json, "Print one JSON object");
+  // The keys of a topology's `light` table (docs/topology.md), light task only.
+  sub->add_option("--light-start-distance", opts->light.start_distance_m,
+                  "Light: horizontal distance from the settled root at measurement start [m]")
+      ->capture_default_str();
+  sub->add_option("--light-height", opts->light.height_m, "Light: height above the ground [m]")
+      ->capture_default_str();
+  sub->add_option("--light-sensing-radius", opts->light.sensing_radius_m,
+                  "Light: sensing radius r of the vision inputs [m], > 1")
+      ->capture_default_str();
+  sub->add_option("--light-angles-beyond-radius", opts->light.angles_beyond_radius,
+                  "Light: whether sva/svd report the direction beyond r (true/false)")
+      ->capture_default_str();
+  sub->add_option("--light-relocation-period", opts->light.relocation_period_s,
+                  "Light: move the light to a new bearing every this many seconds (0: never)")
+      ->capture_default_str();
   commands.push_back({sub, [opts]() { return run_eval(*opts); }});
 }
 

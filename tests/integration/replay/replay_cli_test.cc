@@ -55,6 +55,37 @@ TEST(ExportCli, GenomeRoundTripsThroughEvalToTheStoredFitness) {
   EXPECT_EQ(std::count(compact.out.begin(), compact.out.end(), '\n'), 1);
 }
 
+// A light ground's creature needs the ground's light to score what it
+// scored: eval's --light-* options are that table's keys.
+TEST(ExportCli, LightGenomeRoundTripsThroughEvalWithTheGroundsLight) {
+  const BestIndividual best = best_of(replay_db().light_ground);
+  ASSERT_GT(best.id, 0);
+  const std::string dir = make_temp_dir();
+  const CommandResult ex =
+      run_cli("export --db " + replay_db().path + " --individual " + std::to_string(best.id));
+  ASSERT_EQ(ex.exit_status, 0) << ex.err;
+  write_file(dir + "/genome.json", ex.out);
+  std::ostringstream base;
+  base << "eval " << dir << "/genome.json --task light --eval-seconds " << kLightEvalSeconds << " --seed "
+       << best.seed << " --json";
+  // replay_db.cc: light = { start_distance = 3.0, sensing_radius = 10.0, relocation_period = 1.0 }
+  const CommandResult same = run_cli(
+      base.str() + " --light-start-distance 3 --light-sensing-radius 10 --light-relocation-period 1");
+  ASSERT_EQ(same.exit_status, 0) << same.err;
+  const nlohmann::json r = nlohmann::json::parse(same.out);
+  EXPECT_EQ(r["fitness"].get<double>(), best.fitness);  // bit for bit
+  EXPECT_EQ(r["light"]["start_distance"].get<double>(), 3.0);
+  EXPECT_EQ(r["light"]["relocation_period"].get<double>(), 1.0);
+  // The default light (10 m away, never moving) is another environment.
+  const CommandResult other = run_cli(base.str());
+  ASSERT_EQ(other.exit_status, 0) << other.err;
+  EXPECT_NE(nlohmann::json::parse(other.out)["fitness"].get<double>(), best.fitness);
+  // A value the topology would refuse exits 2 and names the option.
+  const CommandResult bad = run_cli(base.str() + " --light-sensing-radius 0.5");
+  EXPECT_EQ(bad.exit_status, 2);
+  EXPECT_NE(bad.err.find("--light-sensing-radius"), std::string::npos) << bad.err;
+}
+
 TEST(ReplayCli, WritesEveryFormat) {
   const BestIndividual best = best_of(replay_db().light_ground);
   const std::string dir = make_temp_dir();
