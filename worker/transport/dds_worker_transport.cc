@@ -9,10 +9,6 @@ namespace mg::worker {
 
 namespace dds = proto::dds;
 
-namespace {
-constexpr std::uint32_t kTakeChunk = 16;
-}  // namespace
-
 struct DdsWorkerTransport::Impl {
   dds::EventFd notify;
   dds::Entity participant;
@@ -78,24 +74,16 @@ int DdsWorkerTransport::notify_fd() const { return impl_->notify.fd(); }
 
 Status DdsWorkerTransport::take_batches(std::vector<IncomingBatch>& out) {
   impl_->notify.drain();
-  void* samples[kTakeChunk] = {};
-  dds_sample_info_t infos[kTakeChunk];
-  for (;;) {
-    const dds_return_t n = dds_take(impl_->batch_reader, samples, infos, kTakeChunk, kTakeChunk);
-    MG_RETURN_IF_ERROR(dds::check(n, "dds_take mg_batch"));
-    for (dds_return_t i = 0; i < n; ++i) {
-      if (!infos[i].valid_data) continue;
-      const auto& sample = *static_cast<const mg_idl_Batch*>(samples[i]);
-      auto batch = proto::wire::from_wire(sample);
-      if (batch.ok()) {
-        out.push_back({std::move(batch).value(), Status::ok()});
-      } else {
-        out.push_back({proto::wire::batch_header(sample), batch.status()});
-      }
-    }
-    if (n > 0) MG_RETURN_IF_ERROR(dds::check(dds_return_loan(impl_->batch_reader, samples, n), "dds_return_loan"));
-    if (n < static_cast<dds_return_t>(kTakeChunk)) return Status::ok();
-  }
+  return dds::take_all<mg_idl_Batch>(impl_->batch_reader, "dds_take mg_batch",
+                                     [&](const mg_idl_Batch& sample, const dds_sample_info_t& info) {
+                                       if (!info.valid_data) return;
+                                       auto batch = proto::wire::from_wire(sample);
+                                       if (batch.ok()) {
+                                         out.push_back({std::move(batch).value(), Status::ok()});
+                                       } else {
+                                         out.push_back({proto::wire::batch_header(sample), batch.status()});
+                                       }
+                                     });
 }
 
 Status DdsWorkerTransport::publish_status(const proto::WorkerStatus& status) {
