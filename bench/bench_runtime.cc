@@ -430,6 +430,17 @@ const std::string& capacity_topology() {
   return t;
 }
 
+// The ground instances of `topo`, made in instance order.
+Result<std::vector<coordinator::Ground>> make_grounds(const coordinator::Topology& topo) {
+  std::vector<coordinator::Ground> grounds;
+  for (const coordinator::GroundInstance& inst : coordinator::expand_instances(topo)) {
+    auto g = coordinator::Ground::create(coordinator::instance_spec(topo, inst));
+    MG_RETURN_IF_ERROR(g);
+    grounds.push_back(std::move(g).value());
+  }
+  return grounds;
+}
+
 void BM_CoordinatorCapacity(benchmark::State& state) {
   const auto batch_creatures = static_cast<std::size_t>(state.range(0));
   const auto sync = state.range(1) != 0 ? coordinator::Store::Sync::kFull : coordinator::Store::Sync::kNormal;
@@ -500,15 +511,9 @@ void BM_GaCapacity(benchmark::State& state) {
       return;
     }
     auto topo = coordinator::parse_topology(capacity_topology(), "capacity.toml");
-    std::vector<coordinator::Ground> grounds;
-    for (const coordinator::GroundInstance& inst : coordinator::expand_instances(*topo)) {
-      auto g = coordinator::Ground::create(coordinator::instance_spec(*topo, inst));
-      if (!g.ok()) {
-        state.SkipWithError(g.status().message().c_str());
-        return;
-      }
-      grounds.push_back(std::move(g).value());
-    }
+    auto made = make_grounds(*topo);
+    if (!made.ok()) return state.SkipWithError(made.status().message().c_str());
+    std::vector<coordinator::Ground>& grounds = *made;
     coordinator::RuntimeBackend backend(*rig.runtime);
     std::vector<coordinator::RoundPlan> plans(grounds.size());
     const auto t0 = Clock::now();
@@ -543,35 +548,47 @@ void BM_GaCapacity(benchmark::State& state) {
 }
 BENCHMARK(BM_GaCapacity)->Arg(150)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
 
+// Plans and applies every ground in turn, one step each, with stand-in
+// results (worker::stand_in_result) until all have finished, calling
+// on_step(i, plan, results, outcome) after each apply of ground i.
+template <typename OnStep>
+Status run_stand_in(std::vector<coordinator::Ground>& grounds, OnStep&& on_step) {
+  for (bool running = true; running;) {
+    running = false;
+    for (std::size_t i = 0; i < grounds.size(); ++i) {
+      coordinator::Ground& g = grounds[i];
+      if (g.finished()) continue;
+      running = true;
+      coordinator::RoundPlan plan = g.plan();
+      std::vector<proto::EvalResult> results;
+      results.reserve(plan.batch.items.size());
+      for (const coordinator::EvalItem& item : plan.batch.items) {
+        results.push_back(worker::stand_in_result(item.genome, item.env_seed));
+      }
+      auto outcome = g.apply(plan, results);
+      MG_RETURN_IF_ERROR(outcome);
+      MG_RETURN_IF_ERROR(on_step(i, plan, results, *outcome));
+    }
+  }
+  return Status::ok();
+}
+
 // The GA alone, in this process: the capacity topology's grounds planned
-// and applied with stand-in results (worker::stand_in_result) until they
-// finish; no DDS, no store. Deterministic, so its instruction count
-// (valgrind --tool=callgrind) compares builds.
+// and applied with stand-in results until they finish; no DDS, no store.
+// Deterministic, so its instruction count (valgrind --tool=callgrind)
+// compares builds.
 void BM_GroundSteps(benchmark::State& state) {
   for (auto _ : state) {
     auto topo = coordinator::parse_topology(capacity_topology(), "capacity.toml");
-    std::vector<coordinator::Ground> grounds;
-    for (const coordinator::GroundInstance& inst : coordinator::expand_instances(*topo)) {
-      auto g = coordinator::Ground::create(coordinator::instance_spec(*topo, inst));
-      if (!g.ok()) return state.SkipWithError(g.status().message().c_str());
-      grounds.push_back(std::move(g).value());
-    }
+    auto grounds = make_grounds(*topo);
+    if (!grounds.ok()) return state.SkipWithError(grounds.status().message().c_str());
     double evaluations = 0.0;
-    for (bool running = true; running;) {
-      running = false;
-      for (coordinator::Ground& g : grounds) {
-        if (g.finished()) continue;
-        running = true;
-        const coordinator::RoundPlan plan = g.plan();
-        std::vector<proto::EvalResult> results;
-        results.reserve(plan.batch.items.size());
-        for (const coordinator::EvalItem& item : plan.batch.items) {
-          results.push_back(worker::stand_in_result(item.genome, item.env_seed));
-        }
-        if (!g.apply(plan, results).ok()) return state.SkipWithError("apply failed");
-        evaluations += static_cast<double>(results.size());
-      }
-    }
+    const Status s = run_stand_in(*grounds, [&](std::size_t, coordinator::RoundPlan&,
+                                                std::vector<proto::EvalResult>& results, coordinator::StepOutcome&) {
+      evaluations += static_cast<double>(results.size());
+      return Status::ok();
+    });
+    if (!s.is_ok()) return state.SkipWithError(s.message().c_str());
     state.counters["evaluations"] = evaluations;
     state.counters["evaluations_per_s"] = benchmark::Counter(evaluations, benchmark::Counter::kIsRate);
   }
@@ -599,39 +616,27 @@ void BM_StoreCommit(benchmark::State& state) {
     auto id = (*store)->create_experiment(*topo);
     auto rows = id.ok() ? (*store)->grounds(*id) : Result<std::vector<coordinator::GroundRow>>(id.status());
     if (!rows.ok()) return state.SkipWithError(rows.status().message().c_str());
-    const std::vector<coordinator::GroundInstance> instances = coordinator::expand_instances(*topo);
-    std::vector<coordinator::Ground> grounds;
-    for (std::size_t i = 0; i < instances.size(); ++i) {
-      auto g = coordinator::Ground::create(coordinator::instance_spec(*topo, instances[i]));
-      if (!g.ok()) return state.SkipWithError(g.status().message().c_str());
-      if (!(*store)->start_ground({(*rows)[i].id, &g->state(), std::nullopt, g->encoded_population()}).is_ok()) {
+    auto made = make_grounds(*topo);
+    if (!made.ok()) return state.SkipWithError(made.status().message().c_str());
+    std::vector<coordinator::Ground>& grounds = *made;
+    for (std::size_t i = 0; i < grounds.size(); ++i) {
+      const coordinator::Ground& g = grounds[i];
+      if (!(*store)->start_ground({(*rows)[i].id, &g.state(), std::nullopt, g.encoded_population()}).is_ok()) {
         return state.SkipWithError("start_ground");
       }
-      grounds.push_back(std::move(g).value());
     }
     std::vector<coordinator::StepRecord> records;
     std::vector<std::int64_t> steps(grounds.size(), 0);
-    for (bool running = true; running;) {
-      running = false;
-      for (std::size_t i = 0; i < grounds.size(); ++i) {
-        coordinator::Ground& g = grounds[i];
-        if (g.finished()) continue;
-        running = true;
-        coordinator::RoundPlan plan = g.plan();
-        std::vector<proto::EvalResult> results;
-        results.reserve(plan.batch.items.size());
-        for (const coordinator::EvalItem& item : plan.batch.items) {
-          results.push_back(worker::stand_in_result(item.genome, item.env_seed));
-        }
-        auto outcome = g.apply(plan, results);
-        if (!outcome.ok()) return state.SkipWithError("apply failed");
-        auto record = coordinator::step_record((*rows)[i].id, ++steps[i], g, std::move(plan), std::move(results),
-                                               std::move(outcome).value());
-        if (!record.ok()) return state.SkipWithError(record.status().message().c_str());
-        record->finished = g.finished();
-        records.push_back(std::move(record).value());
-      }
-    }
+    const Status ran = run_stand_in(grounds, [&](std::size_t i, coordinator::RoundPlan& plan,
+                                                 std::vector<proto::EvalResult>& results,
+                                                 coordinator::StepOutcome& outcome) -> Status {
+      auto record = coordinator::step_record((*rows)[i].id, ++steps[i], grounds[i], std::move(plan),
+                                             std::move(results), std::move(outcome));
+      MG_RETURN_IF_ERROR(record);
+      records.push_back(std::move(record).value());
+      return Status::ok();
+    });
+    if (!ran.is_ok()) return state.SkipWithError(ran.message().c_str());
     double evaluations = 0.0;
     for (const coordinator::StepRecord& r : records) evaluations += static_cast<double>(r.results.size());
     state.ResumeTiming();
