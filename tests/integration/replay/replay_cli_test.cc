@@ -31,18 +31,31 @@ BestIndividual best_of(std::int64_t ground) {
   return store.ok() ? best_individual(**store, ground) : BestIndividual{};
 }
 
+// Exports `best` into a fresh directory (its JSON in `json`) and returns
+// the eval command that repeats its stored evaluation on `task`; empty if
+// the export failed.
+std::string exported_eval(const BestIndividual& best, const std::string& task, double eval_seconds,
+                          std::string& json) {
+  const CommandResult ex =
+      run_cli("export --db " + replay_db().path + " --individual " + std::to_string(best.id));
+  EXPECT_EQ(ex.exit_status, 0) << ex.err;
+  if (ex.exit_status != 0) return "";
+  json = ex.out;
+  const std::string file = make_temp_dir() + "/genome.json";
+  write_file(file, ex.out);
+  std::ostringstream eval_args;
+  eval_args << "eval " << file << " --task " << task << " --eval-seconds " << eval_seconds << " --seed "
+            << best.seed << " --json";
+  return eval_args.str();
+}
+
 TEST(ExportCli, GenomeRoundTripsThroughEvalToTheStoredFitness) {
   const BestIndividual best = best_of(replay_db().walk_ground);
   ASSERT_GT(best.id, 0);
-  const std::string dir = make_temp_dir();
-  const CommandResult ex =
-      run_cli("export --db " + replay_db().path + " --individual " + std::to_string(best.id));
-  ASSERT_EQ(ex.exit_status, 0) << ex.err;
-  write_file(dir + "/genome.json", ex.out);
-  std::ostringstream eval_args;
-  eval_args << "eval " << dir << "/genome.json --task walk --eval-seconds " << kWalkEvalSeconds << " --seed "
-            << best.seed << " --json";
-  const CommandResult ev = run_cli(eval_args.str());
+  std::string exported;
+  const std::string eval = exported_eval(best, "walk", kWalkEvalSeconds, exported);
+  ASSERT_FALSE(eval.empty());
+  const CommandResult ev = run_cli(eval);
   ASSERT_EQ(ev.exit_status, 0) << ev.err;
   const nlohmann::json r = nlohmann::json::parse(ev.out);
   EXPECT_EQ(r["valid"], true);
@@ -51,7 +64,7 @@ TEST(ExportCli, GenomeRoundTripsThroughEvalToTheStoredFitness) {
   const CommandResult compact =
       run_cli("export --compact --db " + replay_db().path + " --individual " + std::to_string(best.id));
   ASSERT_EQ(compact.exit_status, 0);
-  EXPECT_EQ(nlohmann::json::parse(compact.out), nlohmann::json::parse(ex.out));
+  EXPECT_EQ(nlohmann::json::parse(compact.out), nlohmann::json::parse(exported));
   EXPECT_EQ(std::count(compact.out.begin(), compact.out.end(), '\n'), 1);
 }
 
@@ -60,28 +73,23 @@ TEST(ExportCli, GenomeRoundTripsThroughEvalToTheStoredFitness) {
 TEST(ExportCli, LightGenomeRoundTripsThroughEvalWithTheGroundsLight) {
   const BestIndividual best = best_of(replay_db().light_ground);
   ASSERT_GT(best.id, 0);
-  const std::string dir = make_temp_dir();
-  const CommandResult ex =
-      run_cli("export --db " + replay_db().path + " --individual " + std::to_string(best.id));
-  ASSERT_EQ(ex.exit_status, 0) << ex.err;
-  write_file(dir + "/genome.json", ex.out);
-  std::ostringstream base;
-  base << "eval " << dir << "/genome.json --task light --eval-seconds " << kLightEvalSeconds << " --seed "
-       << best.seed << " --json";
+  std::string exported;
+  const std::string base = exported_eval(best, "light", kLightEvalSeconds, exported);
+  ASSERT_FALSE(base.empty());
   // replay_db.cc: light = { start_distance = 3.0, sensing_radius = 10.0, relocation_period = 1.0 }
   const CommandResult same = run_cli(
-      base.str() + " --light-start-distance 3 --light-sensing-radius 10 --light-relocation-period 1");
+      base + " --light-start-distance 3 --light-sensing-radius 10 --light-relocation-period 1");
   ASSERT_EQ(same.exit_status, 0) << same.err;
   const nlohmann::json r = nlohmann::json::parse(same.out);
   EXPECT_EQ(r["fitness"].get<double>(), best.fitness);  // bit for bit
   EXPECT_EQ(r["light"]["start_distance"].get<double>(), 3.0);
   EXPECT_EQ(r["light"]["relocation_period"].get<double>(), 1.0);
   // The default light (10 m away, never moving) is another environment.
-  const CommandResult other = run_cli(base.str());
+  const CommandResult other = run_cli(base);
   ASSERT_EQ(other.exit_status, 0) << other.err;
   EXPECT_NE(nlohmann::json::parse(other.out)["fitness"].get<double>(), best.fitness);
   // A value the topology would refuse exits 2 and names the option.
-  const CommandResult bad = run_cli(base.str() + " --light-sensing-radius 0.5");
+  const CommandResult bad = run_cli(base + " --light-sensing-radius 0.5");
   EXPECT_EQ(bad.exit_status, 2);
   EXPECT_NE(bad.err.find("--light-sensing-radius"), std::string::npos) << bad.err;
 }
