@@ -9,17 +9,14 @@
 namespace mg {
 namespace {
 
-constexpr std::uint64_t kGamma = Rng::kGamma;
-constexpr std::uint64_t mix64(std::uint64_t z) { return Rng::mix64(z); }
-
 std::uint64_t absorb(std::uint64_t h, std::uint64_t part) {
-  return mix64(h ^ mix64(part + kGamma));
+  return Rng::mix64(h ^ Rng::mix64(part + Rng::kGamma));
 }
 
 }  // namespace
 
 std::uint64_t Rng::derive(std::uint64_t parent, std::initializer_list<std::uint64_t> parts) {
-  std::uint64_t h = mix64(parent ^ 0x6d6f7270686f6772ULL);  // "morphogr"
+  std::uint64_t h = Rng::mix64(parent ^ 0x6d6f7270686f6772ULL);  // "morphogr"
   for (std::uint64_t p : parts) h = absorb(h, p);
   return absorb(h, parts.size());
 }
@@ -29,7 +26,7 @@ std::uint64_t Rng::derive(std::uint64_t parent, std::string_view purpose,
   // FNV-1a over the purpose name, then the numeric parts.
   std::uint64_t name = 0xcbf29ce484222325ULL;
   for (unsigned char c : purpose) name = (name ^ c) * 0x100000001b3ULL;
-  std::uint64_t h = absorb(mix64(parent ^ 0x6d6f7270686f6772ULL), name);
+  std::uint64_t h = absorb(Rng::mix64(parent ^ 0x6d6f7270686f6772ULL), name);
   for (std::uint64_t p : parts) h = absorb(h, p);
   return absorb(h, parts.size());
 }
