@@ -40,14 +40,19 @@ constexpr std::size_t kRowsPerInsert = 32;
 
 template <typename Bind>
 Status insert_rows(sqlite::Db& db, std::string_view head, int columns, std::size_t count, Bind&& bind) {
+  std::string sql;  // the statement for chunks of `sql_rows` rows (all chunks but the last have as many)
+  std::size_t sql_rows = 0;
   for (std::size_t first = 0; first < count;) {
     const std::size_t n = std::min(kRowsPerInsert, count - first);
-    std::string sql(head);
-    sql += " VALUES ";
-    for (std::size_t row = 0; row < n; ++row) {
-      sql += row == 0 ? "(" : ", (";
-      for (int c = 0; c < columns; ++c) sql += c == 0 ? "?" : ", ?";
-      sql += ")";
+    if (n != sql_rows) {
+      sql.assign(head);
+      sql += " VALUES ";
+      for (std::size_t row = 0; row < n; ++row) {
+        sql += row == 0 ? "(" : ", (";
+        for (int c = 0; c < columns; ++c) sql += c == 0 ? "?" : ", ?";
+        sql += ")";
+      }
+      sql_rows = n;
     }
     auto st = db.prepare(sql);
     MG_RETURN_IF_ERROR(st);
