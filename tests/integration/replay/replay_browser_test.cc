@@ -40,7 +40,9 @@ TEST(ReplayBrowser, StandalonePagePlaysWithoutErrors) {
   const std::string page = artifact_path("replay.html");
   std::ofstream(page, std::ios::binary) << cli::replay_html(t);
   const std::string png = artifact_path("replay.png");
-  const BrowserRun run = run_chromium(file_url(page), 1500, png);
+  // 4 s of virtual time: on a loaded machine, loading three.js and the
+  // first frames took all of 1.5 s once (the replay was still at frame 0).
+  const BrowserRun run = run_chromium(file_url(page), 4000, png);
   ASSERT_TRUE(run.ok) << run.log;
   EXPECT_TRUE(run.console_errors.empty()) << run.console_errors.front();
   EXPECT_EQ(attribute(run.dom, "data-replay-errors"), "<absent>") << run.dom.substr(0, 2000);
@@ -49,7 +51,7 @@ TEST(ReplayBrowser, StandalonePagePlaysWithoutErrors) {
   EXPECT_EQ(attribute(run.dom, "data-replay-webgl"), "yes");
   const std::string frame = attribute(run.dom, "data-replay-frame");
   ASSERT_NE(frame, "<absent>");
-  // Part of the 1.5 s of virtual time goes to loading three.js; what is left plays at 1x.
+  // Part of the virtual time goes to loading three.js; what is left plays at 1x (the replay loops).
   EXPECT_GT(std::stoi(frame), 0) << "the replay did not advance";
   EXPECT_LT(std::stoi(frame), static_cast<int>(t.frames.size()));
   EXPECT_NE(run.dom.find("mg-replay-play"), std::string::npos);
