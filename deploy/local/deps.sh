@@ -4,7 +4,7 @@
 set -euo pipefail
 
 PACKAGES=(
-  cmake ninja-build g++ pkg-config
+  cmake ninja-build g++ pkg-config ccache
   libode-dev                 # physics
   cyclonedds-dev cyclonedds-tools  # DDS transport (C API, idlc)
   libeigen3-dev              # small vector algebra in the worker
