@@ -20,7 +20,7 @@ set_property(CACHE MG_MALLOC PROPERTY STRINGS jemalloc system)
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(MgHelpers)
 
-# Determinism contract (ARCHITECTURE.md): no -ffast-math, no -march=native.
+# Determinism contract (docs/architecture.md): no -ffast-math, no -march=native.
 # Guard against them arriving through the environment.
 foreach(flag_var CMAKE_CXX_FLAGS CMAKE_C_FLAGS)
   if("${${flag_var}}" MATCHES "fast-math|march=native|Ofast")

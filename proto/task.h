@@ -1,7 +1,7 @@
-// What an evaluation simulates: the task (SPEC.md section 4) and the physics
-// settings (section 3). Plain settings structs with defaults and units; the
-// worker turns them into an ODE world. Both travel on the wire with every
-// batch, so an evaluation is a pure function of (genome, TaskSpec,
+// What an evaluation simulates: the task (docs/model.md, "Tasks and fitness")
+// and the physics settings ("Physics"). Plain settings structs with defaults
+// and units; the worker turns them into an ODE world. Both travel on the wire
+// with every batch, so an evaluation is a pure function of (genome, TaskSpec,
 // PhysicsSettings, environment seed).
 #pragma once
 
@@ -65,7 +65,8 @@ struct PhysicsSettings {
   double erp = 0.2;
   double cfm = 1e-5;
   double spawn_clearance_m = 0.05;  // lowest point of the body above the ground at spawn
-  // Exploit and explosion guards (SPEC.md sections 3-4), checked every step.
+  // Exploit and explosion guards (docs/model.md, "Exploits and guards"),
+  // checked every step.
   double max_body_speed = 30.0;           // [m/s] any body
   double max_body_angular_speed = 100.0;  // [rad/s] any body
   double max_anchor_separation_m = 0.1;   // hinge anchor drift between the two bodies

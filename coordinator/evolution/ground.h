@@ -1,5 +1,5 @@
-// One Training Ground: the steady-state GA of SPEC.md section 5 over a
-// population of genotypes, driven in rounds through an Evaluator.
+// One Training Ground: the steady-state GA (docs/model.md, "Evolution")
+// over a population of genotypes, driven in rounds through an Evaluator.
 //
 // Lifecycle: create() (Tier 1, random genotypes) or create_from_seed()
 // (Tier 2, clones of one seed, vision-infused, weight mutation only), or

@@ -1,4 +1,5 @@
-// Mating operators of Tier-1 evolution (SPEC.md section 5, after Sims 1994).
+// Mating operators of Tier-1 evolution (docs/model.md, "Operators"; after
+// Sims 1994).
 //
 // crossover(a, b): the two parents' node lists are aligned by index; one or
 // two crossover points in [1, max(|a|, |b|) - 1] switch the source parent,

@@ -1,5 +1,5 @@
-// Tier-1 mutation (SPEC.md section 5, after Sims 1994): parameter and
-// structural mutation of the whole genome, body graph before the neural
+// Tier-1 mutation (docs/model.md, "Operators"; after Sims 1994): parameter
+// and structural mutation of the whole genome, body graph before the neural
 // graphs.
 //
 // One pass, in this order:

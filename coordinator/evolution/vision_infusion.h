@@ -1,7 +1,7 @@
-// Vision infusion (SPEC.md section 6): adds a chosen subset of the vision
-// neurons {sva, svd, svaz} to the root part's subnetwork and links each new
-// neuron, with random weights, to the valid neurons of the root part and of
-// the root's direct children, and to nothing else.
+// Vision infusion (docs/model.md, "Vision infusion"): adds a chosen subset of
+// the vision neurons {sva, svd, svaz} to the root part's subnetwork and links
+// each new neuron, with random weights, to the valid neurons of the root part
+// and of the root's direct children, and to nothing else.
 //
 // Definitions:
 // - The new neurons are appended to nodes[0]'s subnetwork in the order sva,

@@ -1,5 +1,5 @@
-// The Tier-2 operator (SPEC.md section 5): topology-preserving mutation of
-// neural link weights only.
+// The Tier-2 operator (docs/model.md, "Operators"): topology-preserving
+// mutation of neural link weights only.
 //
 // Law: each neural link weight (every node subnetwork and the global one)
 // independently, with probability `probability`, becomes

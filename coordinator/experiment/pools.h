@@ -1,5 +1,6 @@
-// The rules that connect tiers (SPEC.md section 6), as pure functions so
-// they are tested without a database or an evaluator.
+// The rules that connect tiers (docs/model.md, "Promotion and seed
+// pools"), as pure functions so they are tested without a database or an
+// evaluator.
 //
 // Promotion: when a ground finishes, its final population is ranked: the
 // individuals that are evaluated and valid (an offspring born in the last

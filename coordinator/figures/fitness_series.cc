@@ -15,8 +15,9 @@ std::string_view vision_word(std::string_view name) {
   return name;
 }
 
-// The study's order of the vision neurons (SPEC.md section 7: "signed
-// distance + alpha", "alpha + beta", ...); unknown names after them.
+// The study's order of the vision neurons (docs/model.md, "The vision
+// study": "signed distance + alpha", "alpha + beta", ...); unknown names
+// after them.
 int vision_rank(std::string_view name) {
   if (name == "svd") return 0;
   if (name == "sva") return 1;

@@ -1,8 +1,9 @@
-// The study's fitness figure as data (SPEC.md section 7): the grounds of one
-// experiment grouped into panels, each panel's runs (one ground instance =
-// one run) with their best- and mean-of-population curves, and per measure
-// the envelope (min..max over runs) and the mean over runs on a common grid
-// of tournament counts. Pure: no drawing here (cli/plot_cairo.h draws it).
+// The study's fitness figure as data (docs/model.md, "The vision study"): the
+// grounds of one experiment grouped into panels, each panel's runs (one ground
+// instance = one run) with their best- and mean-of-population curves, and per
+// measure the envelope (min..max over runs) and the mean over runs on a common
+// grid of tournament counts. Pure: no drawing here (cli/plot_cairo.h draws
+// it).
 //
 // Grouping (docs/cli.md "plot"):
 //   kVision: one panel per Tier-2 (task, vision) setting; its runs are the

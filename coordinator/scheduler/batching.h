@@ -1,4 +1,5 @@
-// Cutting a round's evaluations into batches (ARCHITECTURE.md "Data flow" 3).
+// Cutting a round's evaluations into batches (docs/architecture.md,
+// "Data flow", step 3).
 //
 // A round is a list of items (creatures with their environment seeds) made
 // of consecutive tournaments. A batch holds whole tournaments when it can:

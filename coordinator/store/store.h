@@ -2,11 +2,11 @@
 // rounds, tournaments, evaluations, individuals, per-tournament statistics,
 // pools, promotions, GA/RNG state and the workers seen.
 //
-// Rules (ARCHITECTURE.md "SQLite rules"): WAL mode, synchronous=FULL (Sync); the
-// coordinator is the only writer (a read-write Store holds an exclusive
-// advisory lock on the file, so a second writer is refused); every write
-// below is one transaction, so a process killed at any instant leaves the
-// database at the last commit; statements are prepared once and reused.
+// Rules (docs/architecture.md, "SQLite rules"): WAL mode, synchronous=FULL
+// (Sync); the coordinator is the only writer (a read-write Store holds an
+// exclusive advisory lock on the file, so a second writer is refused); every
+// write below is one transaction, so a process killed at any instant leaves
+// the database at the last commit; statements are prepared once and reused.
 //
 // Errors: a file that is not a morphogrid database or has another schema
 // version is refused at open (kInvalidArgument, naming both versions); a

@@ -1,6 +1,6 @@
-// An experiment's topology (SPEC.md section 6): Training Grounds, the seed
-// pools that connect them, promotion rules and replicas, parsed from a TOML
-// file (docs/topology.md) and validated completely before anything is
+// An experiment's topology (docs/model.md, "Tiers"): Training Grounds, the
+// seed pools that connect them, promotion rules and replicas, parsed from a
+// TOML file (docs/topology.md) and validated completely before anything is
 // stored.
 //
 // Errors: every problem is a Status (kInvalidArgument) whose message reads
@@ -14,7 +14,7 @@
 // source, a Tier-2 ground without one, and GroundSpec consistency
 // (validate_spec).
 //
-// Seeds (ARCHITECTURE.md "Determinism contract"): a ground instance
+// Seeds (docs/architecture.md, "Determinism contract"): a ground instance
 // (ground g, replica r) evolves with
 //   instance seed  = Rng::derive(experiment seed, "replica", {g, r})
 //   GroundSpec     { experiment_seed = instance seed, ground = g }

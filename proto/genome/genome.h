@@ -1,5 +1,6 @@
-// The genome data model (SPEC.md section 1): a directed morphology graph
-// whose nodes carry neural subnetworks, plus one global subnetwork.
+// The genome data model (docs/model.md, "Creatures and genome"): a directed
+// morphology graph whose nodes carry neural subnetworks, plus one global
+// subnetwork.
 //
 // This header holds plain data only. Which values are legal is decided by
 // validate_genome() (validate.h) against the ranges in limits.h and a
@@ -33,7 +34,7 @@ enum class NeuronKind : std::uint8_t {
   kOscillator = 1,            // amplitude * sin(2 pi frequency t + phase + pi * tanh(sum(w * x)))
   kJointSensor = 2,           // the part's hinge angle, normalised to [-1, 1] over its range
   kEffector = 3,              // tanh(sum(w * x) + bias); drives the part's joint motor
-  kVisionAlpha = 4,           // "sva":  alpha (heading error), SPEC section 2
+  kVisionAlpha = 4,           // "sva":  alpha (heading error), docs/model.md "Vision"
   kVisionSignedDistance = 5,  // "svd":  s_alpha * d_n
   kVisionBeta = 6,            // "svaz": s_beta * beta
 };

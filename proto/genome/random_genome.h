@@ -1,6 +1,6 @@
-// Random Tier-1 genotypes drawn from bounded distributions (SPEC.md
-// section 5). The same generator serves `morphogrid random-genome` and the
-// evolution engine's initial populations.
+// Random Tier-1 genotypes drawn from bounded distributions (docs/model.md,
+// "Creatures and genome"). The same generator serves `morphogrid
+// random-genome` and the evolution engine's initial populations.
 //
 // Every genome returned passes validate_genome(genome, budget): the
 // generator draws within limits.h, respects every budget and re-draws

@@ -1,6 +1,6 @@
-// Unrolling the morphology graph into a tree of parts (SPEC.md section 1):
-// the topological half of the phenotype, shared by validation (which
-// counts parts and neurons against the budget) and by the worker's
+// Unrolling the morphology graph into a tree of parts (docs/model.md,
+// "Phenotype"): the topological half of the phenotype, shared by validation
+// (which counts parts and neurons against the budget) and by the worker's
 // phenotype builder (which adds geometry and the brain).
 //
 // Rules, from the root node (nodes[0]):

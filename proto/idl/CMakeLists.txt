@@ -10,7 +10,7 @@ set(MG_IDL_FILES
     ${CMAKE_CURRENT_SOURCE_DIR}/ground.idl
     ${CMAKE_CURRENT_SOURCE_DIR}/submission.idl)
 
-# Every struct must say its extensibility (ARCHITECTURE.md "DDS rules"):
+# Every struct must say its extensibility (docs/architecture.md, "DDS rules"):
 # checked here because idlc is run with the implicit-extensibility warning
 # off.
 foreach(idl ${MG_IDL_FILES})

@@ -1,4 +1,5 @@
-// Small owners for Cyclone DDS handles and the error rule of ARCHITECTURE.md:
+// Small owners for Cyclone DDS handles and the error rule of
+// docs/architecture.md, "DDS rules":
 // every dds_* return code is checked and reported with dds_strretcode. Only
 // the transport parts include this header.
 //

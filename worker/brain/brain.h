@@ -1,4 +1,4 @@
-// The creature's brain (SPEC.md section 1): a compiled recurrent network
+// The creature's brain (docs/model.md, "Brain"): a compiled recurrent network
 // (BrainModel, fixed for the creature's life) and its changing state
 // (Brain). One neuron per genome neuron per part, plus the global neurons.
 //

@@ -1,4 +1,5 @@
-// Evaluating one creature (SPEC.md sections 3-4): genome in, fitness out.
+// Evaluating one creature (docs/model.md, "Physics" and "Tasks and
+// fitness"): genome in, fitness out.
 //
 // evaluate() is a pure function of (genome, task, physics, env_seed): the
 // same inputs give a bit-identical EvalResult (state_digest included) in any
@@ -21,7 +22,8 @@
 //
 // Thread rules: with a QuickStep world ODE's process-global random seed is
 // reset before each evaluation, so evaluate one creature at a time per
-// process (parallelism comes from processes, ARCHITECTURE.md).
+// process (parallelism comes from processes, docs/architecture.md,
+// "Determinism contract").
 #pragma once
 
 #include <cstdint>

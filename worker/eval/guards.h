@@ -1,5 +1,5 @@
-// The explosion and exploit guards of SPEC.md sections 3-4, checked after
-// every physics step of an evaluation (settling included).
+// The explosion and exploit guards of docs/model.md, "Exploits and guards",
+// checked after every physics step of an evaluation (settling included).
 //
 // In order, the first kind that trips wins, naming its worst offender:
 // - kNonFinite: any body's position, quaternion, linear or angular velocity

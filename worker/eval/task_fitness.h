@@ -1,6 +1,6 @@
-// The fitness of each task (SPEC.md section 4), accumulated over the
-// measurement that follows settling. All positions are the root part's
-// centre in world coordinates [m].
+// The fitness of each task (docs/model.md, "Tasks and fitness"), accumulated
+// over the measurement that follows settling. All positions are the root
+// part's centre in world coordinates [m].
 //
 // - walk:  horizontal distance [m] of the root at the end of the
 //          measurement from its settled position (never from spawn, so

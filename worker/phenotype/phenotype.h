@@ -1,5 +1,5 @@
 // The phenotype: the fixed model of one creature, grown from its genome
-// (SPEC.md section 1). A pure function of the genome and the physics
+// (docs/model.md, "Phenotype"). A pure function of the genome and the physics
 // settings; holds no simulation state (that lives in the physics World).
 //
 // Geometry (see genome.h for the face-frame convention):

@@ -1,5 +1,5 @@
-// The simulation state of one creature: its own ODE world (SPEC.md
-// section 3), built from a Phenotype (the fixed model) and the physics
+// The simulation state of one creature: its own ODE world (docs/model.md,
+// "Physics"), built from a Phenotype (the fixed model) and the physics
 // settings. This and worker/physics/*.cc are the only code that sees ODE.
 //
 // World setup:

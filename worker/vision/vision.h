@@ -1,5 +1,5 @@
-// The light sensor of SPEC.md section 2: a pure function of the root's pose
-// and the light position. The sensor sits at the root's centre and shares
+// The light sensor of docs/model.md, "Vision": a pure function of the root's
+// pose and the light position. The sensor sits at the root's centre and shares
 // the root's axes (x forward, z the root's up); the ground plane's normal
 // is world +z.
 //

@@ -138,8 +138,8 @@ TEST(PlotDraw, BadNamesAndSizesAreInputErrors) {
 }
 
 TEST(PlotDraw, StudySizedSyntheticFigure) {
-  // SPEC.md section 7's shape: four vision settings, 115 runs, 300
-  // tournaments. Synthetic curves, labelled as such.
+  // The shape of docs/model.md, "The vision study": four vision settings,
+  // 115 runs, 300 tournaments. Synthetic curves, labelled as such.
   FitnessFigure fig;
   fig.experiment_id = 0;
   fig.experiment_name = "synthetic curves, study-sized";

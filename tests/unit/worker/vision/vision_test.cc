@@ -1,4 +1,4 @@
-// sense_light() against hand-computed poses (SPEC.md section 2).
+// sense_light() against hand-computed poses (docs/model.md, "Vision").
 // Default spec: r = 20, so log(r) = 2.995732. World z is the ground normal n;
 // with x forward and z up, +y is the creature's left.
 #include "worker/vision/vision.h"
