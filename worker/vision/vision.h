@@ -3,8 +3,8 @@
 // the root's axes (x forward, z the root's up); the ground plane's normal
 // is world +z.
 //
-// Degenerate geometry (a zero-length vector where the spec projects or
-// normalises) is defined, never NaN:
+// Degenerate geometry (a zero-length vector where the formulas project or
+// normalise) is defined, never NaN:
 // - light at the sensor (d = 0) or straight above/below it (v_p = 0), or the
 //   body's x axis vertical (x_p = 0): alpha = 0.5 (no heading information);
 // - sign(0) is +1 for both s_alpha and s_beta.
