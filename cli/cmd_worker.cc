@@ -31,6 +31,7 @@
 
 #include "cli/commands.h"
 #include "cli/io.h"
+#include "proto/version.h"
 #include "worker/service/process_pool.h"
 #include "worker/service/service.h"
 #include "worker/transport/dds_worker_transport.h"
@@ -98,7 +99,7 @@ int run_worker(const WorkerOptions& o) {
   worker::WorkerSettings settings;
   settings.name = o.name.empty() ? host : o.name;
   settings.host = host;
-  settings.version = kVersion;
+  settings.version = proto::kVersion;
   settings.worker_id = worker::make_worker_id(settings.name, host);
   settings.capacity = o.capacity;
   settings.stand_in = o.stand_in;

@@ -17,8 +17,6 @@ inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitStopped = 130;  // stopped by SIGINT/SIGTERM (run, coordinator, watch)
 
-inline constexpr const char* kVersion = "0.1.0";  // announced by workers
-
 struct Command {
   CLI::App* app = nullptr;
   std::function<int()> run;

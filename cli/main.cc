@@ -1,12 +1,18 @@
 // morphogrid: the command-line entry point. Each subcommand lives in its own
 // cmd_*.cc; this file parses the command line and runs the chosen one.
+#include <string>
+
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
+#include "coordinator/store/schema.h"
+#include "proto/version.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"morphogrid: evolve embodied virtual creatures in tiered Training Grounds"};
-  app.set_version_flag("--version", "morphogrid 0.1.0");
+  // The version and the database schema this build reads (docs/schema.md).
+  app.set_version_flag("--version", std::string("morphogrid ") + mg::proto::kVersion + ", database schema " +
+                                        std::to_string(mg::coordinator::kSchemaVersion));
   app.require_subcommand(1);
 
   mg::cli::CommandList commands;

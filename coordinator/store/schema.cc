@@ -1,20 +1,19 @@
 #include "coordinator/store/schema.h"
 
+#include <string>
+#include <string_view>
+
 namespace mg::coordinator {
+namespace {
 
 // Keep in step with docs/schema.md. Seeds, RNG keys and environment seeds
 // are unsigned 64-bit values stored in INTEGER columns by bit pattern (a
 // value above 2^63-1 reads back negative; add 2^64 to see it unsigned).
-std::string_view schema_sql() {
-  return R"sql(
-PRAGMA application_id = 1296519748;
-PRAGMA user_version = 2;
-
+constexpr std::string_view kTables = R"sql(
 CREATE TABLE meta (
   key   TEXT PRIMARY KEY,
   value TEXT NOT NULL
 );
-INSERT INTO meta (key, value) VALUES ('schema_version', '2'), ('application', 'morphogrid');
 
 CREATE TABLE experiments (
   id            INTEGER PRIMARY KEY,
@@ -197,6 +196,16 @@ JOIN pools p ON p.id = pr.pool_id
 JOIN grounds g ON g.id = pr.ground_id
 JOIN individuals i ON i.ground_id = pr.ground_id AND i.individual = pr.individual;
 )sql";
+
+}  // namespace
+
+// The numbers that mark a file as a morphogrid database of this version
+// come from schema.h, the one place they are written.
+std::string schema_sql() {
+  const std::string version = std::to_string(kSchemaVersion);
+  return "PRAGMA application_id = " + std::to_string(kApplicationId) + ";\nPRAGMA user_version = " + version +
+         ";\n" + std::string(kTables) + "INSERT INTO meta (key, value) VALUES ('schema_version', '" + version +
+         "'), ('application', 'morphogrid');\n";
 }
 
 }  // namespace mg::coordinator

@@ -16,6 +16,7 @@
 
 #include <gtest/gtest.h>
 
+#include "coordinator/store/schema.h"
 #include "tests/integration/store/run_process.h"
 
 namespace mg::testing {
@@ -252,14 +253,18 @@ TEST(RunCli, RefusesADatabaseOfAnotherSchemaVersion) {
   TempDirectory dir;
   const std::string db = dir.file("v.db");
   ASSERT_EQ(run_to_end({"run", smoke_path(), "--db", db, "--quiet"}, dir.path(), "make"), 0);
-  exec_sql(db, "UPDATE meta SET value = '3' WHERE key = 'schema_version'");
+  const std::string current = std::to_string(coordinator::kSchemaVersion);
+  const std::string other = std::to_string(coordinator::kSchemaVersion + 1);
+  exec_sql(db, "UPDATE meta SET value = '" + other + "' WHERE key = 'schema_version'");
   std::string err;
   EXPECT_EQ(run_to_end({"run", smoke_path(), "--db", db}, dir.path(), "old", nullptr, &err), 2);
-  EXPECT_NE(err.find("database schema version 3; this build of morphogrid reads version 2"), std::string::npos) << err;
+  EXPECT_NE(err.find("database schema version " + other + "; this build of morphogrid reads version " + current),
+            std::string::npos)
+      << err;
   EXPECT_EQ(run_to_end({"digest", "--db", db}, dir.path(), "digest-old", nullptr, &err), 2);
   EXPECT_EQ(run_to_end({"digest", "--db", dir.file("missing.db")}, dir.path(), "digest-missing", nullptr, &err), 2);
   EXPECT_FALSE(std::filesystem::exists(dir.file("missing.db")));
-  exec_sql(db, "UPDATE meta SET value = '2' WHERE key = 'schema_version'");
+  exec_sql(db, "UPDATE meta SET value = '" + current + "' WHERE key = 'schema_version'");
   EXPECT_EQ(run_to_end({"digest", "--db", db, "--experiment", "7"}, dir.path(), "digest-7", nullptr, &err), 2);
   EXPECT_NE(err.find("no experiment with id 7"), std::string::npos) << err;
 }

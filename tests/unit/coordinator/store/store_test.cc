@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "coordinator/evolution/ground.h"
+#include "coordinator/store/schema.h"
 #include "coordinator/store/store.h"
 #include "coordinator/topology/topology.h"
 #include "tests/unit/coordinator/store/temp_dir.h"
@@ -46,6 +47,22 @@ void raw_sql(const std::string& path, const std::string& sql) {
   EXPECT_EQ(rc, SQLITE_OK) << (err != nullptr ? err : "");
   sqlite3_free(err);
   sqlite3_close(db);
+}
+
+// The first column of the first row of a query, as text ("" for no row).
+std::string raw_text(const std::string& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  sqlite3_stmt* stmt = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &stmt, nullptr), SQLITE_OK) << sql;
+  std::string text;
+  if (stmt != nullptr && sqlite3_step(stmt) == SQLITE_ROW) {
+    const unsigned char* value = sqlite3_column_text(stmt, 0);
+    if (value != nullptr) text = reinterpret_cast<const char*>(value);
+  }
+  sqlite3_finalize(stmt);
+  sqlite3_close(db);
+  return text;
 }
 
 Topology topology() {
@@ -123,16 +140,28 @@ TEST(Store, CreatesTheSchemaAndReopensIt) {
   EXPECT_TRUE(experiments->empty());
 }
 
+TEST(Store, StampsANewFileWithTheSchemaVersionOfThisBuild) {
+  testing::TempDir dir;
+  const std::string path = dir.file("new.db");
+  { ASSERT_NE(open_rw(path), nullptr); }
+  EXPECT_EQ(raw_text(path, "PRAGMA application_id"), std::to_string(kApplicationId));
+  EXPECT_EQ(raw_text(path, "PRAGMA user_version"), std::to_string(kSchemaVersion));
+  EXPECT_EQ(raw_text(path, "SELECT value FROM meta WHERE key = 'schema_version'"), std::to_string(kSchemaVersion));
+  EXPECT_EQ(raw_text(path, "SELECT value FROM meta WHERE key = 'application'"), "morphogrid");
+}
+
 TEST(Store, RefusesAnotherSchemaVersion) {
   testing::TempDir dir;
   const std::string path = dir.file("old.db");
   { ASSERT_NE(open_rw(path), nullptr); }
-  raw_sql(path, "UPDATE meta SET value = '7' WHERE key = 'schema_version'");
+  const std::string other = std::to_string(kSchemaVersion + 1);
+  raw_sql(path, "UPDATE meta SET value = '" + other + "' WHERE key = 'schema_version'");
   for (auto mode : {Store::Mode::kReadWrite, Store::Mode::kReadOnly}) {
     auto s = Store::open(path, mode);
     ASSERT_FALSE(s.ok());
     EXPECT_EQ(s.status().code(), Status::Code::kInvalidArgument);
-    EXPECT_NE(s.status().message().find("schema version 7; this build of morphogrid reads version 2"),
+    EXPECT_NE(s.status().message().find("schema version " + other + "; this build of morphogrid reads version " +
+                                        std::to_string(kSchemaVersion)),
               std::string::npos)
         << s.status().message();
   }
