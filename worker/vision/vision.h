@@ -1,10 +1,10 @@
-// The light sensor of SPEC.md section 2: a pure function of the root's pose
-// and the light position. The sensor sits at the root's centre and shares
+// The light sensor of docs/model.md, "Vision": a pure function of the root's
+// pose and the light position. The sensor sits at the root's centre and shares
 // the root's axes (x forward, z the root's up); the ground plane's normal
 // is world +z.
 //
-// Degenerate geometry (a zero-length vector where the spec projects or
-// normalises) is defined, never NaN:
+// Degenerate geometry (a zero-length vector where the formulas project or
+// normalise) is defined, never NaN:
 // - light at the sensor (d = 0) or straight above/below it (v_p = 0), or the
 //   body's x axis vertical (x_p = 0): alpha = 0.5 (no heading information);
 // - sign(0) is +1 for both s_alpha and s_beta.
