@@ -21,6 +21,7 @@
 #include "coordinator/status/status_source.h"
 #include "coordinator/status/status_text.h"
 #include "coordinator/transport/dds_coordinator_transport.h"
+#include "coordinator/transport/dds_status_reader.h"
 
 namespace mg::cli {
 namespace {
@@ -44,7 +45,7 @@ int run_status(const StatusOptions& o) {
   }
   const std::optional<std::int64_t> experiment = o.experiment > 0 ? std::optional(o.experiment) : std::nullopt;
   const std::uint32_t domain = o.domain < 0 ? coordinator::kDefaultDomain : static_cast<std::uint32_t>(o.domain);
-  auto source = o.db.empty() ? coordinator::StatusSource::open_cluster(domain, experiment)
+  auto source = o.db.empty() ? coordinator::open_cluster_status(domain, experiment)
                              : coordinator::StatusSource::open_database(o.db, experiment);
   if (!source.ok()) {
     print_error("status", source.status().message());

@@ -34,6 +34,7 @@
 #include "coordinator/status/status_source.h"
 #include "coordinator/status/status_text.h"
 #include "coordinator/transport/dds_coordinator_transport.h"
+#include "coordinator/transport/dds_status_reader.h"
 
 namespace mg::cli {
 namespace {
@@ -193,7 +194,7 @@ int run_watch(const WatchOptions& o) {
   }
   const std::optional<std::int64_t> experiment = o.experiment > 0 ? std::optional(o.experiment) : std::nullopt;
   const std::uint32_t domain = o.domain < 0 ? coordinator::kDefaultDomain : static_cast<std::uint32_t>(o.domain);
-  auto source = o.db.empty() ? coordinator::StatusSource::open_cluster(domain, experiment)
+  auto source = o.db.empty() ? coordinator::open_cluster_status(domain, experiment)
                              : coordinator::StatusSource::open_database(o.db, experiment);
   if (!source.ok()) {
     print_error("watch", source.status().message());

@@ -1,14 +1,13 @@
-# worker: the evaluator library (phenotype, brain, vision, physics, tasks).
-# Only worker/physics includes ode/ode.h.
-file(GLOB MG_WORKER_SOURCES CONFIGURE_DEPENDS
-     ${CMAKE_CURRENT_SOURCE_DIR}/phenotype/*.cc
-     ${CMAKE_CURRENT_SOURCE_DIR}/brain/*.cc
-     ${CMAKE_CURRENT_SOURCE_DIR}/vision/*.cc
-     ${CMAKE_CURRENT_SOURCE_DIR}/physics/*.cc
-     ${CMAKE_CURRENT_SOURCE_DIR}/eval/*.cc
-     ${CMAKE_CURRENT_SOURCE_DIR}/service/*.cc
-     ${CMAKE_CURRENT_SOURCE_DIR}/transport/*.cc)
-mg_library(mg_worker SOURCES ${MG_WORKER_SOURCES} DEPS mg_proto Eigen3::Eigen)
-target_link_libraries(mg_worker PRIVATE PkgConfig::ODE)
-# service/ speaks the plain runtime messages; only transport/ includes dds/dds.h.
-target_link_libraries(mg_worker PUBLIC mg_messages PRIVATE mg_wire)
+# worker: the evaluator library and the worker service, one static library
+# per part (folder), each stating what it depends on; docs/boundaries.md
+# has the table of which part may include which, and tests/boundaries
+# checks the sources against it. Never includes coordinator/. mg_worker
+# brings every part.
+set(MG_WORKER_PARTS brain phenotype vision physics eval service transport)
+foreach(part IN LISTS MG_WORKER_PARTS)
+  add_subdirectory(${part})
+endforeach()
+
+add_library(mg_worker INTERFACE)
+list(TRANSFORM MG_WORKER_PARTS PREPEND mg_worker_ OUTPUT_VARIABLE MG_WORKER_TARGETS)
+target_link_libraries(mg_worker INTERFACE ${MG_WORKER_TARGETS})

@@ -4,13 +4,13 @@
 
 #include <algorithm>
 
-#include "coordinator/transport/dds_status_reader.h"
+#include "proto/assert.h"
 
 namespace mg::coordinator {
 
-StatusSource::StatusSource(std::unique_ptr<Store> store, std::unique_ptr<DdsStatusReader> reader,
+StatusSource::StatusSource(std::unique_ptr<Store> store, std::unique_ptr<StatusFeed> feed,
                            std::optional<std::int64_t> experiment)
-    : store_(std::move(store)), reader_(std::move(reader)), experiment_(experiment) {}
+    : store_(std::move(store)), feed_(std::move(feed)), experiment_(experiment) {}
 
 StatusSource::~StatusSource() = default;
 
@@ -33,17 +33,16 @@ Result<std::unique_ptr<StatusSource>> StatusSource::open_database(const std::str
   return std::unique_ptr<StatusSource>(new StatusSource(std::move(store).value(), nullptr, experiment));
 }
 
-Result<std::unique_ptr<StatusSource>> StatusSource::open_cluster(std::uint32_t domain,
-                                                                 std::optional<std::int64_t> experiment) {
-  auto reader = DdsStatusReader::create(domain);
-  MG_RETURN_IF_ERROR(reader);
-  return std::unique_ptr<StatusSource>(new StatusSource(nullptr, std::move(reader).value(), experiment));
+std::unique_ptr<StatusSource> StatusSource::open_feed(std::unique_ptr<StatusFeed> feed,
+                                                      std::optional<std::int64_t> experiment) {
+  MG_ASSERT(feed != nullptr, "StatusSource::open_feed without a feed");
+  return std::unique_ptr<StatusSource>(new StatusSource(nullptr, std::move(feed), experiment));
 }
 
 Result<StatusReport> StatusSource::read(std::chrono::milliseconds listen, bool until_data) {
   if (store_) return status_from_store(*store_, experiment_);
-  MG_RETURN_IF_ERROR(reader_->update(listen, until_data));
-  StatusReport report = reader_->report();
+  MG_RETURN_IF_ERROR(feed_->update(listen, until_data));
+  StatusReport report = feed_->report();
   if (experiment_) {
     auto& e = report.experiments;
     e.erase(std::remove_if(e.begin(), e.end(), [&](const ExperimentStatus& x) { return x.id != *experiment_; }),

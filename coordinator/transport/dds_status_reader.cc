@@ -327,4 +327,11 @@ StatusReport DdsStatusReader::report() const {
 std::uint64_t DdsStatusReader::rejected() const { return impl_->rejected; }
 std::uint64_t DdsStatusReader::dropped() const { return impl_->dropped; }
 
+Result<std::unique_ptr<StatusSource>> open_cluster_status(std::uint32_t domain,
+                                                          std::optional<std::int64_t> experiment) {
+  auto reader = DdsStatusReader::create(domain);
+  MG_RETURN_IF_ERROR(reader);
+  return StatusSource::open_feed(std::move(reader).value(), experiment);
+}
+
 }  // namespace mg::coordinator

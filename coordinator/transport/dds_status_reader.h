@@ -1,6 +1,8 @@
 // Listens to the cluster's status topics over Cyclone DDS and assembles a
 // StatusReport (coordinator/status/status.h) with source "cluster", for
-// `morphogrid status` and `morphogrid watch` without a database:
+// `morphogrid status` and `morphogrid watch` without a database (the
+// StatusFeed of coordinator/status/status_source.h; open_cluster_status()
+// makes the StatusSource over it):
 //   mg_ground_status  the coordinator's latest status of every ground instance
 //   mg_promotion      promotion events (elites of a finished ground into a pool)
 //   mg_worker_status  every worker's announcement and load
@@ -32,7 +34,9 @@
 // new grounds ignored (dropped() counts them).
 //
 // Errors: a DDS call that failed (the message names it, with
-// dds_strretcode). A malformed sample is skipped and counted (rejected()).
+// dds_strretcode; kInternal from create() and open_cluster_status() when
+// DDS could not start). A malformed sample is skipped and counted
+// (rejected()).
 //
 // Thread rules: one thread calls the methods.
 #pragma once
@@ -40,8 +44,10 @@
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include "coordinator/status/status.h"
+#include "coordinator/status/status_source.h"
 #include "coordinator/transport/dds_coordinator_transport.h"
 #include "proto/status.h"
 
@@ -51,20 +57,20 @@ inline constexpr std::size_t kMaxStatusGrounds = 4096;
 inline constexpr std::size_t kMaxStatusWorkers = 1024;
 inline constexpr std::size_t kMaxStatusPromotions = 4096;
 
-class DdsStatusReader {
+class DdsStatusReader final : public StatusFeed {
  public:
   static Result<std::unique_ptr<DdsStatusReader>> create(std::uint32_t domain = kDefaultDomain);
-  ~DdsStatusReader();
+  ~DdsStatusReader() override;
   DdsStatusReader(const DdsStatusReader&) = delete;
   DdsStatusReader& operator=(const DdsStatusReader&) = delete;
 
   // Takes every sample that arrived, waiting up to `max_wait` in total for
   // more (returns after max_wait, or earlier once something arrived when
   // `until_data` is true).
-  Status update(std::chrono::milliseconds max_wait, bool until_data = false);
+  Status update(std::chrono::milliseconds max_wait, bool until_data = false) override;
 
   // Everything heard so far.
-  StatusReport report() const;
+  StatusReport report() const override;
 
   std::uint64_t rejected() const;
   std::uint64_t dropped() const;
@@ -74,5 +80,10 @@ class DdsStatusReader {
   explicit DdsStatusReader(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
+
+// The status of the cluster on `domain` (all experiments, or the one given)
+// as a StatusSource over a DdsStatusReader.
+Result<std::unique_ptr<StatusSource>> open_cluster_status(std::uint32_t domain,
+                                                          std::optional<std::int64_t> experiment);
 
 }  // namespace mg::coordinator
