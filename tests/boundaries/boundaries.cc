@@ -207,13 +207,13 @@ Result<std::vector<Library>> read_libraries(const std::vector<Row>& rows, const 
   return libraries;
 }
 
-// `name` of a `#include` directive on `line`, with whether it is <angled>;
-// nullopt when the line is no include directive.
+// What a `#include` directive names, and whether it is written <angled>.
 struct Directive {
   std::string name;
   bool angled = false;
 };
 
+// The directive on `line`; nullopt when the line is no include directive.
 std::optional<Directive> include_of(std::string_view line) {
   line = trim(line);
   if (!line.starts_with('#')) return std::nullopt;
