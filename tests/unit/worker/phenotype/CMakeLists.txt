@@ -1,1 +1,1 @@
-mg_add_test(phenotype_test SOURCES phenotype_test.cc DEPS mg_worker LABELS unit)
+mg_add_test(phenotype_test SOURCES phenotype_test.cc DEPS mg_worker_phenotype LABELS unit)
