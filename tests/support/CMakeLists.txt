@@ -6,3 +6,17 @@ target_compile_definitions(mg_test_chromium PRIVATE MG_BINARY_DIR="${PROJECT_BIN
 mg_add_test(support_chromium_test SOURCES chromium_test.cc DEPS mg_test_chromium LABELS integration
             TIMEOUT 120)
 set_tests_properties(support_chromium_test PROPERTIES RESOURCE_LOCK chromium)
+
+# The test support library of every test that runs processes or reads
+# test data: process launcher (process.h), temporary directories
+# (test_dir.h), the morphogrid CLI as a child (run_cli.h), tests/data/
+# files (test_data.h), waits and hand-offs (wait.h), XML well-formedness
+# (xml_check.h).
+mg_library(mg_test_support
+  SOURCES process.cc run_cli.cc test_data.cc test_dir.cc wait.cc xml_check.cc
+  DEPS GTest::gtest util)
+target_compile_definitions(mg_test_support PRIVATE MG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+mg_add_test(support_test
+  SOURCES process_test.cc run_cli_test.cc test_data_test.cc test_dir_test.cc wait_test.cc xml_check_test.cc
+  DEPS mg_test_support LABELS unit TIMEOUT 120)

@@ -20,6 +20,7 @@
 #include "coordinator/dashboard/dashboard.h"
 #include "coordinator/store/store.h"
 #include "tests/integration/runtime/child_process.h"
+#include "tests/support/test_data.h"
 
 namespace mg::testing {
 namespace {
@@ -29,22 +30,17 @@ using nlohmann::json;
 class DashboardHttp : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new std::string((std::filesystem::temp_directory_path() /
-                            ("mg-dashboard-http-" + std::to_string(getpid())))
-                               .string());
-    std::filesystem::create_directories(*dir_);
-    const std::string topology = std::string(MG_SOURCE_DIR) + "/experiments/smoke.toml";
-    Child run({"run", topology, "--db", db(), "--quiet"}, *dir_, "run");
+    dir_ = new TestDir("dashboard-http");
+    const std::string topology = source_dir() + "/experiments/smoke.toml";
+    Child run({"run", topology, "--db", db(), "--quiet"}, dir_->path(), "run");
     const auto status = run.wait(180.0);
     ASSERT_EQ(status, std::optional<int>(0)) << run.err();
   }
   static void TearDownTestSuite() {
-    std::error_code ec;
-    std::filesystem::remove_all(*dir_, ec);
     delete dir_;
     dir_ = nullptr;
   }
-  static std::string db() { return *dir_ + "/smoke.db"; }
+  static std::string db() { return dir_->file("smoke.db"); }
 
   // A dashboard on the run's database; replays are {"individual": id} for
   // the ids the store knows.
@@ -82,10 +78,10 @@ class DashboardHttp : public ::testing::Test {
     EXPECT_NE(j["error"].get<std::string>().find(needle), std::string::npos) << path << ": " << r->body;
   }
 
-  static std::string* dir_;
+  static TestDir* dir_;
 };
 
-std::string* DashboardHttp::dir_ = nullptr;
+TestDir* DashboardHttp::dir_ = nullptr;
 
 TEST_F(DashboardHttp, ServesThePageAndItsAssets) {
   auto d = start();
@@ -285,7 +281,7 @@ TEST_F(DashboardHttp, LiveWorkersReplaceTheStoredOnes) {
 
 TEST_F(DashboardHttp, UnreadableDatabaseIsAServerErrorAndStartRefusesBadInput) {
   coordinator::DashboardSources sources;
-  sources.db_path = *dir_ + "/does-not-exist.db";
+  sources.db_path = dir_->file("does-not-exist.db");
   auto d = coordinator::Dashboard::start("127.0.0.1", 0, sources);
   ASSERT_TRUE(d.ok()) << d.status().to_string();
   httplib::Client c("127.0.0.1", (*d)->port());

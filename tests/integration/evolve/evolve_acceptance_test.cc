@@ -8,20 +8,25 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
-#include "tests/integration/evolve/cli_runner.h"
+#include "tests/integration/evolve/cli_json.h"
+#include "tests/support/test_data.h"
 
 namespace mg {
 namespace {
 
 constexpr int kSeeds = 5;
+constexpr double kRunTimeout = 1200.0;  // one acceptance run on a loaded 2-core machine
 
-int count_improved(const std::string& label, const std::string& args) {
+int count_improved(const std::string& label, const std::vector<std::string>& args) {
   int improved = 0;
   for (int seed = 1; seed <= kSeeds; ++seed) {
-    const nlohmann::json j = testing::run_cli_json(args + " --seed " + std::to_string(seed));
+    std::vector<std::string> seeded = args;
+    seeded.insert(seeded.end(), {"--seed", std::to_string(seed)});
+    const nlohmann::json j = testing::run_cli_json(seeded, kRunTimeout);
     EXPECT_TRUE(j.is_object()) << label << " seed " << seed << " did not run";
     if (!j.is_object() || j["initial_best"].is_null() || j["final_best"].is_null()) continue;
     const double initial = j["initial_best"].get<double>();
@@ -38,8 +43,8 @@ int count_improved(const std::string& label, const std::string& args) {
 }
 
 TEST(EvolutionWorks, WalkersImproveForAtLeastFourOfFiveSeeds) {
-  const int improved = count_improved(
-      "walk", "evolve --task walk --population 60 --tournaments 600 --eval-seconds 5 --json");
+  const int improved = count_improved("walk", {"evolve", "--task", "walk", "--population", "60", "--tournaments",
+                                               "600", "--eval-seconds", "5", "--json"});
   EXPECT_GE(improved, 4);
 }
 
@@ -48,9 +53,9 @@ TEST(EvolutionWorks, InfusedWalkersLearnToFollowTheLightForAtLeastFourOfFiveSeed
   const std::string walker =
       env != nullptr ? env : testing::source_dir() + "/experiments/genomes/quadruped.json";
   std::printf("seed walker: %s\n", walker.c_str());
-  const int improved = count_improved(
-      "light", "evolve --task light --population 60 --tournaments 600 --eval-seconds 10 "
-               "--vision svd,svaz --json --from '" + walker + "'");
+  const int improved = count_improved("light", {"evolve", "--task", "light", "--population", "60", "--tournaments",
+                                                "600", "--eval-seconds", "10", "--vision", "svd,svaz", "--json",
+                                                "--from", walker});
   EXPECT_GE(improved, 4);
 }
 

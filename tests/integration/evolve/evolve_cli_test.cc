@@ -1,6 +1,7 @@
 // `morphogrid evolve` end to end with the real evaluator: determinism across
 // runs and processes, the JSON contract, Tier-2 runs, bad input.
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -8,7 +9,8 @@
 #include "coordinator/evolution/genome_edit.h"
 #include "coordinator/evolution/ground.h"
 #include "proto/genome/json_codec.h"
-#include "tests/integration/evolve/cli_runner.h"
+#include "tests/integration/evolve/cli_json.h"
+#include "tests/support/test_data.h"
 
 namespace mg {
 namespace {
@@ -16,14 +18,18 @@ namespace {
 using testing::run_cli;
 using testing::run_cli_json;
 
-const std::string kSmallWalk = "evolve --task walk --population 12 --tournaments 30 --eval-seconds 2 --json";
+// `evolve` of a small walking ground, with --seed `seed`.
+std::vector<std::string> small_walk(int seed) {
+  return {"evolve", "--task", "walk", "--population", "12", "--tournaments", "30", "--eval-seconds", "2", "--json",
+          "--seed", std::to_string(seed)};
+}
 
 std::string walker_path() { return testing::source_dir() + "/experiments/genomes/quadruped.json"; }
 
 TEST(EvolveCommand, SameSeedSameDigestTwiceAndInAnotherProcess) {
   ASSERT_FALSE(testing::cli_path().empty()) << "MG_CLI not set";
-  const nlohmann::json a = run_cli_json(kSmallWalk + " --seed 5");
-  const nlohmann::json b = run_cli_json(kSmallWalk + " --seed 5");
+  const nlohmann::json a = run_cli_json(small_walk(5));
+  const nlohmann::json b = run_cli_json(small_walk(5));
   ASSERT_TRUE(a.is_object());
   ASSERT_TRUE(b.is_object());
   EXPECT_EQ(a["digest"], b["digest"]);
@@ -43,13 +49,13 @@ TEST(EvolveCommand, SameSeedSameDigestTwiceAndInAnotherProcess) {
   EXPECT_EQ(coordinator::population_digest(ground->state()).hex(), a["digest"].get<std::string>());
   EXPECT_EQ(eval.evaluations(), a["evaluations"].get<std::uint64_t>());
 
-  const nlohmann::json c = run_cli_json(kSmallWalk + " --seed 6");
+  const nlohmann::json c = run_cli_json(small_walk(6));
   ASSERT_TRUE(c.is_object());
   EXPECT_NE(a["digest"], c["digest"]);
 }
 
 TEST(EvolveCommand, JsonHasTheDocumentedFields) {
-  const nlohmann::json j = run_cli_json(kSmallWalk + " --seed 2");
+  const nlohmann::json j = run_cli_json(small_walk(2));
   ASSERT_TRUE(j.is_object());
   for (const char* key : {"initial_best", "final_best", "final_mean", "digest", "curve"}) {
     EXPECT_TRUE(j.contains(key)) << key;
@@ -68,8 +74,9 @@ TEST(EvolveCommand, JsonHasTheDocumentedFields) {
 }
 
 TEST(EvolveCommand, FromAGenomeRunsTierTwoWithWeightMutationOnly) {
-  const std::string args = "evolve --task light --population 9 --tournaments 12 --eval-seconds 2 --seed 3 "
-                           "--vision svd,svaz --json --from '" + walker_path() + "'";
+  const std::vector<std::string> args = {"evolve", "--task", "light", "--population", "9", "--tournaments", "12",
+                                         "--eval-seconds", "2", "--seed", "3", "--vision", "svd,svaz", "--json",
+                                         "--from", walker_path()};
   const nlohmann::json j = run_cli_json(args);
   ASSERT_TRUE(j.is_object());
   EXPECT_EQ(j["tier"], 2);
@@ -86,13 +93,8 @@ TEST(EvolveCommand, TierTwoPopulationKeepsOneTopology) {
   spec.task.kind = proto::TaskKind::kLight;
   spec.task.eval_seconds = 1.0;
   spec.vision = coordinator::VisionSet{.sva = true, .svd = true, .svaz = true};
-  FILE* f = std::fopen(walker_path().c_str(), "rb");
-  ASSERT_NE(f, nullptr);
-  std::string json;
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) json.append(buf, n);
-  std::fclose(f);
+  const std::string json = testing::read_file(walker_path());
+  ASSERT_FALSE(json.empty()) << walker_path();
   auto seed = proto::parse_genome_json(json);
   ASSERT_TRUE(seed.ok()) << seed.status().to_string();
   auto ground = coordinator::Ground::create_from_seed(spec, *seed);
@@ -106,12 +108,12 @@ TEST(EvolveCommand, TierTwoPopulationKeepsOneTopology) {
 }
 
 TEST(EvolveCommand, BadInputExitsWithStatusTwo) {
-  EXPECT_EQ(run_cli("evolve --task swim --tournaments 1").exit_code, 2);
-  EXPECT_EQ(run_cli("evolve --vision eyes --tournaments 1").exit_code, 2);
-  EXPECT_EQ(run_cli("evolve --population 2 --tournaments 1").exit_code, 2);
-  EXPECT_EQ(run_cli("evolve --eval-seconds 0 --tournaments 1").exit_code, 2);
-  EXPECT_EQ(run_cli("evolve --from /nonexistent/genome.json --tournaments 1").exit_code, 2);
-  EXPECT_EQ(run_cli("evolve --tournaments many").exit_code, 2);
+  EXPECT_EQ(run_cli({"evolve", "--task", "swim", "--tournaments", "1"}).status, 2);
+  EXPECT_EQ(run_cli({"evolve", "--vision", "eyes", "--tournaments", "1"}).status, 2);
+  EXPECT_EQ(run_cli({"evolve", "--population", "2", "--tournaments", "1"}).status, 2);
+  EXPECT_EQ(run_cli({"evolve", "--eval-seconds", "0", "--tournaments", "1"}).status, 2);
+  EXPECT_EQ(run_cli({"evolve", "--from", "/nonexistent/genome.json", "--tournaments", "1"}).status, 2);
+  EXPECT_EQ(run_cli({"evolve", "--tournaments", "many"}).status, 2);
 }
 
 }  // namespace

@@ -15,20 +15,15 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/integration/cli/cli_test_util.h"
-#include "tests/integration/plot/xml_check.h"
+#include "tests/support/run_cli.h"
+#include "tests/support/test_data.h"
+#include "tests/support/test_dir.h"
+#include "tests/support/xml_check.h"
 
 namespace mg::testing {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::string artifact_dir() {
   const char* env = std::getenv("MG_ARTIFACT_DIR");
@@ -54,30 +49,33 @@ class PlotCli : public ::testing::Test {
  protected:
   // One study run per test process.
   static void SetUpTestSuite() {
-    dir_ = new std::string(make_temp_dir());
+    tmp_ = new TestDir("plot-study");
+    dir_ = new std::string(tmp_->path());
     db_ = new std::string(*dir_ + "/study.db");
-    const std::string topology = std::string(MG_SOURCE_DIR) + "/tests/integration/plot/study_small.toml";
+    const std::string topology = source_dir() + "/tests/integration/plot/study_small.toml";
     // In this process when `run` has --workers (0: no worker processes).
-    const bool has_workers = run_cli("run --help").out.find("--workers") != std::string::npos;
-    const CommandResult r =
-        run_cli("run " + topology + " --db " + *db_ + " --quiet" + (has_workers ? " --workers 0" : ""));
-    run_status_ = r.exit_status;
+    const bool has_workers = run_cli({"run", "--help"}).out.find("--workers") != std::string::npos;
+    std::vector<std::string> args = {"run", topology, "--db", *db_, "--quiet"};
+    if (has_workers) args.insert(args.end(), {"--workers", "0"});
+    const CliResult r = run_cli(args);
+    run_status_ = r.status;
     run_err_ = new std::string(r.err + r.out);
   }
   static void TearDownTestSuite() {
-    std::error_code ec;
-    fs::remove_all(*dir_, ec);
     delete dir_;
     delete db_;
     delete run_err_;
+    delete tmp_;
   }
   void SetUp() override { ASSERT_EQ(run_status_, 0) << "morphogrid run failed:\n" << *run_err_; }
 
+  static TestDir* tmp_;
   static std::string* dir_;
   static std::string* db_;
   static std::string* run_err_;
   static int run_status_;
 };
+TestDir* PlotCli::tmp_ = nullptr;
 std::string* PlotCli::dir_ = nullptr;
 std::string* PlotCli::db_ = nullptr;
 std::string* PlotCli::run_err_ = nullptr;
@@ -85,11 +83,11 @@ int PlotCli::run_status_ = -1;
 
 TEST_F(PlotCli, SvgHasOnePanelPerVisionSettingAndIsWellFormed) {
   const std::string out = artifact_dir() + "/fitness.svg";
-  const CommandResult r = run_cli("plot --db " + *db_ + " --out " + out);
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const CliResult r = run_cli({"plot", "--db", *db_, "--out", out});
+  ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("2 panels by vision"), std::string::npos) << r.out;
-  const std::string svg = slurp(out);
-  EXPECT_EQ(xml_problem(svg), "");
+  const std::string svg = read_file(out);
+  EXPECT_EQ(xml_wellformedness_error(svg), "");
   EXPECT_EQ(svg.rfind("<?xml", 0), 0u);
   EXPECT_EQ(count(svg, "<g class=\"panel\""), 2);
   EXPECT_EQ(count(svg, "id=\"panel-1\""), 1);
@@ -105,10 +103,10 @@ TEST_F(PlotCli, SvgHasOnePanelPerVisionSettingAndIsWellFormed) {
 
 TEST_F(PlotCli, ByGroundHasOnePanelPerGroundName) {
   const std::string out = artifact_dir() + "/fitness_by_ground.svg";
-  const CommandResult r = run_cli("plot --db " + *db_ + " --experiment 1 --by ground --out " + out);
-  ASSERT_EQ(r.exit_status, 0) << r.err;
-  const std::string svg = slurp(out);
-  EXPECT_EQ(xml_problem(svg), "");
+  const CliResult r = run_cli({"plot", "--db", *db_, "--experiment", "1", "--by", "ground", "--out", out});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string svg = read_file(out);
+  EXPECT_EQ(xml_wellformedness_error(svg), "");
   EXPECT_EQ(count(svg, "<g class=\"panel\""), 3);
   EXPECT_NE(svg.find("<title>walk (tier 1, walk) \u00b7 2 runs</title>"), std::string::npos);
   EXPECT_NE(svg.find("<title>dist-alpha (tier 2, light) \u00b7 3 runs</title>"), std::string::npos);
@@ -116,11 +114,11 @@ TEST_F(PlotCli, ByGroundHasOnePanelPerGroundName) {
 
 TEST_F(PlotCli, PngHasTheSignatureAndTheRequestedSize) {
   const std::string out = artifact_dir() + "/fitness.png";
-  const CommandResult r = run_cli("plot --db " + *db_ + " --out " + out);
-  ASSERT_EQ(r.exit_status, 0) << r.err;
+  const CliResult r = run_cli({"plot", "--db", *db_, "--out", out});
+  ASSERT_EQ(r.status, 0) << r.err;
   std::smatch m;
   ASSERT_TRUE(std::regex_search(r.out, m, std::regex("(\\d+)x(\\d+) px"))) << r.out;
-  const std::string png = slurp(out);
+  const std::string png = read_file(out);
   ASSERT_GT(png.size(), 24u);
   EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
   EXPECT_EQ(png.substr(12, 4), "IHDR");
@@ -128,9 +126,9 @@ TEST_F(PlotCli, PngHasTheSignatureAndTheRequestedSize) {
   EXPECT_EQ(be32(png, 20), std::stoul(m[2].str()));
 
   const std::string sized = *dir_ + "/sized.PNG";
-  const CommandResult s = run_cli("plot --db " + *db_ + " --out " + sized + " --width 1200 --height 500");
-  ASSERT_EQ(s.exit_status, 0) << s.err;
-  const std::string png2 = slurp(sized);
+  const CliResult s = run_cli({"plot", "--db", *db_, "--out", sized, "--width", "1200", "--height", "500"});
+  ASSERT_EQ(s.status, 0) << s.err;
+  const std::string png2 = read_file(sized);
   ASSERT_GT(png2.size(), 24u);
   EXPECT_EQ(png2.substr(1, 3), "PNG");
   EXPECT_EQ(be32(png2, 16), 1200u);
@@ -138,34 +136,35 @@ TEST_F(PlotCli, PngHasTheSignatureAndTheRequestedSize) {
 }
 
 TEST_F(PlotCli, BadInputExitsTwoNamingIt) {
-  const CommandResult ext = run_cli("plot --db " + *db_ + " --out " + *dir_ + "/fitness.pdf");
-  EXPECT_EQ(ext.exit_status, 2);
+  const CliResult ext = run_cli({"plot", "--db", *db_, "--out", *dir_ + "/fitness.pdf"});
+  EXPECT_EQ(ext.status, 2);
   EXPECT_NE(ext.err.find(".pdf"), std::string::npos) << ext.err;
   EXPECT_FALSE(fs::exists(*dir_ + "/fitness.pdf"));
-  const CommandResult none = run_cli("plot --db " + *db_ + " --out " + *dir_ + "/fitness");
-  EXPECT_EQ(none.exit_status, 2);
-  const CommandResult unknown = run_cli("plot --db " + *db_ + " --experiment 99 --out " + *dir_ + "/x.svg");
-  EXPECT_EQ(unknown.exit_status, 2);
+  const CliResult none = run_cli({"plot", "--db", *db_, "--out", *dir_ + "/fitness"});
+  EXPECT_EQ(none.status, 2);
+  const CliResult unknown = run_cli({"plot", "--db", *db_, "--experiment", "99", "--out", *dir_ + "/x.svg"});
+  EXPECT_EQ(unknown.status, 2);
   EXPECT_NE(unknown.err.find("99"), std::string::npos) << unknown.err;
   EXPECT_FALSE(fs::exists(*dir_ + "/x.svg"));
-  const CommandResult missing = run_cli("plot --db " + *dir_ + "/no-such.db --out " + *dir_ + "/x.svg");
-  EXPECT_EQ(missing.exit_status, 2);
+  const CliResult missing = run_cli({"plot", "--db", *dir_ + "/no-such.db", "--out", *dir_ + "/x.svg"});
+  EXPECT_EQ(missing.status, 2);
   EXPECT_NE(missing.err.find("no-such.db"), std::string::npos) << missing.err;
   EXPECT_FALSE(fs::exists(*dir_ + "/no-such.db"));
   write_file(*dir_ + "/not-a.db", "this is not a database\n");
-  const CommandResult garbage = run_cli("plot --db " + *dir_ + "/not-a.db --out " + *dir_ + "/x.svg");
-  EXPECT_EQ(garbage.exit_status, 2) << garbage.err;
-  const CommandResult by = run_cli("plot --db " + *db_ + " --by tier --out " + *dir_ + "/x.svg");
-  EXPECT_EQ(by.exit_status, 2);
-  const CommandResult small = run_cli("plot --db " + *db_ + " --width 200 --height 200 --out " + *dir_ + "/x.svg");
-  EXPECT_EQ(small.exit_status, 2);
+  const CliResult garbage = run_cli({"plot", "--db", *dir_ + "/not-a.db", "--out", *dir_ + "/x.svg"});
+  EXPECT_EQ(garbage.status, 2) << garbage.err;
+  const CliResult by = run_cli({"plot", "--db", *db_, "--by", "tier", "--out", *dir_ + "/x.svg"});
+  EXPECT_EQ(by.status, 2);
+  const CliResult small =
+      run_cli({"plot", "--db", *db_, "--width", "200", "--height", "200", "--out", *dir_ + "/x.svg"});
+  EXPECT_EQ(small.status, 2);
   EXPECT_NE(small.err.find("too small"), std::string::npos) << small.err;
 }
 
 TEST_F(PlotCli, UnwritableOutputExitsOne) {
   for (const char* name : {"/no-such-dir/f.svg", "/no-such-dir/f.png"}) {
-    const CommandResult r = run_cli("plot --db " + *db_ + " --out " + *dir_ + name);
-    EXPECT_EQ(r.exit_status, 1) << name << ": " << r.err;
+    const CliResult r = run_cli({"plot", "--db", *db_, "--out", *dir_ + name});
+    EXPECT_EQ(r.status, 1) << name << ": " << r.err;
     EXPECT_NE(r.err.find("no-such-dir"), std::string::npos) << r.err;
   }
 }
@@ -174,27 +173,17 @@ TEST_F(PlotCli, PlottingLeavesTheDatabaseUnchanged) {
   // The main file and the write-ahead log (the -shm index is shared memory
   // that SQLite readers may touch by design).
   const std::string wal = *db_ + "-wal";
-  const std::string before = slurp(*db_);
-  const std::string wal_before = fs::exists(wal) ? slurp(wal) : "";
+  const std::string before = read_file(*db_);
+  const std::string wal_before = fs::exists(wal) ? read_file(wal) : "";
   const auto mtime = fs::last_write_time(*db_);
   ASSERT_FALSE(before.empty());
   for (const char* out : {"/a.svg", "/a.png"}) {
-    const CommandResult r = run_cli("plot --db " + *db_ + " --out " + *dir_ + out);
-    ASSERT_EQ(r.exit_status, 0) << r.err;
+    const CliResult r = run_cli({"plot", "--db", *db_, "--out", *dir_ + out});
+    ASSERT_EQ(r.status, 0) << r.err;
   }
-  EXPECT_TRUE(slurp(*db_) == before);
-  EXPECT_TRUE((fs::exists(wal) ? slurp(wal) : "") == wal_before);
+  EXPECT_TRUE(read_file(*db_) == before);
+  EXPECT_TRUE((fs::exists(wal) ? read_file(wal) : "") == wal_before);
   EXPECT_EQ(fs::last_write_time(*db_), mtime);
-}
-
-TEST(XmlCheck, AcceptsWellFormedAndRejectsBrokenDocuments) {
-  EXPECT_EQ(xml_problem("<?xml version=\"1.0\"?>\n<svg a=\"1\"><g><path d='M0 0'/></g>&amp;<!-- c --></svg>\n"), "");
-  EXPECT_NE(xml_problem("<svg><g></svg>"), "");
-  EXPECT_NE(xml_problem("<svg a=1></svg>"), "");
-  EXPECT_NE(xml_problem("<svg>&nope;</svg>"), "");
-  EXPECT_NE(xml_problem("<svg></svg><svg></svg>"), "");
-  EXPECT_NE(xml_problem("<svg><g>"), "");
-  EXPECT_NE(xml_problem(""), "");
 }
 
 }  // namespace

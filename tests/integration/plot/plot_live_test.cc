@@ -2,41 +2,35 @@
 // plot succeeds (the figure shows the last commit, runs in progress end
 // early), and the run, undisturbed, finishes with the digest it has when
 // nobody reads along.
-#include <cstdlib>
-#include <filesystem>
+#include <cstdio>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
-#include "tests/integration/store/run_process.h"
+#include "tests/integration/runtime/child_process.h"
+#include "tests/integration/store/db_query.h"
+#include "tests/support/test_data.h"
 
 namespace mg::testing {
 namespace {
 
-namespace fs = std::filesystem;
+std::string study() { return source_dir() + "/tests/integration/plot/study_small.toml"; }
 
-std::string study() { return std::string(MG_SOURCE_DIR) + "/tests/integration/plot/study_small.toml"; }
-
-std::string temp_dir() {
-  std::string pattern = (fs::temp_directory_path() / "mg-plot-live-XXXXXX").string();
-  return mkdtemp(pattern.data()) != nullptr ? pattern : "";
-}
-
-int run_to_end(const std::vector<std::string>& args, const std::string& dir, const std::string& name,
-               std::string* out = nullptr) {
-  RunProcess p(args, {}, dir, name);
-  const auto status = p.wait(120.0);
-  if (out != nullptr) *out = p.out() + p.err();
-  return status.value_or(-1);
+// Runs MG_CLI to its end: the exit status; *out gets its output and error.
+int run_to_end(const std::vector<std::string>& args, std::string* out = nullptr) {
+  const CliResult r = run_cli(args);
+  if (out != nullptr) *out = r.out + r.err;
+  return r.status;
 }
 
 TEST(PlotLive, PlotsWhileACoordinatorWritesAndChangesNothing) {
-  const std::string dir = temp_dir();
-  ASSERT_FALSE(dir.empty());
+  const TestDir tmp("live");
+  const std::string& dir = tmp.path();
   const std::string db = dir + "/live.db";
-  RunProcess run({"run", study(), "--db", db, "--quiet"}, {}, dir, "run");
+  Child run({"run", study(), "--db", db, "--quiet"}, dir, "run");
   ASSERT_TRUE(run.started());
-  ASSERT_TRUE(wait_until([&] { return query_int(db, "SELECT count(*) FROM tournament_stats").value_or(0) > 0; },
+  ASSERT_TRUE(wait_for([&] { return query_int(db, "SELECT count(*) FROM tournament_stats").value_or(0) > 0; },
                          60.0))
       << run.err();
   int plots_during_run = 0;
@@ -44,7 +38,7 @@ TEST(PlotLive, PlotsWhileACoordinatorWritesAndChangesNothing) {
   while (!run.wait(0.0).has_value() && plots < 200) {
     std::string out;
     const std::string file = dir + (plots % 2 == 0 ? "/live.svg" : "/live.png");
-    const int status = run_to_end({"plot", "--db", db, "--out", file}, dir, "plot", &out);
+    const int status = run_to_end({"plot", "--db", db, "--out", file}, &out);
     ASSERT_EQ(status, 0) << out;
     ++plots;
     if (!run.wait(0.0).has_value()) ++plots_during_run;
@@ -57,14 +51,12 @@ TEST(PlotLive, PlotsWhileACoordinatorWritesAndChangesNothing) {
 
   // The same topology run alone gives the same digest.
   const std::string alone = dir + "/alone.db";
-  ASSERT_EQ(run_to_end({"run", study(), "--db", alone, "--quiet"}, dir, "alone"), 0);
+  ASSERT_EQ(run_to_end({"run", study(), "--db", alone, "--quiet"}), 0);
   std::string d1, d2;
-  ASSERT_EQ(run_to_end({"digest", "--db", db}, dir, "digest1", &d1), 0);
-  ASSERT_EQ(run_to_end({"digest", "--db", alone}, dir, "digest2", &d2), 0);
+  ASSERT_EQ(run_to_end({"digest", "--db", db}, &d1), 0);
+  ASSERT_EQ(run_to_end({"digest", "--db", alone}, &d2), 0);
   EXPECT_EQ(d1, d2);
   EXPECT_EQ(integrity_check(db), "ok");
-  std::error_code ec;
-  if (!::testing::Test::HasFailure()) fs::remove_all(dir, ec);
 }
 
 }  // namespace

@@ -4,19 +4,18 @@
 # two-tier experiment in-process first (replay_db.h).
 find_package(SQLite3 REQUIRED)
 
-add_library(mg_test_replay STATIC replay_db.cc xml_check.cc)
+add_library(mg_test_replay STATIC replay_db.cc)
 target_include_directories(mg_test_replay PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mg_test_replay PUBLIC mg_cli mg_coordinator mg_worker mg_proto mg_web
-                      nlohmann_json::nlohmann_json GTest::gtest)
+                      nlohmann_json::nlohmann_json mg_test_support GTest::gtest)
 mg_target_warnings(mg_test_replay)
 
 mg_add_test(replay_test SOURCES replay_test.cc DEPS mg_test_replay mg_test_chromium LABELS integration
             TIMEOUT 180)
 mg_add_test(replay_browser_test SOURCES replay_browser_test.cc DEPS mg_test_replay mg_test_chromium
             LABELS integration TIMEOUT 240)
-mg_add_test(replay_cli_test
-  SOURCES replay_cli_test.cc ${PROJECT_SOURCE_DIR}/tests/integration/cli/cli_test_util.cc
-  DEPS mg_test_replay SQLite::SQLite3 LABELS integration TIMEOUT 240)
+mg_add_test(replay_cli_test SOURCES replay_cli_test.cc DEPS mg_test_replay SQLite::SQLite3 LABELS integration
+            TIMEOUT 240)
 add_dependencies(replay_cli_test morphogrid)
 # One headless Chromium at a time (see tests/integration/dashboard).
 set_tests_properties(replay_browser_test PROPERTIES RESOURCE_LOCK chromium)

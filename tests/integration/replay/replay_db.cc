@@ -1,8 +1,8 @@
 #include "tests/integration/replay/replay_db.h"
 
-#include <cstdlib>
-#include <filesystem>
+#include <memory>
 #include <optional>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -10,49 +10,38 @@
 #include "coordinator/experiment/backend.h"
 #include "coordinator/experiment/runner.h"
 #include "coordinator/topology/topology.h"
+#include "tests/support/test_data.h"
+#include "tests/support/test_dir.h"
 
 namespace mg::testing {
 namespace {
 
-constexpr const char* kTopology = R"(
-[experiment]
-name = "replay-test"
-seed = 7
+// tests/data/two_tier.toml: a walking ground promotes into a pool; a
+// light-following ground with svd+sva vision and a light that relocates
+// every second starts from it.
+std::string topology_text() {
+  return fill_test_data("two_tier.toml",
+                        {{"name", "replay-test"},
+                         {"seed", "7"},
+                         {"walk", "population = 8\ntournaments = 6\neval_seconds = 1.5"},
+                         {"more_grounds", ""},
+                         {"vision", "\"svd\", \"sva\""},
+                         {"follow", "population = 6\ntournaments = 4\neval_seconds = 2.0"},
+                         {"light", "start_distance = 3.0, sensing_radius = 10.0, relocation_period = 1.0"}});
+}
 
-[[pools]]
-name = "walkers"
-
-[[grounds]]
-name = "walk"
-tier = 1
-task = "walk"
-population = 8
-tournaments = 6
-eval_seconds = 1.5
-promotion = { pool = "walkers", best = 2 }
-
-[[grounds]]
-name = "follow"
-tier = 2
-task = "light"
-source = { pool = "walkers" }
-vision = ["svd", "sva"]
-population = 6
-tournaments = 4
-eval_seconds = 2.0
-light = { start_distance = 3.0, sensing_radius = 10.0, relocation_period = 1.0 }
-)";
+// The directory of the database, for the whole test process.
+std::unique_ptr<TestDir>& dir_storage() {
+  static std::unique_ptr<TestDir> dir;
+  return dir;
+}
 
 ReplayDb build() {
   ReplayDb db;
-  std::string tmpl = (std::filesystem::temp_directory_path() / "mg-replay-test-XXXXXX").string();
-  if (mkdtemp(tmpl.data()) == nullptr) {
-    ADD_FAILURE() << "mkdtemp failed";
-    return db;
-  }
-  db.dir = tmpl;
+  dir_storage() = std::make_unique<TestDir>("replay-db");
+  db.dir = dir_storage()->path();
   const std::string path = db.dir + "/replay.db";
-  auto topology = coordinator::parse_topology(kTopology, "replay-test.toml");
+  auto topology = coordinator::parse_topology(topology_text(), "replay-test.toml");
   if (!topology.ok()) {
     ADD_FAILURE() << topology.status().message();
     return db;
@@ -92,26 +81,10 @@ ReplayDb build() {
   return db;
 }
 
-// Removes the database directory after the last test, unless a test failed.
-class CleanupEnvironment : public ::testing::Environment {
- public:
-  void TearDown() override;
-};
-
 std::optional<ReplayDb>& storage() {
   static std::optional<ReplayDb> db;
   return db;
 }
-
-void CleanupEnvironment::TearDown() {
-  const std::optional<ReplayDb>& db = storage();
-  if (!db || db->dir.empty() || !::testing::UnitTest::GetInstance()->Passed()) return;
-  std::error_code ec;
-  std::filesystem::remove_all(db->dir, ec);
-}
-
-[[maybe_unused]] const ::testing::Environment* const kCleanup =
-    ::testing::AddGlobalTestEnvironment(new CleanupEnvironment);
 
 }  // namespace
 

@@ -1,8 +1,8 @@
 // The database the replay tests read: a small two-tier experiment (a
 // walking ground promotes into a pool; a light-following ground with
 // svd+sva vision and a light that relocates every second starts from it)
-// run in this process with the worker library, once per test binary,
-// into a fresh temporary directory.
+// (tests/data/two_tier.toml) run in this process with the worker library,
+// once per test binary, into a TestDir kept until the process exits.
 #pragma once
 
 #include <cstdint>

@@ -14,8 +14,8 @@
 #include "cli/replay_source.h"
 #include "cli/timelapse_svg.h"
 #include "tests/integration/replay/replay_db.h"
-#include "tests/integration/replay/xml_check.h"
 #include "tests/support/chromium.h"
+#include "tests/support/xml_check.h"
 #include "worker/phenotype/phenotype.h"
 
 namespace mg::testing {
@@ -325,14 +325,6 @@ TEST(TimelapseSvg, TrajectoryWithoutFramesSaysSo) {
   EXPECT_NE(svg.find("no poses"), std::string::npos);
   EXPECT_NE(svg.find("g&lt;&amp;&gt;&quot;&apos;"), std::string::npos);
   EXPECT_EQ(svg.find("class=\"mg-path\""), std::string::npos);
-}
-
-TEST(XmlCheck, RejectsMalformedDocuments) {
-  EXPECT_EQ(xml_wellformedness_error("<a x=\"1\"><b/>t &amp; u</a>"), "");
-  for (const char* bad : {"<a><b></a></b>", "<a x=1/>", "<a>&nope;</a>", "<a x=\"<\"/>", "<a/><b/>", "<a>",
-                          "<a x=\"1\" x=\"2\"/>", "<a>1 < 2</a>", "text"}) {
-    EXPECT_NE(xml_wellformedness_error(bad), "") << bad;
-  }
 }
 
 TEST(ReplayHtml, InlinesThreeViewerAndTrajectory) {

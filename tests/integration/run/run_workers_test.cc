@@ -11,13 +11,9 @@
 // never by sleeping a fixed time; every child is killed when a test fails
 // (tests/integration/runtime/child_process.h).
 #include <dirent.h>
-#include <pty.h>
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -40,6 +36,7 @@
 #include "proto/idl/wire.h"
 #include "tests/integration/runtime/child_process.h"
 #include "tests/support/chromium.h"
+#include "tests/support/test_data.h"
 
 namespace mg::testing {
 namespace {
@@ -47,11 +44,6 @@ namespace {
 constexpr double kRunTimeout = 240.0;
 
 std::string smoke_path() { return std::string(MG_SOURCE_DIR) + "/experiments/smoke.toml"; }
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 std::string trimmed(std::string s) {
   while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
@@ -253,14 +245,14 @@ TEST(RunWorkers, SameDigestWithZeroOneAndTwoWorkersAndPromotionsOnDds) {
     // The fitness figure, next to the database; kept as a test artifact.
     const std::string figure = tmp.path() + "/run-fitness.svg";
     EXPECT_NE(out.find("figure " + figure + "  (fitness against tournaments)\n"), std::string::npos) << out;
-    const std::string svg = read_text(figure);
+    const std::string svg = read_file(figure);
     EXPECT_NE(svg.find("<svg"), std::string::npos);
     EXPECT_NE(svg.find("class=\"panel\""), std::string::npos);
     // The time-lapse of the best Tier-2 creature, next to it.
     const std::string lapse = tmp.path() + "/run-best-tier2.svg";
     EXPECT_NE(out.find("figure " + lapse + "  (time-lapse of the best Tier-2 creature, individual "),
               std::string::npos) << out;
-    EXPECT_NE(read_text(lapse).find("<svg"), std::string::npos);
+    EXPECT_NE(read_file(lapse).find("<svg"), std::string::npos);
     if (n == 2) {
       std::filesystem::copy_file(figure, artifact_path("run-smoke-fitness.svg"),
                                  std::filesystem::copy_options::overwrite_existing);
@@ -304,47 +296,21 @@ TEST(RunWorkers, SigintStopsWorkersAndTheRerunReachesTheUndisturbedDigest) {
 // A run on a pseudo-terminal: progress bars, then SIGKILL; its workers and
 // their evaluators die with it.
 TEST(RunWorkers, BarsOnATerminalAndASigkilledRunLeavesNoProcessBehind) {
-  const char* cli = std::getenv("MG_CLI");
-  ASSERT_NE(cli, nullptr);
   const TestDir tmp("pty");
   const std::string db = tmp.path() + "/pty.db";
-  std::vector<std::string> args_s = {cli, "run", smoke_path(), "--db", db, "--workers", "2"};
-  std::vector<char*> argv;
-  for (std::string& a : args_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  int master = -1;
-  const pid_t pid = forkpty(&master, nullptr, nullptr, nullptr);
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    sigset_t none;
-    sigemptyset(&none);
-    sigprocmask(SIG_SETMASK, &none, nullptr);
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
-  std::string screen;
-  auto read_some = [&] {
-    char buf[4096];
-    fd_set fds;
-    FD_ZERO(&fds);
-    FD_SET(master, &fds);
-    timeval tv{0, 20000};
-    if (select(master + 1, &fds, nullptr, nullptr, &tv) > 0) {
-      const ssize_t n = read(master, buf, sizeof buf);
-      if (n > 0) screen.append(buf, static_cast<std::size_t>(n));
-    }
-  };
-  const bool drawn = wait_for([&] {
-    read_some();
-    return screen.find("ev/s") != std::string::npos && rounds_in(db) >= 3;
-  }, 120.0);
-  const std::vector<pid_t> family = descendants(pid);
-  kill(pid, SIGKILL);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  close(master);
+  ProcessOptions options;
+  options.argv = {cli_path(), "run", smoke_path(), "--db", db, "--workers", "2"};
+  options.terminal = true;
+  Process run(std::move(options));
+  ASSERT_TRUE(run.started()) << run.start_error();
+  const bool drawn =
+      wait_for([&] { return run.out().find("ev/s") != std::string::npos && rounds_in(db) >= 3; }, 120.0);
+  const std::vector<pid_t> family = descendants(run.pid());
+  run.signal(SIGKILL);
+  const std::optional<int> status = run.wait(60.0);
+  const std::string screen = run.out();
   ASSERT_TRUE(drawn) << screen;
-  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+  EXPECT_EQ(status, std::optional<int>(128 + SIGKILL));
   EXPECT_NE(screen.find("[smoke] tier 1"), std::string::npos) << screen;
   EXPECT_NE(screen.find("\x1b[J"), std::string::npos) << "redrawn in place";
   EXPECT_TRUE(std::regex_search(screen, std::regex("walk#1 +\\[[#.]{24}\\] [0-9]+/24"))) << screen;
@@ -356,13 +322,9 @@ TEST(RunWorkers, BarsOnATerminalAndASigkilledRunLeavesNoProcessBehind) {
 
 // A longer smoke topology (the run is still going when the test looks).
 std::string long_smoke(const std::string& dir) {
-  std::string text = read_text(smoke_path());
-  const std::string from = "population = 12\ntournaments = 24";
-  const std::size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos);
-  if (at != std::string::npos) text.replace(at, from.size(), "population = 12\ntournaments = 2000");
   const std::string path = dir + "/long.toml";
-  std::ofstream(path) << text;
+  write_file(path, replace_once(read_file(smoke_path()), "population = 12\ntournaments = 24",
+                                "population = 12\ntournaments = 2000"));
   return path;
 }
 

@@ -4,19 +4,13 @@
 // human form; the file left unchanged; reads and `watch` while a run is
 // writing; the error exits; and the live cluster (`coordinator` + one
 // `worker` on a test domain) seen by `status --domain`.
-#include <poll.h>
-#include <pty.h>
 #include <signal.h>
 #include <sqlite3.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -25,34 +19,31 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/integration/runtime/child_process.h"
+#include "tests/support/test_data.h"
 
 namespace mg::testing {
 namespace {
 
 constexpr double kTimeout = 120.0;
 
+// tests/data/two_tier.toml: two walking replicas promote into a pool, a
+// Tier-2 light ground with vision starts from it.
 std::string topology(const std::string& name, int tier1_tournaments, int tier2_tournaments) {
-  return "[experiment]\nname = \"" + name +
-         "\"\nseed = 7\n\n[[pools]]\nname = \"walkers\"\n\n"
-         "[[grounds]]\nname = \"walk\"\ntier = 1\ntask = \"walk\"\nreplicas = 2\npopulation = 8\ntournaments = " +
-         std::to_string(tier1_tournaments) +
-         "\neval_seconds = 1\npromotion = { pool = \"walkers\", best = 2 }\n\n"
-         "[[grounds]]\nname = \"follow\"\ntier = 2\ntask = \"light\"\nsource = { pool = \"walkers\" }\n"
-         "vision = [\"svd\", \"svaz\"]\npopulation = 8\ntournaments = " +
-         std::to_string(tier2_tournaments) +
-         "\neval_seconds = 1\nlight = { start_distance = 5.0, sensing_radius = 10.0 }\n";
+  return fill_test_data("two_tier.toml",
+                        {{"name", name},
+                         {"seed", "7"},
+                         {"walk", "replicas = 2\npopulation = 8\ntournaments = " + std::to_string(tier1_tournaments) +
+                                      "\neval_seconds = 1"},
+                         {"more_grounds", ""},
+                         {"vision", "\"svd\", \"svaz\""},
+                         {"follow", "population = 8\ntournaments = " + std::to_string(tier2_tournaments) +
+                                        "\neval_seconds = 1"},
+                         {"light", "start_distance = 5.0, sensing_radius = 10.0"}});
 }
 
 std::string write(const std::string& path, const std::string& text) {
-  std::ofstream(path) << text;
+  write_file(path, text);
   return path;
-}
-
-std::string slurp_bytes(const std::string& path) {
-  std::ifstream f(path, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
 }
 
 using Rows = std::vector<std::vector<std::string>>;
@@ -77,17 +68,11 @@ Rows query(const std::string& db_path, const std::string& sql) {
   return rows;
 }
 
-struct Ran {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
+using Ran = CliResult;
 
-Ran morphogrid(const std::vector<std::string>& args, const std::string& dir, const std::string& name,
-               double timeout = kTimeout) {
-  Child c(args, dir, name);
-  const auto status = c.wait(timeout);
-  return {status.value_or(-1), c.out(), c.err()};
+// MG_CLI with `args` on the loopback DDS configuration, to its end.
+Ran morphogrid(const std::vector<std::string>& args, double timeout = kTimeout) {
+  return run_cli(args, loopback_cli(timeout));
 }
 
 nlohmann::json parse(const Ran& r) {
@@ -96,49 +81,23 @@ nlohmann::json parse(const Ran& r) {
   return j.is_discarded() ? nlohmann::json::object() : j;
 }
 
-// Runs MG_CLI with `args` on a pseudo-terminal (so it sees a terminal on
-// standard output) and returns what it wrote and its exit status; killed
-// after `timeout_s`.
+// MG_CLI with `args` on a pseudo-terminal (so it sees a terminal on
+// standard output): what it wrote and its exit status; ended with its
+// group after `timeout_s`.
 Ran on_terminal(const std::vector<std::string>& args, double timeout_s) {
-  const char* cli = std::getenv("MG_CLI");
-  EXPECT_NE(cli, nullptr);
-  std::vector<std::string> argv_s = {cli != nullptr ? cli : "morphogrid"};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : argv_s) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  winsize ws{};
-  ws.ws_col = 120;
-  ws.ws_row = 40;
-  int master = -1;
-  const pid_t pid = forkpty(&master, nullptr, nullptr, &ws);
-  if (pid == 0) {
-    execv(argv[0], argv.data());
-    _exit(127);
-  }
+  ProcessOptions o;
+  o.argv = {cli_path()};
+  o.argv.insert(o.argv.end(), args.begin(), args.end());
+  o.env = loopback_env();
+  o.terminal = true;
+  Process p(std::move(o));
+  EXPECT_TRUE(p.started()) << p.start_error();
+  const Process::Finished done = p.finish(timeout_s);
+  EXPECT_FALSE(done.timed_out) << "timed out";
   Ran r;
-  if (pid < 0) {
-    ADD_FAILURE() << "forkpty failed";
-    return r;
-  }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  char buf[4096];
-  for (;;) {
-    if (std::chrono::steady_clock::now() > deadline) {
-      kill(pid, SIGKILL);
-      ADD_FAILURE() << "timed out";
-      break;
-    }
-    pollfd p{master, POLLIN, 0};
-    if (poll(&p, 1, 100) <= 0) continue;
-    const ssize_t n = read(master, buf, sizeof buf);
-    if (n <= 0) break;  // EIO: the child closed the terminal
-    r.out.append(buf, static_cast<std::size_t>(n));
-  }
-  close(master);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.status = done.status;
+  r.timed_out = done.timed_out;
+  r.out = p.out();
   return r;
 }
 
@@ -147,14 +106,14 @@ TEST(StatusCli, AFinishedTwoTierRunIsReportedCompletely) {
   const std::string& dir = tmp.path();
   const std::string db = dir + "/two.db";
   const std::string topo = write(dir + "/two.toml", topology("two-tier", 8, 6));
-  const Ran run = morphogrid({"run", topo, "--db", db, "--workers", "0", "--quiet"}, dir, "run");
+  const Ran run = morphogrid({"run", topo, "--db", db, "--workers", "0", "--quiet"});
   ASSERT_EQ(run.status, 0) << run.err;
 
   struct stat before {};
   ASSERT_EQ(stat(db.c_str(), &before), 0);
-  const std::string bytes_before = slurp_bytes(db);
+  const std::string bytes_before = read_file(db);
 
-  const Ran st = morphogrid({"status", "--db", db, "--json"}, dir, "status-json");
+  const Ran st = morphogrid({"status", "--db", db, "--json"});
   ASSERT_EQ(st.status, 0) << st.err;
   const nlohmann::json j = parse(st);
   EXPECT_EQ(j["source"], "database");
@@ -226,7 +185,7 @@ TEST(StatusCli, AFinishedTwoTierRunIsReportedCompletely) {
   EXPECT_TRUE(j["workers"][0]["alive"].is_null());
 
   // The human form mentions every ground, the seed and every promoted individual.
-  const Ran text = morphogrid({"status", "--db", db}, dir, "status-text");
+  const Ran text = morphogrid({"status", "--db", db});
   ASSERT_EQ(text.status, 0) << text.err;
   for (const auto& g : grounds) EXPECT_NE(text.out.find(g[1]), std::string::npos) << g[1] << "\n" << text.out;
   EXPECT_NE(text.out.find("#" + seed[0][0] + " of " + seed[0][1]), std::string::npos) << text.out;
@@ -234,7 +193,7 @@ TEST(StatusCli, AFinishedTwoTierRunIsReportedCompletely) {
   EXPECT_NE(text.out.find("tier 2"), std::string::npos);
 
   // watch on a finished database: one line per ground and promotion, exit 0.
-  const Ran watch = morphogrid({"watch", "--db", db, "--interval", "0.1"}, dir, "watch");
+  const Ran watch = morphogrid({"watch", "--db", db, "--interval", "0.1"});
   ASSERT_EQ(watch.status, 0) << watch.err;
   EXPECT_EQ(lines_with(watch.out, "promotion [two-tier]").size(), promotions.size()) << watch.out;
   EXPECT_EQ(lines_with(watch.out, ": finished, ").size(), grounds.size()) << watch.out;
@@ -254,7 +213,7 @@ TEST(StatusCli, AFinishedTwoTierRunIsReportedCompletely) {
   EXPECT_EQ(after.st_mtim.tv_sec, before.st_mtim.tv_sec);
   EXPECT_EQ(after.st_mtim.tv_nsec, before.st_mtim.tv_nsec);
   EXPECT_EQ(after.st_size, before.st_size);
-  EXPECT_TRUE(slurp_bytes(db) == bytes_before) << "the database file changed";
+  EXPECT_TRUE(read_file(db) == bytes_before) << "the database file changed";
 }
 
 TEST(StatusCli, ReadsWhileARunWritesAndWatchFollowsItToTheEnd) {
@@ -264,7 +223,7 @@ TEST(StatusCli, ReadsWhileARunWritesAndWatchFollowsItToTheEnd) {
   const std::string topo = write(dir + "/busy.toml", topology("busy", 60, 30));
   Child run({"run", topo, "--db", db, "--workers", "0", "--quiet"}, dir, "run");
   // Once the database exists with its experiment, start watching it.
-  ASSERT_TRUE(wait_for([&] { return morphogrid({"status", "--db", db, "--json"}, dir, "probe", 10.0).status == 0; },
+  ASSERT_TRUE(wait_for([&] { return morphogrid({"status", "--db", db, "--json"}, 10.0).status == 0; },
                        kTimeout))
       << run.err();
   Child watch({"watch", "--db", db, "--interval", "0.1"}, dir, "watch");
@@ -273,7 +232,7 @@ TEST(StatusCli, ReadsWhileARunWritesAndWatchFollowsItToTheEnd) {
   int reads = 0;
   bool saw_running = false;
   while (run.running() && reads < 200) {
-    const Ran st = morphogrid({"status", "--db", db, "--json"}, dir, "read", 30.0);
+    const Ran st = morphogrid({"status", "--db", db, "--json"}, 30.0);
     ASSERT_EQ(st.status, 0) << st.err;
     const nlohmann::json j = parse(st);
     ASSERT_EQ(j["experiments"].size(), 1u);
@@ -308,9 +267,9 @@ TEST(StatusCli, ReadsWhileARunWritesAndWatchFollowsItToTheEnd) {
   // The run the readers watched is the run without them: same digest as a
   // second, unwatched run of the topology.
   const std::string quiet_db = dir + "/quiet.db";
-  ASSERT_EQ(morphogrid({"run", topo, "--db", quiet_db, "--workers", "0", "--quiet"}, dir, "run2").status, 0);
-  const Ran d1 = morphogrid({"digest", "--db", db}, dir, "digest1");
-  const Ran d2 = morphogrid({"digest", "--db", quiet_db}, dir, "digest2");
+  ASSERT_EQ(morphogrid({"run", topo, "--db", quiet_db, "--workers", "0", "--quiet"}).status, 0);
+  const Ran d1 = morphogrid({"digest", "--db", db});
+  const Ran d2 = morphogrid({"digest", "--db", quiet_db});
   EXPECT_EQ(d1.status, 0);
   EXPECT_EQ(d1.out, d2.out);
 }
@@ -320,20 +279,20 @@ TEST(StatusCli, BadInputExitsWithStatus2AndAClearMessage) {
   const std::string& dir = tmp.path();
   const std::string db = dir + "/e.db";
   const std::string topo = write(dir + "/e.toml", topology("errors", 2, 2));
-  ASSERT_EQ(morphogrid({"run", topo, "--db", db, "--workers", "0", "--quiet"}, dir, "run").status, 0);
+  ASSERT_EQ(morphogrid({"run", topo, "--db", db, "--workers", "0", "--quiet"}).status, 0);
 
   for (const char* command : {"status", "watch"}) {
     SCOPED_TRACE(command);
-    const Ran missing = morphogrid({command, "--db", dir + "/nope.db"}, dir, "missing");
+    const Ran missing = morphogrid({command, "--db", dir + "/nope.db"});
     EXPECT_EQ(missing.status, 2);
     EXPECT_NE(missing.err.find("nope.db: no such database file"), std::string::npos) << missing.err;
     EXPECT_FALSE(std::filesystem::exists(dir + "/nope.db"));
 
-    const Ran unknown = morphogrid({command, "--db", db, "--experiment", "42"}, dir, "unknown");
+    const Ran unknown = morphogrid({command, "--db", db, "--experiment", "42"});
     EXPECT_EQ(unknown.status, 2);
     EXPECT_NE(unknown.err.find("no experiment with id 42"), std::string::npos) << unknown.err;
 
-    const Ran not_db = morphogrid({command, "--db", topo}, dir, "not-db");
+    const Ran not_db = morphogrid({command, "--db", topo});
     EXPECT_EQ(not_db.status, 2) << not_db.err;
   }
 
@@ -346,14 +305,14 @@ TEST(StatusCli, BadInputExitsWithStatus2AndAClearMessage) {
                          nullptr, nullptr, nullptr),
             SQLITE_OK);
   sqlite3_close(h);
-  const Ran version = morphogrid({"status", "--db", other, "--json"}, dir, "version");
+  const Ran version = morphogrid({"status", "--db", other, "--json"});
   EXPECT_EQ(version.status, 2);
   EXPECT_NE(version.err.find("99"), std::string::npos) << version.err;
-  EXPECT_EQ(morphogrid({"watch", "--db", other}, dir, "version-watch").status, 2);
+  EXPECT_EQ(morphogrid({"watch", "--db", other}).status, 2);
 
-  EXPECT_EQ(morphogrid({"watch", "--db", db, "--domain", "3"}, dir, "both").status, 2);
-  EXPECT_EQ(morphogrid({"watch", "--db", db, "--interval", "0"}, dir, "interval").status, 2);
-  EXPECT_EQ(morphogrid({"status", "--wait", "-1"}, dir, "wait").status, 2);
+  EXPECT_EQ(morphogrid({"watch", "--db", db, "--domain", "3"}).status, 2);
+  EXPECT_EQ(morphogrid({"watch", "--db", db, "--interval", "0"}).status, 2);
+  EXPECT_EQ(morphogrid({"status", "--wait", "-1"}).status, 2);
 }
 
 TEST(StatusCli, TheLiveClusterShowsItsGroundsWorkersAndPromotions) {
@@ -371,8 +330,7 @@ TEST(StatusCli, TheLiveClusterShowsItsGroundsWorkersAndPromotions) {
   ASSERT_TRUE(wait_for([&] { return lines_with(coordinator.err(), "follow: started").size() == 1; }, kTimeout))
       << coordinator.err();
 
-  const Ran st = morphogrid({"status", "--json", "--domain", std::to_string(domain), "--wait", "3"}, dir, "status",
-                            30.0);
+  const Ran st = morphogrid({"status", "--json", "--domain", std::to_string(domain), "--wait", "3"}, 30.0);
   ASSERT_EQ(st.status, 0) << st.err;
   const nlohmann::json j = parse(st);
   EXPECT_EQ(j["source"], "cluster");
@@ -423,11 +381,10 @@ TEST(StatusCli, TheLiveClusterShowsItsGroundsWorkersAndPromotions) {
   EXPECT_TRUE(w["id"].get<std::string>().rfind("w1.", 0) == 0) << w.dump();
 
   // The human form and one watch view of the cluster.
-  const Ran text = morphogrid({"status", "--domain", std::to_string(domain), "--wait", "2"}, dir, "text", 30.0);
+  const Ran text = morphogrid({"status", "--domain", std::to_string(domain), "--wait", "2"}, 30.0);
   ASSERT_EQ(text.status, 0) << text.err;
   for (const char* label : {"walk#0", "walk#1", "follow", "w1"}) EXPECT_NE(text.out.find(label), std::string::npos);
-  const Ran once = morphogrid({"watch", "--domain", std::to_string(domain), "--once", "--interval", "1.5"}, dir,
-                              "watch", 30.0);
+  const Ran once = morphogrid({"watch", "--domain", std::to_string(domain), "--once", "--interval", "1.5"}, 30.0);
   ASSERT_EQ(once.status, 0) << once.err;
   EXPECT_EQ(lines_with(once.out, "[live] follow: running").size(), 1u) << once.out;
 
@@ -441,8 +398,7 @@ TEST(StatusCli, TheLiveClusterShowsItsGroundsWorkersAndPromotions) {
   // When the worker leaves, the cluster shows it no longer alive.
   worker.signal(SIGTERM);
   ASSERT_EQ(worker.wait(60.0), std::optional<int>(0)) << worker.err();
-  const Ran gone = morphogrid({"status", "--json", "--domain", std::to_string(domain), "--wait", "2"}, dir, "gone",
-                              30.0);
+  const Ran gone = morphogrid({"status", "--json", "--domain", std::to_string(domain), "--wait", "2"}, 30.0);
   ASSERT_EQ(gone.status, 0) << gone.err;
   const nlohmann::json after = parse(gone);
   for (const nlohmann::json& x : after["workers"]) EXPECT_EQ(x["alive"], false) << x.dump();

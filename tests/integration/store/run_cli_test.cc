@@ -7,59 +7,44 @@
 // one run have the digests they have alone.
 #include <signal.h>
 
-#include <chrono>
-#include <cstdlib>
+#include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <regex>
 #include <string>
 
 #include <gtest/gtest.h>
 
-#include "tests/integration/store/run_process.h"
+#include "tests/integration/runtime/child_process.h"
+#include "tests/integration/store/db_query.h"
+#include "tests/support/test_data.h"
 
 namespace mg::testing {
 namespace {
 
 std::string smoke_path() { return std::string(MG_SOURCE_DIR) + "/experiments/smoke.toml"; }
 
-class TempDirectory {
- public:
-  TempDirectory() {
-    std::string pattern = (std::filesystem::temp_directory_path() / "mg-run-XXXXXX").string();
-    path_ = mkdtemp(pattern.data()) != nullptr ? pattern : "";
-  }
-  ~TempDirectory() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  const std::string& path() const { return path_; }
-  std::string file(const std::string& name) const { return path_ + "/" + name; }
-
- private:
-  std::string path_;
-};
-
 // Runs a command to its end; returns the exit status.
-int run_to_end(const std::vector<std::string>& args, const std::string& dir, const std::string& name,
-               std::string* out = nullptr, std::string* err = nullptr,
-               const std::vector<std::pair<std::string, std::string>>& env = {}) {
-  RunProcess p(args, env, dir, name);
-  const auto status = p.wait(120.0);
-  if (out != nullptr) *out = p.out();
-  if (err != nullptr) *err = p.err();
-  EXPECT_TRUE(status.has_value()) << name << " did not finish";
-  return status.value_or(-1);
+int run_to_end(const std::vector<std::string>& args, std::string* out = nullptr, std::string* err = nullptr,
+               const EnvAdditions& env = {}) {
+  CliOptions options;
+  options.env = env;
+  const CliResult r = run_cli(args, options);
+  if (out != nullptr) *out = r.out;
+  if (err != nullptr) *err = r.err;
+  EXPECT_FALSE(r.timed_out) << args.front() << " did not finish";
+  return r.status;
 }
 
-std::string digest_of(const std::string& db, const std::string& dir, const std::string& experiment = "") {
+std::string digest_of(const std::string& db, const std::string& experiment = "") {
   std::vector<std::string> args = {"digest", "--db", db};
   if (!experiment.empty()) {
     args.push_back("--experiment");
     args.push_back(experiment);
   }
   std::string out, err;
-  EXPECT_EQ(run_to_end(args, dir, "digest", &out, &err), 0) << err;
+  EXPECT_EQ(run_to_end(args, &out, &err), 0) << err;
   EXPECT_TRUE(std::regex_match(out, std::regex("[0-9a-f]{32}\n"))) << "digest printed: " << out;
   return out.substr(0, 32);
 }
@@ -67,17 +52,13 @@ std::string digest_of(const std::string& db, const std::string& dir, const std::
 // The digest of an undisturbed smoke run, computed once per test process.
 const std::string& undisturbed_digest() {
   static const std::string digest = [] {
-    TempDirectory dir;
+    const TestDir dir("undisturbed");
     const std::string db = dir.file("undisturbed.db");
-    const auto start = std::chrono::steady_clock::now();
     std::string out, err;
-    EXPECT_EQ(run_to_end({"run", smoke_path(), "--db", db}, dir.path(), "undisturbed", &out, &err), 0) << err;
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::printf("undisturbed smoke run: %.2f s\n", seconds);
-    EXPECT_LT(seconds, 60.0);
+    EXPECT_EQ(run_to_end({"run", smoke_path(), "--db", db}, &out, &err), 0) << err;
     EXPECT_NE(out.find("experiment 1 \"smoke\": finished"), std::string::npos) << out;
     EXPECT_EQ(integrity_check(db), "ok");
-    return digest_of(db, dir.path());
+    return digest_of(db);
   }();
   return digest;
 }
@@ -85,23 +66,23 @@ const std::string& undisturbed_digest() {
 std::int64_t rounds(const std::string& db) { return query_int(db, "SELECT count(*) FROM rounds").value_or(0); }
 
 TEST(RunCli, SmokeRunsAreReproducible) {
-  TempDirectory dir;
+  const TestDir dir;
   const std::string db = dir.file("again.db");
   std::string out;
-  ASSERT_EQ(run_to_end({"run", smoke_path(), "--db", db, "--quiet"}, dir.path(), "again", &out), 0);
-  EXPECT_EQ(digest_of(db, dir.path()), undisturbed_digest());
-  EXPECT_EQ(digest_of(db, dir.path(), "1"), undisturbed_digest());
+  ASSERT_EQ(run_to_end({"run", smoke_path(), "--db", db, "--quiet"}, &out), 0);
+  EXPECT_EQ(digest_of(db), undisturbed_digest());
+  EXPECT_EQ(digest_of(db, "1"), undisturbed_digest());
   EXPECT_NE(out.find("digest " + undisturbed_digest()), std::string::npos) << out;
   // Run again: nothing to do, same digest.
-  ASSERT_EQ(run_to_end({"run", smoke_path(), "--db", db}, dir.path(), "noop", &out), 0);
+  ASSERT_EQ(run_to_end({"run", smoke_path(), "--db", db}, &out), 0);
   EXPECT_NE(out.find("already ended: experiment 1"), std::string::npos) << out;
   EXPECT_EQ(query_int(db, "SELECT count(*) FROM experiments"), 1);
-  EXPECT_EQ(digest_of(db, dir.path()), undisturbed_digest());
+  EXPECT_EQ(digest_of(db), undisturbed_digest());
 }
 
 TEST(RunCli, SigkillAtManyMomentsThenRestartGivesTheUndisturbedDigest) {
   const std::string expected = undisturbed_digest();
-  TempDirectory dir;
+  const TestDir dir;
   const std::string db = dir.file("killed.db");
   const std::vector<std::string> run = {"run", smoke_path(), "--db", db, "--quiet"};
   const std::int64_t total = 41;  // commits of a whole smoke run (checked below)
@@ -110,21 +91,21 @@ TEST(RunCli, SigkillAtManyMomentsThenRestartGivesTheUndisturbedDigest) {
   struct Moment {
     std::string what;
     std::vector<std::pair<std::string, std::string>> env;
-    std::function<bool(const RunProcess&)> reached;
+    std::function<bool(const Child&)> reached;
     int paused_commit = 0;  // killed inside this commit: the ones before it survive, it does not
   };
   auto after_rounds = [&](std::int64_t n) {
-    return [&db, n](const RunProcess&) { return rounds(db) >= n; };
+    return [&db, n](const Child&) { return rounds(db) >= n; };
   };
-  auto paused = [](const RunProcess& p) { return p.err().find("paused inside commit") != std::string::npos; };
+  auto paused = [](const Child& p) { return p.err().find("paused inside commit") != std::string::npos; };
   const std::vector<Moment> moments = {
-      {"at once, before the schema or anything else is written", {}, [](const RunProcess&) { return true; }},
+      {"at once, before the schema or anything else is written", {}, [](const Child&) { return true; }},
       {"after the 3rd round commit", {}, after_rounds(3)},
       {"inside the transaction of a commit (2nd of this process)", {{"MG_TEST_PAUSE_IN_COMMIT", "2"}}, paused, 2},
       {"after 15 round commits", {}, after_rounds(15)},
       {"while the Tier-2 ground has just started",
        {},
-       [&db](const RunProcess&) {
+       [&db](const Child&) {
          return query_int(db, "SELECT count(*) FROM grounds WHERE tier = 2 AND status = 'running'").value_or(0) > 0;
        }},
       {"inside the transaction of a Tier-2 commit", {{"MG_TEST_PAUSE_IN_COMMIT", "3"}}, paused, 3},
@@ -133,9 +114,9 @@ TEST(RunCli, SigkillAtManyMomentsThenRestartGivesTheUndisturbedDigest) {
   std::int64_t before = 0;
   for (std::size_t i = 0; i < moments.size(); ++i) {
     const Moment& m = moments[i];
-    RunProcess p(run, m.env, dir.path(), "kill" + std::to_string(i));
+    Child p(run, dir.path(), "kill" + std::to_string(i), m.env);
     ASSERT_TRUE(p.started());
-    ASSERT_TRUE(wait_until([&] { return m.reached(p) || p.wait(0.0).has_value(); }, 60.0)) << m.what;
+    ASSERT_TRUE(wait_for([&] { return m.reached(p) || p.wait(0.0).has_value(); }, 60.0)) << m.what;
     ASSERT_FALSE(p.wait(0.0).has_value()) << m.what << ": the run ended before the kill\n" << p.err();
     p.signal(SIGKILL);
     ASSERT_EQ(p.wait(10.0), 128 + SIGKILL) << m.what;
@@ -152,10 +133,10 @@ TEST(RunCli, SigkillAtManyMomentsThenRestartGivesTheUndisturbedDigest) {
   }
   EXPECT_LT(before, total);
   std::string out, err;
-  ASSERT_EQ(run_to_end(run, dir.path(), "final", &out, &err), 0) << err;
+  ASSERT_EQ(run_to_end(run, &out, &err), 0) << err;
   EXPECT_EQ(rounds(db), total);
   EXPECT_EQ(integrity_check(db), "ok");
-  EXPECT_EQ(digest_of(db, dir.path()), expected);
+  EXPECT_EQ(digest_of(db), expected);
   // Every step was committed once, whatever was lost in the kills.
   EXPECT_EQ(query_int(db, "SELECT count(*) FROM (SELECT ground_id, step FROM rounds GROUP BY ground_id, step)"),
             total);
@@ -163,12 +144,12 @@ TEST(RunCli, SigkillAtManyMomentsThenRestartGivesTheUndisturbedDigest) {
 }
 
 TEST(RunCli, SigintStopsAfterACommitAndTheRunResumes) {
-  TempDirectory dir;
+  const TestDir dir;
   const std::string db = dir.file("int.db");
   const std::vector<std::string> run = {"run", smoke_path(), "--db", db};
   {
-    RunProcess p(run, {}, dir.path(), "interrupted");
-    ASSERT_TRUE(wait_until([&] { return rounds(db) >= 4 || p.wait(0.0).has_value(); }, 60.0));
+    Child p(run, dir.path(), "interrupted");
+    ASSERT_TRUE(wait_for([&] { return rounds(db) >= 4 || p.wait(0.0).has_value(); }, 60.0));
     p.signal(SIGINT);
     ASSERT_EQ(p.wait(30.0), 130) << p.err();
     EXPECT_NE(p.out().find("stopped by SIGINT after the latest commit"), std::string::npos) << p.out();
@@ -176,15 +157,15 @@ TEST(RunCli, SigintStopsAfterACommitAndTheRunResumes) {
   }
   EXPECT_EQ(integrity_check(db), "ok");
   std::string out;
-  ASSERT_EQ(run_to_end(run, dir.path(), "resumed", &out), 0);
+  ASSERT_EQ(run_to_end(run, &out), 0);
   EXPECT_NE(out.find("resuming experiment 1"), std::string::npos) << out;
-  EXPECT_EQ(digest_of(db, dir.path()), undisturbed_digest());
+  EXPECT_EQ(digest_of(db), undisturbed_digest());
 }
 
 TEST(RunCli, ABadTopologyIsReportedWithItsPositionAndChangesNothing) {
-  TempDirectory dir;
+  const TestDir dir;
   const std::string db = dir.file("keep.db");
-  ASSERT_EQ(run_to_end({"run", smoke_path(), "--db", db, "--quiet"}, dir.path(), "good"), 0);
+  ASSERT_EQ(run_to_end({"run", smoke_path(), "--db", db, "--quiet"}), 0);
   const std::string bytes = read_file(db);
   ASSERT_FALSE(bytes.empty());
 
@@ -206,11 +187,11 @@ TEST(RunCli, ABadTopologyIsReportedWithItsPositionAndChangesNothing) {
     const std::string file = dir.file(name + ".toml");
     write_file(file, text);
     std::string out, err;
-    EXPECT_EQ(run_to_end({"run", file, "--db", db}, dir.path(), name, &out, &err), 2) << name;
+    EXPECT_EQ(run_to_end({"run", file, "--db", db}, &out, &err), 2) << name;
     messages[name] = err;
     EXPECT_EQ(err.rfind(file + ":", 0), 0u) << name << ": " << err;
     // A new database is not even created.
-    EXPECT_EQ(run_to_end({"run", file, "--db", dir.file("new.db")}, dir.path(), name + "-new"), 2);
+    EXPECT_EQ(run_to_end({"run", file, "--db", dir.file("new.db")}), 2);
     EXPECT_FALSE(std::filesystem::exists(dir.file("new.db")));
   }
   const std::string p = dir.file("");
@@ -226,41 +207,39 @@ TEST(RunCli, ABadTopologyIsReportedWithItsPositionAndChangesNothing) {
 }
 
 TEST(RunCli, TwoExperimentsInOneRunHaveTheirSoloDigests) {
-  TempDirectory dir;
-  std::string other = read_file(smoke_path());
-  other.replace(other.find("name = \"smoke\""), 14, "name = \"other\"");
-  other.replace(other.find("seed = 20240601"), 15, "seed = 99");
+  const TestDir dir;
   const std::string other_path = dir.file("other.toml");
-  write_file(other_path, other);
-  ASSERT_EQ(run_to_end({"run", other_path, "--db", dir.file("other-alone.db"), "--quiet"}, dir.path(), "alone"), 0);
-  const std::string other_alone = digest_of(dir.file("other-alone.db"), dir.path());
+  write_file(other_path, replace_once(replace_once(read_file(smoke_path()), "name = \"smoke\"", "name = \"other\""),
+                                      "seed = 20240601", "seed = 99"));
+  ASSERT_EQ(run_to_end({"run", other_path, "--db", dir.file("other-alone.db"), "--quiet"}), 0);
+  const std::string other_alone = digest_of(dir.file("other-alone.db"));
 
   const std::string both = dir.file("both.db");
   std::string out;
-  ASSERT_EQ(run_to_end({"run", smoke_path(), other_path, "--db", both}, dir.path(), "both", &out), 0);
+  ASSERT_EQ(run_to_end({"run", smoke_path(), other_path, "--db", both}, &out), 0);
   EXPECT_NE(out.find("experiment 1 \"smoke\": finished"), std::string::npos) << out;
   EXPECT_NE(out.find("experiment 2 \"other\": finished"), std::string::npos) << out;
-  EXPECT_EQ(digest_of(both, dir.path(), "1"), undisturbed_digest());
-  EXPECT_EQ(digest_of(both, dir.path(), "2"), other_alone);
-  EXPECT_NE(digest_of(both, dir.path()), undisturbed_digest());
+  EXPECT_EQ(digest_of(both, "1"), undisturbed_digest());
+  EXPECT_EQ(digest_of(both, "2"), other_alone);
+  EXPECT_NE(digest_of(both), undisturbed_digest());
   // Interleaved: the second experiment's first commit comes before the first one's last.
   EXPECT_LT(query_int(both, "SELECT min(r.id) FROM rounds r JOIN grounds g ON g.id = r.ground_id WHERE g.experiment_id = 2"),
             query_int(both, "SELECT max(r.id) FROM rounds r JOIN grounds g ON g.id = r.ground_id WHERE g.experiment_id = 1"));
 }
 
 TEST(RunCli, RefusesADatabaseOfAnotherSchemaVersion) {
-  TempDirectory dir;
+  const TestDir dir;
   const std::string db = dir.file("v.db");
-  ASSERT_EQ(run_to_end({"run", smoke_path(), "--db", db, "--quiet"}, dir.path(), "make"), 0);
+  ASSERT_EQ(run_to_end({"run", smoke_path(), "--db", db, "--quiet"}), 0);
   exec_sql(db, "UPDATE meta SET value = '3' WHERE key = 'schema_version'");
   std::string err;
-  EXPECT_EQ(run_to_end({"run", smoke_path(), "--db", db}, dir.path(), "old", nullptr, &err), 2);
+  EXPECT_EQ(run_to_end({"run", smoke_path(), "--db", db}, nullptr, &err), 2);
   EXPECT_NE(err.find("database schema version 3; this build of morphogrid reads version 2"), std::string::npos) << err;
-  EXPECT_EQ(run_to_end({"digest", "--db", db}, dir.path(), "digest-old", nullptr, &err), 2);
-  EXPECT_EQ(run_to_end({"digest", "--db", dir.file("missing.db")}, dir.path(), "digest-missing", nullptr, &err), 2);
+  EXPECT_EQ(run_to_end({"digest", "--db", db}, nullptr, &err), 2);
+  EXPECT_EQ(run_to_end({"digest", "--db", dir.file("missing.db")}, nullptr, &err), 2);
   EXPECT_FALSE(std::filesystem::exists(dir.file("missing.db")));
   exec_sql(db, "UPDATE meta SET value = '2' WHERE key = 'schema_version'");
-  EXPECT_EQ(run_to_end({"digest", "--db", db, "--experiment", "7"}, dir.path(), "digest-7", nullptr, &err), 2);
+  EXPECT_EQ(run_to_end({"digest", "--db", db, "--experiment", "7"}, nullptr, &err), 2);
   EXPECT_NE(err.find("no experiment with id 7"), std::string::npos) << err;
 }
 

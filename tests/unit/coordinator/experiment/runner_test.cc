@@ -4,6 +4,7 @@
 #include <sqlite3.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -11,7 +12,6 @@
 #include <map>
 #include <set>
 #include <string>
-#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -21,48 +21,31 @@
 #include "coordinator/store/store.h"
 #include "coordinator/topology/topology.h"
 #include "proto/genome/binary_codec.h"
-#include "tests/unit/coordinator/store/temp_dir.h"
+#include "tests/support/test_data.h"
+#include "tests/support/test_dir.h"
+#include "tests/support/wait.h"
 #include "tests/unit/coordinator/test_util.h"
 
 namespace mg::coordinator {
 namespace {
 
-constexpr const char* kTwoTier = R"(
-[experiment]
-name = "NAME"
-seed = SEED
+constexpr double kDeadline = 60.0;  // seconds; only a fault reaches it
 
-[[pools]]
-name = "walkers"
 
-[[grounds]]
-name = "walk"
-tier = 1
-task = "walk"
-replicas = 3
-population = 9
-tournaments = 12
-eval_seconds = 1
-promotion = { pool = "walkers", best = 2 }
-
-[[grounds]]
-name = "follow"
-tier = 2
-task = "light"
-source = { pool = "walkers" }
-vision = ["svd", "sva"]
-population = 9
-tournaments = 9
-eval_seconds = 1
-light = { start_distance = 5.0, sensing_radius = 10.0 }
-)";
-
+// tests/data/two_tier.toml (three walking replicas promote into a pool, a
+// Tier-2 light ground starts from it) named `name` with `seed`, and the
+// first `extra_from` replaced by `extra_to`.
 std::string text(const std::string& name = "a", int seed = 5, const std::string& extra_from = "",
                  const std::string& extra_to = "") {
-  std::string t = kTwoTier;
-  t.replace(t.find("NAME"), 4, name);
-  t.replace(t.find("SEED"), 4, std::to_string(seed));
-  if (!extra_from.empty()) t.replace(t.find(extra_from), extra_from.size(), extra_to);
+  std::string t = mg::testing::fill_test_data(
+      "two_tier.toml", {{"name", name},
+                        {"seed", std::to_string(seed)},
+                        {"walk", "replicas = 3\npopulation = 9\ntournaments = 12\neval_seconds = 1"},
+                        {"more_grounds", ""},
+                        {"vision", "\"svd\", \"sva\""},
+                        {"follow", "population = 9\ntournaments = 9\neval_seconds = 1"},
+                        {"light", "start_distance = 5.0, sensing_radius = 10.0"}});
+  if (!extra_from.empty()) t = mg::testing::replace_once(t, extra_from, extra_to);
   return t;
 }
 
@@ -84,6 +67,9 @@ class ReversingBackend : public EvalBackend {
     return Status::ok();
   }
   Result<std::vector<BatchDone>> collect(std::chrono::milliseconds) override {
+    // The runner has applied (and pushed to its writer) every batch that
+    // earlier calls returned.
+    handed_back_before_this_collect = handed_back_;
     std::vector<BatchDone> out;
     while (!queue_.empty()) {
       BatchDone d;
@@ -97,6 +83,7 @@ class ReversingBackend : public EvalBackend {
       queue_.pop_back();
       out.push_back(std::move(d));
     }
+    handed_back_ += static_cast<int>(out.size());
     return out;
   }
   void discard(std::uint64_t key) override {
@@ -105,8 +92,12 @@ class ReversingBackend : public EvalBackend {
   }
   int fail_every = 0;  // every n-th batch fails
   int submitted = 0;
+  // Batches returned by collect() before its latest call; read by the
+  // runner's writer thread.
+  std::atomic<int> handed_back_before_this_collect{0};
 
  private:
+  int handed_back_ = 0;
   std::size_t capacity_;
   std::deque<std::pair<std::uint64_t, EvalBatch>> queue_;
   testing::FakeEvaluator eval_;
@@ -114,7 +105,7 @@ class ReversingBackend : public EvalBackend {
 };
 
 struct Env {
-  testing::TempDir dir;
+  mg::testing::TestDir dir;
   std::string path = dir.file("r.db");
   std::unique_ptr<Store> store;
   testing::FakeEvaluator eval;
@@ -427,14 +418,17 @@ TEST(Runner, StepsWaitingForTheWriterAreCommittedTogetherWithTheSameDigest) {
   const std::string undisturbed = run_alone(t);
   for (std::size_t queue : {std::size_t{0}, std::size_t{1}, std::size_t{4}, StepWriter::kDefaultQueued}) {
     Env env;
+    ReversingBackend backend(3);
     int transactions = 0;
-    // The first step's transaction is held for 100 ms, so the runner (whose
-    // backend answers at once) queues more steps behind it.
+    // With room for two waiting steps, the first step's transaction is held
+    // until the runner has applied two more steps (it has called collect()
+    // again after three batches came back), so they wait behind it.
     env.store->set_commit_hook([&](std::string_view what) {
       if (what != "commit_step") return;
-      if (transactions++ == 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      if (transactions++ == 0 && queue >= 2) {
+        EXPECT_TRUE(mg::testing::wait_for([&] { return backend.handed_back_before_this_collect >= 3; }, kDeadline));
+      }
     });
-    ReversingBackend backend(3);
     Runner runner(*env.store, backend, env.options(queue));
     auto id = runner.submit(topo(t));
     ASSERT_TRUE(id.ok());

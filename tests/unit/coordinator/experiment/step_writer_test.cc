@@ -5,7 +5,6 @@
 #include <chrono>
 #include <future>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -13,13 +12,16 @@
 #include "coordinator/evolution/ground.h"
 #include "coordinator/store/store.h"
 #include "coordinator/topology/topology.h"
-#include "tests/unit/coordinator/store/temp_dir.h"
+#include "tests/support/test_dir.h"
+#include "tests/support/wait.h"
 #include "tests/unit/coordinator/test_util.h"
 
 namespace mg::coordinator {
 namespace {
 
 using namespace std::chrono_literals;
+
+constexpr double kDeadline = 60.0;  // seconds; only a fault reaches it
 
 constexpr const char* kTopology = R"(
 [experiment]
@@ -38,7 +40,7 @@ eval_seconds = 1
 // A database with one started ground, and the records of its next steps
 // (applied in memory, not yet committed).
 struct Rig {
-  testing::TempDir dir;
+  mg::testing::TestDir dir;
   std::string path = dir.file("w.db");
   std::unique_ptr<Store> store;
   std::int64_t experiment = 0;
@@ -88,19 +90,25 @@ TEST(StepWriter, CommitsInOrderAndGroupsTheStepsThatWait) {
   }
   Rig rig;
   int transactions = 0;
+  mg::testing::Gate all_pushed;
+  // The first transaction is held until every step is pushed: the other
+  // seven wait behind it and go in one group.
   rig.store->set_commit_hook([&](std::string_view) {
-    if (transactions++ == 0) std::this_thread::sleep_for(50ms);  // the others queue up behind
+    if (transactions++ == 0) {
+      EXPECT_TRUE(all_pushed.wait(kDeadline));
+    }
   });
   {
     StepWriter writer(*rig.store, 32, 16);
     for (int i = 0; i < 8; ++i) ASSERT_TRUE(writer.push(rig.next()).is_ok());
     EXPECT_EQ(writer.pushed(), 8u);
+    all_pushed.open();
     ASSERT_TRUE(writer.drain().is_ok());
     EXPECT_EQ(writer.committed(), 8u);
   }
   rig.store->set_commit_hook({});
   EXPECT_EQ(rig.rounds(), 8);
-  EXPECT_LT(transactions, 8);
+  EXPECT_LE(transactions, 2);
   EXPECT_EQ(rig.store->experiment_digest(rig.experiment)->hex(), reference);
   // The state row written by a group is that of its ground's last step.
   auto stored = rig.store->ground_state(rig.ground_id);
@@ -151,22 +159,32 @@ TEST(StepWriter, WithoutAThreadPushCommitsBeforeItReturns) {
 
 TEST(StepWriter, PushBlocksWhileTheQueueIsFull) {
   Rig rig;
-  std::atomic<bool> entered{false};
-  std::atomic<bool> release{false};
+  mg::testing::Gate entered;
+  mg::testing::Gate release;
   rig.store->set_commit_hook([&](std::string_view) {
-    entered = true;
-    for (int i = 0; i < 1000 && !release; ++i) std::this_thread::sleep_for(10ms);  // at most 10 s
+    entered.open();
+    EXPECT_TRUE(release.wait(kDeadline));
   });
   StepWriter writer(*rig.store, 2, 16);
   ASSERT_TRUE(writer.push(rig.next()).is_ok());
-  for (int i = 0; i < 500 && !entered; ++i) std::this_thread::sleep_for(10ms);
-  ASSERT_TRUE(entered);  // the writer holds step 1 alone, inside its transaction
+  ASSERT_TRUE(entered.wait(kDeadline));  // the writer holds step 1 alone, inside its transaction
   ASSERT_TRUE(writer.push(rig.next()).is_ok());
   ASSERT_TRUE(writer.push(rig.next()).is_ok());  // the queue (2) is full now
   StepRecord fourth = rig.next();
-  auto blocked = std::async(std::launch::async, [&] { return writer.push(std::move(fourth)); });
-  EXPECT_EQ(blocked.wait_for(200ms), std::future_status::timeout);
-  release = true;
+  std::atomic<pid_t> pusher{0};
+  auto blocked = std::async(std::launch::async, [&] {
+    pusher = mg::testing::current_thread_id();
+    return writer.push(std::move(fourth));
+  });
+  // The fourth push goes to sleep (on the full queue) instead of returning.
+  ASSERT_TRUE(mg::testing::wait_for(
+      [&] {
+        return blocked.wait_for(0ms) == std::future_status::ready ||
+               (pusher != 0 && mg::testing::thread_is_blocked(pusher));
+      },
+      kDeadline));
+  EXPECT_NE(blocked.wait_for(0ms), std::future_status::ready) << "push() returned while the queue was full";
+  release.open();
   ASSERT_TRUE(blocked.get().is_ok());
   ASSERT_TRUE(writer.drain().is_ok());
   rig.store->set_commit_hook({});

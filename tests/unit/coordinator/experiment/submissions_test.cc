@@ -6,7 +6,7 @@
 #include "coordinator/experiment/backend.h"
 #include "coordinator/experiment/submissions.h"
 #include "coordinator/store/store.h"
-#include "tests/unit/coordinator/store/temp_dir.h"
+#include "tests/support/test_dir.h"
 #include "tests/unit/coordinator/test_util.h"
 
 namespace mg::coordinator {
@@ -19,7 +19,7 @@ std::string topology(const std::string& name, int seed) {
 }
 
 struct Desk {
-  testing::TempDir dir;
+  mg::testing::TestDir dir;
   std::unique_ptr<Store> store = std::move(Store::open(dir.file("d.db"), Store::Mode::kReadWrite,
                                                        Store::Sync::kNormal).value());
   testing::FakeEvaluator eval;

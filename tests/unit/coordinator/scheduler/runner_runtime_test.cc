@@ -16,50 +16,28 @@
 #include "coordinator/store/store.h"
 #include "coordinator/topology/topology.h"
 #include "tests/unit/coordinator/scheduler/fake_transport.h"
-#include "tests/unit/coordinator/store/temp_dir.h"
+#include "tests/support/test_data.h"
+#include "tests/support/test_dir.h"
 
 namespace mg::coordinator {
 namespace {
 
 using testing::FakeTransport;
 
-constexpr const char* kTopology = R"(
-[experiment]
-name = "runtime"
-seed = 77
-
-[[pools]]
-name = "walkers"
-
-[[grounds]]
-name = "walk"
-tier = 1
-task = "walk"
-replicas = 2
-population = 9
-tournaments = 12
-eval_seconds = 1
-promotion = { pool = "walkers", best = 2 }
-
-[[grounds]]
-name = "jump"
-tier = 1
-task = "jump"
-population = 9
-tournaments = 9
-eval_seconds = 1
-
-[[grounds]]
-name = "follow"
-tier = 2
-task = "light"
-source = { pool = "walkers" }
-vision = ["svd", "sva"]
-population = 9
-tournaments = 9
-eval_seconds = 1
-light = { start_distance = 5.0, sensing_radius = 10.0 }
-)";
+// tests/data/two_tier.toml with a jumping ground beside the walking
+// replicas: two walking replicas promote into a pool, a Tier-2 light ground
+// starts from it.
+std::string topology_text() {
+  return mg::testing::fill_test_data(
+      "two_tier.toml", {{"name", "runtime"},
+                        {"seed", "77"},
+                        {"walk", "replicas = 2\npopulation = 9\ntournaments = 12\neval_seconds = 1"},
+                        {"more_grounds", "\n[[grounds]]\nname = \"jump\"\ntier = 1\ntask = \"jump\"\npopulation = 9\n"
+                                         "tournaments = 9\neval_seconds = 1\n"},
+                        {"vision", "\"svd\", \"sva\""},
+                        {"follow", "population = 9\ntournaments = 9\neval_seconds = 1"},
+                        {"light", "start_distance = 5.0, sensing_radius = 10.0"}});
+}
 
 class FakeEvaluator : public Evaluator {
  public:
@@ -71,7 +49,7 @@ class FakeEvaluator : public Evaluator {
 };
 
 Topology topology() {
-  auto t = parse_topology(kTopology, "runtime.toml");
+  auto t = parse_topology(topology_text(), "runtime.toml");
   EXPECT_TRUE(t.ok()) << t.status().message();
   return std::move(t).value();
 }
@@ -89,7 +67,7 @@ std::string digest_of(Store& store, std::int64_t id) {
 }
 
 std::string in_process_digest() {
-  testing::TempDir dir;
+  mg::testing::TestDir dir;
   auto store = open_store(dir.file("ref.db"));
   FakeEvaluator eval;
   InProcessBackend backend(eval, "local");
@@ -109,7 +87,7 @@ struct Outcome {
 // `hook(transport, steps)` runs after every committed step.
 Outcome distributed(int workers, std::uint64_t order_seed,
                     const std::function<void(FakeTransport&, int)>& hook = {}) {
-  testing::TempDir dir;
+  mg::testing::TestDir dir;
   auto store = open_store(dir.file("d.db"));
   FakeTransport transport(order_seed);
   for (int w = 0; w < workers; ++w) transport.add_worker("w" + std::to_string(w), 2);

@@ -96,7 +96,9 @@ TEST(RuntimeBackend, ADiscardedStepIsNeverReturned) {
   const std::vector<BatchDone> done = collect_all(backend, 1);
   ASSERT_EQ(done.size(), 1u);
   EXPECT_EQ(done[0].key, 2u);
-  auto more = backend.collect(std::chrono::milliseconds(50));
+  // Nothing of the discarded step is left to come back.
+  EXPECT_EQ(backend.in_flight(), 0u);
+  auto more = backend.collect(std::chrono::milliseconds(0));
   ASSERT_TRUE(more.ok());
   EXPECT_TRUE(more->empty());
 }

@@ -16,46 +16,30 @@
 #include "coordinator/status/status.h"
 #include "coordinator/store/store.h"
 #include "coordinator/topology/topology.h"
-#include "tests/unit/coordinator/store/temp_dir.h"
+#include "tests/support/test_data.h"
+#include "tests/support/test_dir.h"
 #include "tests/unit/coordinator/test_util.h"
 
 namespace mg::coordinator {
 namespace {
 
-constexpr const char* kTwoTier = R"(
-[experiment]
-name = "status-test"
-seed = 11
-
-[[pools]]
-name = "walkers"
-
-[[grounds]]
-name = "walk"
-tier = 1
-task = "walk"
-replicas = 2
-population = 8
-tournaments = 6
-eval_seconds = 1
-promotion = { pool = "walkers", best = 2 }
-
-[[grounds]]
-name = "follow"
-tier = 2
-task = "light"
-source = { pool = "walkers" }
-vision = ["svd", "svaz"]
-population = 8
-tournaments = 5
-eval_seconds = 1
-light = { start_distance = 5.0, sensing_radius = 10.0 }
-)";
+// tests/data/two_tier.toml: two walking replicas promote into a pool; a
+// Tier-2 light ground with vision starts from it.
+std::string two_tier() {
+  return mg::testing::fill_test_data("two_tier.toml",
+                                     {{"name", "status-test"},
+                                      {"seed", "11"},
+                                      {"walk", "replicas = 2\npopulation = 8\ntournaments = 6\neval_seconds = 1"},
+                                      {"more_grounds", ""},
+                                      {"vision", "\"svd\", \"svaz\""},
+                                      {"follow", "population = 8\ntournaments = 5\neval_seconds = 1"},
+                                      {"light", "start_distance = 5.0, sensing_radius = 10.0"}});
+}
 
 using Rows = std::vector<std::vector<std::string>>;
 
 struct Env {
-  testing::TempDir dir;
+  mg::testing::TestDir dir;
   std::string path = dir.file("s.db");
   std::unique_ptr<Store> store;
   testing::FakeEvaluator eval;
@@ -67,7 +51,7 @@ struct Env {
     if (s.ok()) store = std::move(s).value();
   }
   std::int64_t submit(Runner& runner) {
-    auto parsed = parse_topology(kTwoTier, "t.toml");
+    auto parsed = parse_topology(two_tier(), "t.toml");
     EXPECT_TRUE(parsed.ok()) << parsed.status().message();
     auto id = runner.submit(*parsed);
     EXPECT_TRUE(id.ok()) << id.status().message();

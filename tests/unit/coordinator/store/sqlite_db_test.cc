@@ -8,13 +8,13 @@
 #include <gtest/gtest.h>
 
 #include "coordinator/store/sqlite_db.h"
-#include "tests/unit/coordinator/store/temp_dir.h"
+#include "tests/support/test_dir.h"
 
 namespace mg::coordinator::sqlite {
 namespace {
 
 struct Fixture {
-  testing::TempDir dir;
+  mg::testing::TestDir dir;
   std::unique_ptr<Db> db;
   Fixture() {
     auto opened = Db::open(dir.file("t.db"), false);

@@ -4,6 +4,7 @@
 #include <sqlite3.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <string>
@@ -13,7 +14,7 @@
 #include "coordinator/evolution/ground.h"
 #include "coordinator/store/store.h"
 #include "coordinator/topology/topology.h"
-#include "tests/unit/coordinator/store/temp_dir.h"
+#include "tests/support/test_dir.h"
 #include "tests/unit/coordinator/test_util.h"
 
 namespace mg::coordinator {
@@ -62,7 +63,7 @@ std::unique_ptr<Store> open_rw(const std::string& path) {
 
 // An experiment with its ground started and `steps` steps committed.
 struct Fixture {
-  testing::TempDir dir;
+  mg::testing::TestDir dir;
   std::string path = dir.file("s.db");
   std::unique_ptr<Store> store = open_rw(path);
   Topology topo = topology();
@@ -107,7 +108,7 @@ struct Fixture {
 };
 
 TEST(Store, CreatesTheSchemaAndReopensIt) {
-  testing::TempDir dir;
+  mg::testing::TestDir dir;
   const std::string path = dir.file("a.db");
   {
     auto s = open_rw(path);
@@ -124,7 +125,7 @@ TEST(Store, CreatesTheSchemaAndReopensIt) {
 }
 
 TEST(Store, RefusesAnotherSchemaVersion) {
-  testing::TempDir dir;
+  mg::testing::TestDir dir;
   const std::string path = dir.file("old.db");
   { ASSERT_NE(open_rw(path), nullptr); }
   raw_sql(path, "UPDATE meta SET value = '7' WHERE key = 'schema_version'");
@@ -139,7 +140,7 @@ TEST(Store, RefusesAnotherSchemaVersion) {
 }
 
 TEST(Store, RefusesFilesThatAreNotMorphogridDatabases) {
-  testing::TempDir dir;
+  mg::testing::TestDir dir;
   const std::string text = dir.file("text.db");
   std::ofstream(text) << "this is not a database, it is a long enough line of text to fill a header\n";
   auto a = Store::open(text, Store::Mode::kReadWrite);
@@ -154,7 +155,7 @@ TEST(Store, RefusesFilesThatAreNotMorphogridDatabases) {
 }
 
 TEST(Store, ReadOnlyOpenOfAMissingFileCreatesNothing) {
-  testing::TempDir dir;
+  mg::testing::TestDir dir;
   const std::string path = dir.file("missing.db");
   auto s = Store::open(path, Store::Mode::kReadOnly);
   ASSERT_FALSE(s.ok());
@@ -163,7 +164,7 @@ TEST(Store, ReadOnlyOpenOfAMissingFileCreatesNothing) {
 }
 
 TEST(Store, HasOneWriterAtATime) {
-  testing::TempDir dir;
+  mg::testing::TestDir dir;
   const std::string path = dir.file("w.db");
   auto first = open_rw(path);
   ASSERT_NE(first, nullptr);
@@ -455,7 +456,7 @@ TEST(Store, FinishingCommitsPromotionsWithTheLastStep) {
 // Several grounds start in one transaction, all or none; the genomes the
 // ground has already encoded are stored as encoding them here would.
 TEST(Store, StartGroundsTogetherAllOrNone) {
-  testing::TempDir dir;
+  mg::testing::TestDir dir;
   const std::string path = dir.file("s.db");
   auto store = open_rw(path);
   std::string text = kTopology;

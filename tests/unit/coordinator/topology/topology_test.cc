@@ -6,45 +6,24 @@
 #include <gtest/gtest.h>
 
 #include "coordinator/topology/topology.h"
+#include "tests/support/test_data.h"
 
 namespace mg::coordinator {
 namespace {
 
-// A valid two-tier topology; tests edit it line by line.
-constexpr const char* kBase = R"(
-[experiment]
-name = "t"
-seed = 5
+using mg::testing::replace_once;
 
-[[pools]]
-name = "walkers"
-
-[[grounds]]
-name = "walk"
-tier = 1
-task = "walk"
-population = 12
-tournaments = 6
-eval_seconds = 1.5
-replicas = 3
-promotion = { pool = "walkers", best = 2 }
-
-[[grounds]]
-name = "follow"
-tier = 2
-task = "light"
-source = { pool = "walkers" }
-vision = ["svd", "sva"]
-population = 9
-tournaments = 6
-eval_seconds = 1
-light = { start_distance = 5.0, sensing_radius = 10.0 }
-)";
-
-std::string replace(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  if (at != std::string::npos) text.replace(at, from.size(), to);
+// A valid two-tier topology (tests/data/two_tier.toml); tests edit it line
+// by line, and the positions in the expected errors are its lines.
+const std::string& base() {
+  static const std::string text = mg::testing::fill_test_data(
+      "two_tier.toml", {{"name", "t"},
+                        {"seed", "5"},
+                        {"walk", "population = 12\ntournaments = 6\neval_seconds = 1.5\nreplicas = 3"},
+                        {"more_grounds", ""},
+                        {"vision", "\"svd\", \"sva\""},
+                        {"follow", "population = 9\ntournaments = 6\neval_seconds = 1"},
+                        {"light", "start_distance = 5.0, sensing_radius = 10.0"}});
   return text;
 }
 
@@ -56,7 +35,7 @@ std::string error_of(const std::string& text) {
 }
 
 TEST(Topology, ParsesTheBaseExample) {
-  auto t = parse_topology(kBase, "t.toml");
+  auto t = parse_topology(base(), "t.toml");
   ASSERT_TRUE(t.ok()) << t.status().message();
   EXPECT_EQ(t->name, "t");
   EXPECT_EQ(t->seed, 5u);
@@ -82,7 +61,7 @@ TEST(Topology, ParsesTheBaseExample) {
   EXPECT_TRUE(follow.spec.vision.svd && follow.spec.vision.sva && !follow.spec.vision.svaz);
   EXPECT_DOUBLE_EQ(follow.spec.task.light.start_distance_m, 5.0);
   EXPECT_DOUBLE_EQ(follow.spec.task.eval_seconds, 1.0);  // integer accepted for a float
-  EXPECT_EQ(t->text, kBase);
+  EXPECT_EQ(t->text, base());
 }
 
 TEST(Topology, ParsesTheShippedSmokeTopology) {
@@ -95,7 +74,7 @@ TEST(Topology, ParsesTheShippedSmokeTopology) {
 }
 
 TEST(Topology, ReplicasGetDistinctDerivedSeeds) {
-  auto t = parse_topology(kBase, "t.toml");
+  auto t = parse_topology(base(), "t.toml");
   ASSERT_TRUE(t.ok());
   const auto instances = expand_instances(*t);
   ASSERT_EQ(instances.size(), 4u);
@@ -124,119 +103,119 @@ TEST(Topology, ReportsSyntaxErrorsWithPosition) {
 }
 
 TEST(Topology, ReportsUnknownKeysAtTheKey) {
-  EXPECT_EQ(error_of(replace(kBase, "population = 12", "popluation = 12")),
+  EXPECT_EQ(error_of(replace_once(base(), "population = 12", "popluation = 12")),
             "t.toml:13:1: grounds[0].popluation: unknown key (allowed here: name, tier, task, population, "
             "tournaments, tournament_size, round_size, eval_seconds, vision, replicas, source, promotion, "
             "operators, light, settle, census, budget, infusion)");
-  EXPECT_EQ(error_of(replace(kBase, "best = 2 }", "bset = 2 }")).substr(0, 41),
+  EXPECT_EQ(error_of(replace_once(base(), "best = 2 }", "bset = 2 }")).substr(0, 41),
             "t.toml:17:33: grounds[0].promotion.bset: ");
-  EXPECT_EQ(error_of(std::string(kBase) + "[extra]\n").substr(0, 22), "t.toml:29:2: extra: un");
+  EXPECT_EQ(error_of(base() + "[extra]\n").substr(0, 22), "t.toml:29:2: extra: un");
 }
 
 TEST(Topology, ReportsWrongTypes) {
-  EXPECT_EQ(error_of(replace(kBase, "population = 12", "population = \"ten\"")),
+  EXPECT_EQ(error_of(replace_once(base(), "population = 12", "population = \"ten\"")),
             "t.toml:13:14: grounds[0].population: must be an integer, got a string");
-  EXPECT_EQ(error_of(replace(kBase, "seed = 5", "seed = 5.5")),
+  EXPECT_EQ(error_of(replace_once(base(), "seed = 5", "seed = 5.5")),
             "t.toml:4:8: experiment.seed: must be an integer, got a float");
-  EXPECT_EQ(error_of(replace(kBase, "vision = [\"svd\", \"sva\"]", "vision = \"svd\"")),
+  EXPECT_EQ(error_of(replace_once(base(), "vision = [\"svd\", \"sva\"]", "vision = \"svd\"")),
             "t.toml:24:10: grounds[1].vision: must be an array of \"sva\", \"svd\", \"svaz\", got a string");
-  EXPECT_EQ(error_of("pools = 3\n" + replace(kBase, "[[pools]]\nname = \"walkers\"", "")),
+  EXPECT_EQ(error_of("pools = 3\n" + replace_once(base(), "[[pools]]\nname = \"walkers\"", "")),
             "t.toml:1:9: pools: must be an array of tables ([[pools]])");
 }
 
 TEST(Topology, ReportsOutOfRangeValues) {
-  EXPECT_EQ(error_of(replace(kBase, "tournaments = 6\neval_seconds = 1.5", "tournaments = -1\neval_seconds = 1.5")),
+  EXPECT_EQ(error_of(replace_once(base(), "tournaments = 6\neval_seconds = 1.5", "tournaments = -1\neval_seconds = 1.5")),
             "t.toml:14:15: grounds[0].tournaments: must be in [0, 1000000000], got -1");
-  EXPECT_EQ(error_of(replace(kBase, "eval_seconds = 1.5", "eval_seconds = 0.0")),
+  EXPECT_EQ(error_of(replace_once(base(), "eval_seconds = 1.5", "eval_seconds = 0.0")),
             "t.toml:15:16: grounds[0].eval_seconds: must be in (0, 3600], got 0");
-  EXPECT_EQ(error_of(replace(kBase, "eval_seconds = 1.5", "eval_seconds = nan")),
+  EXPECT_EQ(error_of(replace_once(base(), "eval_seconds = 1.5", "eval_seconds = nan")),
             "t.toml:15:16: grounds[0].eval_seconds: must be in (0, 3600], got nan");
-  EXPECT_EQ(error_of(replace(kBase, "population = 12", "population = 2")),
+  EXPECT_EQ(error_of(replace_once(base(), "population = 12", "population = 2")),
             "t.toml:13:14: grounds[0].population: population (2) must be at least tournament_size (3)");
-  EXPECT_EQ(error_of(replace(kBase, "replicas = 3", "replicas = 0")),
+  EXPECT_EQ(error_of(replace_once(base(), "replicas = 3", "replicas = 0")),
             "t.toml:16:12: grounds[0].replicas: must be in [1, 10000], got 0");
-  EXPECT_EQ(error_of(replace(kBase, "population = 12", "population = 12\nround_size = 5")),
+  EXPECT_EQ(error_of(replace_once(base(), "population = 12", "population = 12\nround_size = 5")),
             "t.toml:14:14: grounds[0].round_size: 5 disjoint tournaments of 3 need 15 individuals, population is 12");
-  EXPECT_EQ(error_of(replace(kBase, "vision = [\"svd\", \"sva\"]", "vision = [\"svd\", \"eye\"]")),
+  EXPECT_EQ(error_of(replace_once(base(), "vision = [\"svd\", \"sva\"]", "vision = [\"svd\", \"eye\"]")),
             "t.toml:24:18: grounds[1].vision[1]: unknown vision neuron \"eye\" (sva, svd or svaz)");
-  EXPECT_EQ(error_of(replace(kBase, "name = \"walk\"", "name = \"a walk\"")),
+  EXPECT_EQ(error_of(replace_once(base(), "name = \"walk\"", "name = \"a walk\"")),
             "t.toml:10:8: grounds[0].name: \"a walk\": only letters, digits, '_' and '-' are allowed");
 }
 
 TEST(Topology, ReportsMissingKeysAtTheirTable) {
-  EXPECT_EQ(error_of(replace(kBase, "seed = 5\n", "")),
+  EXPECT_EQ(error_of(replace_once(base(), "seed = 5\n", "")),
             "t.toml:2:1: experiment.seed: required key is missing");
-  EXPECT_EQ(error_of(replace(kBase, "task = \"walk\"\n", "")),
+  EXPECT_EQ(error_of(replace_once(base(), "task = \"walk\"\n", "")),
             "t.toml:9:1: grounds[0].task: required key is missing");
-  EXPECT_EQ(error_of(replace(kBase, "light = { start_distance = 5.0, sensing_radius = 10.0 }\n", "")),
+  EXPECT_EQ(error_of(replace_once(base(), "light = { start_distance = 5.0, sensing_radius = 10.0 }\n", "")),
             "t.toml:19:1: grounds[1].light: required key is missing");
-  EXPECT_EQ(error_of(replace(kBase, ", best = 2 }", " }")),
+  EXPECT_EQ(error_of(replace_once(base(), ", best = 2 }", " }")),
             "t.toml:17:13: grounds[0].promotion: needs best = K, threshold = X or both");
 }
 
 TEST(Topology, RejectsAPoolNobodyFills) {
-  EXPECT_EQ(error_of(replace(kBase, "[[pools]]\nname = \"walkers\"\n", "[[pools]]\nname = \"walkers\"\n\n[[pools]]\nname = \"spare\"\n")),
+  EXPECT_EQ(error_of(replace_once(base(), "[[pools]]\nname = \"walkers\"\n", "[[pools]]\nname = \"walkers\"\n\n[[pools]]\nname = \"spare\"\n")),
             "t.toml:10:8: pools[1].name: no ground promotes into pool \"spare\"");
 }
 
 TEST(Topology, RejectsReferencesToUndeclaredPools) {
-  EXPECT_EQ(error_of(replace(kBase, "source = { pool = \"walkers\" }", "source = { pool = \"jumpers\" }")),
+  EXPECT_EQ(error_of(replace_once(base(), "source = { pool = \"walkers\" }", "source = { pool = \"jumpers\" }")),
             "t.toml:23:19: grounds[1].source.pool: no pool named \"jumpers\" (declared: walkers)");
 }
 
 TEST(Topology, RejectsATier2GroundWithoutASource) {
-  EXPECT_EQ(error_of(replace(kBase, "source = { pool = \"walkers\" }\n", "")),
+  EXPECT_EQ(error_of(replace_once(base(), "source = { pool = \"walkers\" }\n", "")),
             "t.toml:19:1: grounds[1].source: a tier-2 ground needs a source pool: source = { pool = \"name\" }");
-  EXPECT_EQ(error_of(replace(kBase, "source = { pool = \"walkers\" }\n", "source = \"random\"\n")),
+  EXPECT_EQ(error_of(replace_once(base(), "source = { pool = \"walkers\" }\n", "source = \"random\"\n")),
             "t.toml:23:10: grounds[1].source: a tier-2 ground needs a source pool: source = { pool = \"name\" }");
 }
 
 TEST(Topology, RejectsATier1GroundDrawingOnAPool) {
-  const std::string text = replace(kBase, "replicas = 3\n", "replicas = 3\nsource = { pool = \"walkers\" }\n");
+  const std::string text = replace_once(base(), "replicas = 3\n", "replicas = 3\nsource = { pool = \"walkers\" }\n");
   EXPECT_EQ(error_of(text).substr(0, 44), "t.toml:17:19: grounds[0].source.pool: a tier");
 }
 
 TEST(Topology, RejectsCycles) {
   // follow draws from walkers and promotes into sprinters; sprint draws
   // from sprinters and promotes back into walkers.
-  std::string text = replace(kBase, "light = { start_distance = 5.0, sensing_radius = 10.0 }\n",
+  std::string text = replace_once(base(), "light = { start_distance = 5.0, sensing_radius = 10.0 }\n",
                              "light = { start_distance = 5.0, sensing_radius = 10.0 }\n"
                              "promotion = { pool = \"sprinters\", best = 1 }\n\n"
                              "[[grounds]]\nname = \"sprint\"\ntier = 2\ntask = \"walk\"\n"
                              "source = { pool = \"sprinters\" }\npopulation = 6\ntournaments = 2\n"
                              "eval_seconds = 1\npromotion = { pool = \"walkers\", best = 1 }\n");
-  text = replace(text, "[[pools]]\nname = \"walkers\"\n", "[[pools]]\nname = \"walkers\"\n\n[[pools]]\nname = \"sprinters\"\n");
+  text = replace_once(text, "[[pools]]\nname = \"walkers\"\n", "[[pools]]\nname = \"walkers\"\n\n[[pools]]\nname = \"sprinters\"\n");
   EXPECT_EQ(error_of(text),
             "t.toml:26:19: grounds[1].source.pool: cycle: follow -> pool sprinters -> sprint -> pool walkers -> follow");
 }
 
 TEST(Topology, RejectsASelfLoop) {
-  const std::string text = replace(kBase, "light = { start_distance = 5.0, sensing_radius = 10.0 }\n",
+  const std::string text = replace_once(base(), "light = { start_distance = 5.0, sensing_radius = 10.0 }\n",
                                    "light = { start_distance = 5.0, sensing_radius = 10.0 }\n"
                                    "promotion = { pool = \"walkers\", best = 1 }\n");
   EXPECT_EQ(error_of(text), "t.toml:23:19: grounds[1].source.pool: cycle: follow -> pool walkers -> follow");
 }
 
 TEST(Topology, RejectsDuplicateNames) {
-  const std::string text = replace(kBase, "name = \"follow\"", "name = \"walk\"");
+  const std::string text = replace_once(base(), "name = \"follow\"", "name = \"walk\"");
   EXPECT_EQ(error_of(text), "t.toml:20:8: grounds[1].name: ground \"walk\" is declared twice");
 }
 
 TEST(Topology, RejectsALightOutsideTheLightTask) {
-  const std::string text = replace(kBase, "replicas = 3\n", "replicas = 3\nlight = { start_distance = 5.0, sensing_radius = 10.0 }\n");
+  const std::string text = replace_once(base(), "replicas = 3\n", "replicas = 3\nlight = { start_distance = 5.0, sensing_radius = 10.0 }\n");
   EXPECT_EQ(error_of(text), "t.toml:17:9: grounds[0].light: only a light task has a light (task is \"walk\")");
 }
 
 TEST(Topology, Tier2OperatorsAreWeightsOnly) {
-  EXPECT_EQ(error_of(replace(kBase, "vision = [\"svd\", \"sva\"]", "vision = [\"svd\"]\noperators = { crossover = 0.5 }")).substr(0, 45),
+  EXPECT_EQ(error_of(replace_once(base(), "vision = [\"svd\", \"sva\"]", "vision = [\"svd\"]\noperators = { crossover = 0.5 }")).substr(0, 45),
             "t.toml:25:15: grounds[1].operators.crossover:");
-  auto t = parse_topology(replace(kBase, "vision = [\"svd\", \"sva\"]", "operators = { weight_probability = 0.2 }"), "t.toml");
+  auto t = parse_topology(replace_once(base(), "vision = [\"svd\", \"sva\"]", "operators = { weight_probability = 0.2 }"), "t.toml");
   ASSERT_TRUE(t.ok()) << t.status().message();
   EXPECT_DOUBLE_EQ(t->grounds[1].spec.operators.weights.probability, 0.2);
 }
 
 TEST(Topology, ReadsOptionalTables) {
-  const std::string text = replace(kBase, "replicas = 3\n",
+  const std::string text = replace_once(base(), "replicas = 3\n",
                                    "replicas = 3\nround_size = 2\ntournament_size = 2\n"
                                    "operators = { mutation = 1.0, crossover = 0.0, graft = 0.0 }\n"
                                    "census = { min_moving_fraction = 0.25, max_topup_passes = 1 }\n"
@@ -251,12 +230,12 @@ TEST(Topology, ReadsOptionalTables) {
   EXPECT_EQ(s.census.max_topup_passes, 1);
   EXPECT_EQ(s.budget.max_parts, 8);
   EXPECT_DOUBLE_EQ(s.task.settle.max_s, 2.0);
-  EXPECT_EQ(error_of(replace(text, "graft = 0.0", "graft = 0.0, mutation = 0.0")).substr(0, 6), "t.toml");
+  EXPECT_EQ(error_of(replace_once(text, "graft = 0.0", "graft = 0.0, mutation = 0.0")).substr(0, 6), "t.toml");
 }
 
 TEST(Topology, MinMembersAndThreshold) {
-  std::string text = replace(kBase, "name = \"walkers\"\n", "name = \"walkers\"\nmin_members = 3\n");
-  text = replace(text, "best = 2 }", "threshold = 0.5 }");
+  std::string text = replace_once(base(), "name = \"walkers\"\n", "name = \"walkers\"\nmin_members = 3\n");
+  text = replace_once(text, "best = 2 }", "threshold = 0.5 }");
   auto t = parse_topology(text, "t.toml");
   ASSERT_TRUE(t.ok()) << t.status().message();
   EXPECT_EQ(t->pools[0].min_members, 3);
