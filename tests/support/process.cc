@@ -214,10 +214,10 @@ std::string exec_report(int report_read, const ProcessOptions& options) {
 void Process::start_plain() {
   const ExecImage image(options_);
   const int in = memory_file("stdin", options_.stdin_text);
-  const int out = output_fd(options_.stdout_path, "stdout", &out_fd_, &start_error_);
+  if (in < 0) start_error_ = std::string("cannot make standard input: ") + std::strerror(errno);
+  const int out = in < 0 ? -1 : output_fd(options_.stdout_path, "stdout", &out_fd_, &start_error_);
   const int err = out < 0 ? -1 : output_fd(options_.stderr_path, "stderr", &err_fd_, &start_error_);
   int report[2] = {-1, -1};
-  if (in < 0 && start_error_.empty()) start_error_ = std::string("cannot make standard input: ") + std::strerror(errno);
   if (start_error_.empty() && pipe2(report, O_CLOEXEC) != 0) start_error_ = "pipe2 failed";
   pid_t pid = -1;
   if (start_error_.empty()) {
