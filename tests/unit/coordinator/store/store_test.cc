@@ -4,6 +4,7 @@
 #include <sqlite3.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <string>
@@ -14,7 +15,7 @@
 #include "coordinator/store/schema.h"
 #include "coordinator/store/store.h"
 #include "coordinator/topology/topology.h"
-#include "tests/unit/coordinator/store/temp_dir.h"
+#include "tests/support/test_dir.h"
 #include "tests/unit/coordinator/test_util.h"
 
 namespace mg::coordinator {
@@ -79,7 +80,7 @@ std::unique_ptr<Store> open_rw(const std::string& path) {
 
 // An experiment with its ground started and `steps` steps committed.
 struct Fixture {
-  testing::TempDir dir;
+  mg::testing::TestDir dir;
   std::string path = dir.file("s.db");
   std::unique_ptr<Store> store = open_rw(path);
   Topology topo = topology();
@@ -124,7 +125,7 @@ struct Fixture {
 };
 
 TEST(Store, CreatesTheSchemaAndReopensIt) {
-  testing::TempDir dir;
+  mg::testing::TestDir dir;
   const std::string path = dir.file("a.db");
   {
     auto s = open_rw(path);
@@ -151,7 +152,7 @@ TEST(Store, StampsANewFileWithTheSchemaVersionOfThisBuild) {
 }
 
 TEST(Store, RefusesAnotherSchemaVersion) {
-  testing::TempDir dir;
+  mg::testing::TestDir dir;
   const std::string path = dir.file("old.db");
   { ASSERT_NE(open_rw(path), nullptr); }
   const std::string other = std::to_string(kSchemaVersion + 1);
@@ -168,7 +169,7 @@ TEST(Store, RefusesAnotherSchemaVersion) {
 }
 
 TEST(Store, RefusesFilesThatAreNotMorphogridDatabases) {
-  testing::TempDir dir;
+  mg::testing::TestDir dir;
   const std::string text = dir.file("text.db");
   std::ofstream(text) << "this is not a database, it is a long enough line of text to fill a header\n";
   auto a = Store::open(text, Store::Mode::kReadWrite);
@@ -183,7 +184,7 @@ TEST(Store, RefusesFilesThatAreNotMorphogridDatabases) {
 }
 
 TEST(Store, ReadOnlyOpenOfAMissingFileCreatesNothing) {
-  testing::TempDir dir;
+  mg::testing::TestDir dir;
   const std::string path = dir.file("missing.db");
   auto s = Store::open(path, Store::Mode::kReadOnly);
   ASSERT_FALSE(s.ok());
@@ -192,7 +193,7 @@ TEST(Store, ReadOnlyOpenOfAMissingFileCreatesNothing) {
 }
 
 TEST(Store, HasOneWriterAtATime) {
-  testing::TempDir dir;
+  mg::testing::TestDir dir;
   const std::string path = dir.file("w.db");
   auto first = open_rw(path);
   ASSERT_NE(first, nullptr);
@@ -484,7 +485,7 @@ TEST(Store, FinishingCommitsPromotionsWithTheLastStep) {
 // Several grounds start in one transaction, all or none; the genomes the
 // ground has already encoded are stored as encoding them here would.
 TEST(Store, StartGroundsTogetherAllOrNone) {
-  testing::TempDir dir;
+  mg::testing::TestDir dir;
   const std::string path = dir.file("s.db");
   auto store = open_rw(path);
   std::string text = kTopology;
