@@ -10,7 +10,10 @@
 // individual's replay on load.
 //
 // Test hooks in the DOM: body[data-ready="1"] once the first status is
-// drawn; body[data-grounds], body[data-pools] of the shown experiment;
+// drawn; body[data-drawn] counts the refreshes drawn completely (status
+// fetched, graph, pools and workers drawn, every changed curve fetched and
+// its chart updated), so a test waits for data-drawn to pass a value it
+// has seen; body[data-grounds], body[data-pools] of the shown experiment;
 // the graph's svg[data-nodes] (grounds + pools) and [data-edges];
 // .mg-chart[data-curve-points] per ground; body[data-errors] and the
 // hidden #mg-errors (JSON list) collect window errors, unhandled
@@ -37,16 +40,6 @@
   console.error = function () {
     recordError(Array.prototype.map.call(arguments, String).join(" "));
     return consoleError.apply(console, arguments);
-  };
-
-  // One clock for animations: requestAnimationFrame callbacks get
-  // performance.now(). Browsers pass the frame's start time on that same
-  // clock anyway; headless Chromium under a virtual-time budget passes
-  // wall-clock frame times instead, which would make the replay's
-  // progress depend on the machine's speed rather than on page time.
-  var nativeRaf = window.requestAnimationFrame.bind(window);
-  window.requestAnimationFrame = function (callback) {
-    return nativeRaf(function () { callback(window.performance.now()); });
   };
 
   var kRefreshMs = 2000;
@@ -532,7 +525,7 @@
   }
 
   // ---- the refresh loop
-  var refreshing = false;
+  var refreshing = false, drawn = 0;
   function refresh() {
     if (refreshing) return Promise.resolve();
     refreshing = true;
@@ -558,6 +551,7 @@
       drawPools(exp);
       return drawCharts(exp).then(function () { body.dataset.ready = "1"; });
     }).then(function () {
+      document.body.dataset.drawn = String(++drawn);
       setConnection("updated " + new Date().toLocaleTimeString(), false);
     }, function (err) {
       setConnection("cannot reach the coordinator: " + err.message, true);

@@ -21,7 +21,8 @@ PACKAGES=(
   libjs-three                # 3-D replay viewer (inlined into pages)
   libjs-chart.js             # dashboard fitness curves
   fonts-dejavu-core          # text in PNG figures
-  chromium                   # dashboard tests (headless)
+  chromium                   # browser tests (headless)
+  chromium-driver            # browser tests: chromedriver (WebDriver)
 )
 
 missing=()

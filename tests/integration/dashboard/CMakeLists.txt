@@ -12,8 +12,8 @@ add_dependencies(dashboard_http_test morphogrid)
 
 mg_add_test(dashboard_browser_test SOURCES dashboard_browser_test.cc ../runtime/child_process.cc
             DEPS mg_coordinator mg_test_chromium PkgConfig::MG_TEST_HTTPLIB nlohmann_json::nlohmann_json
-            LABELS integration TIMEOUT 300)
+            LABELS integration TIMEOUT 600)
 add_dependencies(dashboard_browser_test morphogrid)
-# One headless Chromium at a time (on 2 cores, two at once starve each
-# other's virtual-time budgets).
+# One headless Chromium at a time (on 2 cores, two at once only slow each
+# other down).
 set_tests_properties(dashboard_browser_test PROPERTIES RESOURCE_LOCK chromium)

@@ -1,11 +1,13 @@
-// The dashboard page in headless Chromium (tests/support/chromium.h)
+// The dashboard page in headless Chromium (WebDriver, tests/support/chromium.h)
 // against a real `morphogrid coordinator --http 127.0.0.1:0 --serve` with
 // one `morphogrid worker` on the loopback DDS configuration (domain 171):
-// once the experiment has data, the page loads without console errors,
-// draws one graph node per ground and pool and a curve with points; then
-// the page opened with ?replay=ID plays that individual's replay (its
-// frame advances). Screenshots dashboard.png and dashboard-replay.png are
-// kept as test artifacts.
+// once the two-tier experiment has finished, the page loads without
+// console errors, draws one graph node per ground and pool and a curve
+// with points; then the page opened with ?replay=ID plays that
+// individual's replay (its frame advances). Every check waits for the
+// page's own markers (data-drawn, data-replay-frame-changes), never for a
+// time. Screenshots dashboard.png (the finished experiment) and
+// dashboard-replay.png are kept as test artifacts.
 #include <httplib.h>
 #include <signal.h>
 
@@ -28,7 +30,7 @@ using nlohmann::json;
 constexpr int kDomain = 171;
 
 // Two Tier-1 walking replicas promote into a pool; a Tier-2 light ground
-// starts from it. Long enough that the page usually meets it running.
+// starts from it.
 constexpr const char* kTopology = R"([experiment]
 name = "dashboard-test"
 seed = 77
@@ -55,7 +57,7 @@ task = "light"
 source = { pool = "walkers" }
 vision = ["svd", "sva"]
 population = 12
-tournaments = 220
+tournaments = 24
 round_size = 2
 eval_seconds = 2.0
 light = { start_distance = 5.0, sensing_radius = 10.0 }
@@ -92,6 +94,26 @@ std::vector<long> attr_values(const std::string& dom, const std::string& attr) {
   return out;
 }
 
+// How long the experiment may take: a fault (a lost worker, a hung
+// coordinator) reaches this, a loaded machine does not.
+constexpr double kExperimentDeadlineS = 420.0;
+
+// /api/status once the (only) experiment has ended; its "status" says how.
+json status_when_ended(httplib::Client& client) {
+  json status;
+  wait_for(
+      [&] {
+        auto r = client.Get("/api/status");
+        if (!r || r->status != 200) return false;
+        status = json::parse(r->body, nullptr, false);
+        if (status.is_discarded() || status["experiments"].empty()) return false;
+        const std::string state = status["experiments"][0].value("status", "");
+        return state != "waiting" && state != "running";
+      },
+      kExperimentDeadlineS);
+  return status;
+}
+
 std::string errors_of(const std::string& dom) {
   const std::size_t at = dom.find("id=\"mg-errors\"");
   if (at == std::string::npos) return "(no #mg-errors)";
@@ -100,8 +122,27 @@ std::string errors_of(const std::string& dom) {
   return dom.substr(open + 1, close - open - 1);
 }
 
-TEST(DashboardBrowser, GraphCurvesAndReplayOfARunningExperiment) {
-  if (!find_chromium()) GTEST_SKIP() << "chromium is not on PATH";
+// The page drawn for the finished experiment `e`: graph, curves, pools.
+void expect_finished_dashboard(const std::string& dom, const json& e, std::int64_t replay_id) {
+  const std::size_t nodes = e["grounds"].size() + e["pools"].size();
+  EXPECT_EQ(attr_values(dom, "data-ready"), std::vector<long>{1}) << dom;
+  EXPECT_EQ(attr_values(dom, "data-errors"), std::vector<long>{0}) << errors_of(dom);
+  EXPECT_NE(dom.find("class=\"mg-badge mg-state-finished\">finished<"), std::string::npos)
+      << "the page shows the experiment finished";
+  EXPECT_EQ(attr_values(dom, "data-grounds"), std::vector<long>{3});
+  EXPECT_EQ(attr_values(dom, "data-pools"), std::vector<long>{1});
+  EXPECT_EQ(attr_values(dom, "data-nodes"), std::vector<long>{static_cast<long>(nodes)});
+  // ground -> pool twice, pool -> Tier-2 ground once.
+  EXPECT_EQ(attr_values(dom, "data-edges"), std::vector<long>{3});
+  const std::vector<long> points = attr_values(dom, "data-curve-points");
+  ASSERT_EQ(points.size(), 3u) << "one chart per ground";
+  EXPECT_GT(points[0], 1) << "the first walking ground has finished, so its curve has points";
+  EXPECT_NE(dom.find("data-individual=\"" + std::to_string(replay_id) + "\""), std::string::npos)
+      << "the promoted individual is listed for replay";
+}
+
+TEST(DashboardBrowser, GraphCurvesAndReplayOfAFinishedExperiment) {
+  MG_REQUIRE_BROWSER();
   const TestDir tmp("dashboard");
   const std::string& dir = tmp.path();
   const std::string topology = dir + "/dashboard.toml";
@@ -109,63 +150,42 @@ TEST(DashboardBrowser, GraphCurvesAndReplayOfARunningExperiment) {
 
   Child worker({"worker", "--domain", std::to_string(kDomain), "--name", "w1", "--procs", "1"}, dir, "worker");
   Child coordinator({"coordinator", "--db", dir + "/run.db", topology, "--domain", std::to_string(kDomain),
-                     "--sync", "normal", "--serve", "--http", "127.0.0.1:0", "--timeout", "240"},
+                     "--sync", "normal", "--serve", "--http", "127.0.0.1:0"},
                     dir, "coordinator");
   const std::string url = dashboard_url(coordinator);
   ASSERT_FALSE(url.empty()) << coordinator.err();
   const int port = port_of(url);
   ASSERT_GT(port, 0) << url;
 
-  // Wait for data: a promotion made (so a pool has members and an
-  // individual to replay) and a curve with more than the census point.
   httplib::Client client("127.0.0.1", port);
-  json status;
-  std::int64_t replay_id = 0;
-  const bool have_data = wait_for(
-      [&] {
-        auto r = client.Get("/api/status");
-        if (!r || r->status != 200) return false;
-        status = json::parse(r->body, nullptr, false);
-        if (status.is_discarded() || status["experiments"].empty()) return false;
-        const json& e = status["experiments"][0];
-        if (e["promotions"].empty()) return false;
-        replay_id = e["promotions"][0]["individual"].get<std::int64_t>();
-        return true;
-      },
-      180.0);
-  ASSERT_TRUE(have_data) << coordinator.err();
+  const json status = status_when_ended(client);
+  ASSERT_FALSE(status.is_discarded() || status["experiments"].empty()) << coordinator.err();
   const json& e = status["experiments"][0];
-  const std::size_t nodes = e["grounds"].size() + e["pools"].size();
-  EXPECT_EQ(nodes, 4u);
+  ASSERT_EQ(e.value("status", ""), "finished") << e.dump() << "\n" << coordinator.err();
+  ASSERT_FALSE(e["promotions"].empty()) << e.dump();
+  const std::int64_t replay_id = e["promotions"][0]["individual"].get<std::int64_t>();
+  EXPECT_EQ(e["grounds"].size() + e["pools"].size(), 4u);
 
-  const BrowserRun page = run_chromium(url, 1500, artifact_path("dashboard.png"));
-  ASSERT_TRUE(page.ok) << page.log;
-  for (const std::string& m : page.console_errors) ADD_FAILURE() << "console error: " << m;
-  EXPECT_EQ(attr_values(page.dom, "data-ready"), std::vector<long>{1}) << page.dom;
-  EXPECT_EQ(attr_values(page.dom, "data-errors"), std::vector<long>{0}) << errors_of(page.dom);
-  EXPECT_EQ(attr_values(page.dom, "data-grounds"), std::vector<long>{3});
-  EXPECT_EQ(attr_values(page.dom, "data-pools"), std::vector<long>{1});
-  EXPECT_EQ(attr_values(page.dom, "data-nodes"), std::vector<long>{static_cast<long>(nodes)});
-  // ground -> pool twice, pool -> Tier-2 ground once.
-  EXPECT_EQ(attr_values(page.dom, "data-edges"), std::vector<long>{3});
-  const std::vector<long> points = attr_values(page.dom, "data-curve-points");
-  ASSERT_EQ(points.size(), 3u) << "one chart per ground";
-  EXPECT_GT(points[0], 1) << "the first walking ground has finished, so its curve has points";
-  EXPECT_NE(page.dom.find("data-individual=\"" + std::to_string(replay_id) + "\""), std::string::npos)
-      << "the promoted individual is listed for replay";
+  Browser browser;
+  browser.open(url);
+  // The first complete draw comes after the experiment finished, so it is the final state.
+  const std::string dom = browser.dom_when("Number(document.body.dataset.drawn) >= 1");
+  browser.screenshot(artifact_path("dashboard.png"));
+  for (const std::string& m : console_errors(browser.console())) ADD_FAILURE() << "console error: " << m;
+  expect_finished_dashboard(dom, e, replay_id);
 
-  const std::string replay_url = url + "?replay=" + std::to_string(replay_id);
-  const BrowserRun replay = run_chromium(replay_url, 1500, artifact_path("dashboard-replay.png"));
-  ASSERT_TRUE(replay.ok) << replay.log;
-  for (const std::string& m : replay.console_errors) ADD_FAILURE() << "console error (replay): " << m;
-  EXPECT_EQ(attr_values(replay.dom, "data-errors"), std::vector<long>{0}) << errors_of(replay.dom);
-  EXPECT_NE(replay.dom.find("data-replay-state=\"playing\""), std::string::npos) << replay.dom;
-  ASSERT_EQ(attr_values(replay.dom, "data-replay-frame").size(), 1u) << replay.dom;
+  browser.open(url + "?replay=" + std::to_string(replay_id));
   // The shown frame changes as the replay plays (the page counts the
-  // changes: under virtual time the frame at the end of the budget can be
-  // anywhere in the loop, 0 included).
-  const std::vector<long> changes = attr_values(replay.dom, "data-replay-frame-changes");
-  ASSERT_EQ(changes.size(), 1u) << replay.dom;
+  // changes; the frame itself loops, 0 included). An error ends the wait early.
+  const std::string replay = browser.dom_when(
+      "Number(document.body.dataset.replayFrameChanges) >= 2 || Number(document.body.dataset.errors) > 0");
+  browser.screenshot(artifact_path("dashboard-replay.png"));
+  for (const std::string& m : console_errors(browser.console())) ADD_FAILURE() << "console error (replay): " << m;
+  EXPECT_EQ(attr_values(replay, "data-errors"), std::vector<long>{0}) << errors_of(replay);
+  EXPECT_NE(replay.find("data-replay-state=\"playing\""), std::string::npos) << replay;
+  ASSERT_EQ(attr_values(replay, "data-replay-frame").size(), 1u) << replay;
+  const std::vector<long> changes = attr_values(replay, "data-replay-frame-changes");
+  ASSERT_EQ(changes.size(), 1u) << replay;
   EXPECT_GE(changes[0], 2) << "the replay does not play";
 
   coordinator.signal(SIGTERM);

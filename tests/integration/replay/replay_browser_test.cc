@@ -1,6 +1,8 @@
-// The 3-D viewer in headless Chromium: the standalone page plays with no
-// errors (screenshot artifact replay.png), and MgReplay's API (mount
-// paused, play, setSpeed, time, pause, destroy) does what it says.
+// The 3-D viewer in headless Chromium (WebDriver, tests/support/chromium.h):
+// the standalone page plays with no errors (screenshot artifact
+// replay.png), and MgReplay's API (mount paused, play, setSpeed, time,
+// pause, destroy) does what it says. Each check waits for the page's own
+// markers (data-replay-frame, data-done), never for a time.
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -34,34 +36,39 @@ std::string attribute(const std::string& dom, const std::string& name) {
 }
 
 TEST(ReplayBrowser, StandalonePagePlaysWithoutErrors) {
-  if (!find_chromium()) GTEST_SKIP() << "chromium is not on PATH";
+  MG_REQUIRE_BROWSER();
   const cli::Trajectory t = light_trajectory();
   ASSERT_FALSE(t.frames.empty());
   const std::string page = artifact_path("replay.html");
   std::ofstream(page, std::ios::binary) << cli::replay_html(t);
   const std::string png = artifact_path("replay.png");
-  // 4 s of virtual time: on a loaded machine, loading three.js and the
-  // first frames took all of 1.5 s once (the replay was still at frame 0).
-  const BrowserRun run = run_chromium(file_url(page), 4000, png);
-  ASSERT_TRUE(run.ok) << run.log;
-  EXPECT_TRUE(run.console_errors.empty()) << run.console_errors.front();
-  EXPECT_EQ(attribute(run.dom, "data-replay-errors"), "<absent>") << run.dom.substr(0, 2000);
-  EXPECT_NE(run.dom.find("<div id=\"mg-errors\"></div>"), std::string::npos);
-  EXPECT_EQ(attribute(run.dom, "data-replay-state"), "playing");
-  EXPECT_EQ(attribute(run.dom, "data-replay-webgl"), "yes");
-  const std::string frame = attribute(run.dom, "data-replay-frame");
+  std::filesystem::remove(png);
+  Browser browser;
+  browser.open(file_url(page));
+  // Playing and past frame 0, or an error the page reported; the DOM is
+  // read in the same script run (the replay loops, frame 0 comes again).
+  const std::string dom = browser.dom_when(
+      "Number(document.getElementById('replay').dataset.replayFrame) > 0 ||"
+      " document.documentElement.dataset.replayErrors !== undefined");
+  browser.screenshot(png);
+  const std::vector<std::string> errors = console_errors(browser.console());
+  EXPECT_TRUE(errors.empty()) << errors.front();
+  EXPECT_EQ(attribute(dom, "data-replay-errors"), "<absent>") << dom.substr(0, 2000);
+  EXPECT_NE(dom.find("<div id=\"mg-errors\"></div>"), std::string::npos);
+  EXPECT_EQ(attribute(dom, "data-replay-state"), "playing");
+  EXPECT_EQ(attribute(dom, "data-replay-webgl"), "yes");
+  const std::string frame = attribute(dom, "data-replay-frame");
   ASSERT_NE(frame, "<absent>");
-  // Part of the virtual time goes to loading three.js; what is left plays at 1x (the replay loops).
   EXPECT_GT(std::stoi(frame), 0) << "the replay did not advance";
   EXPECT_LT(std::stoi(frame), static_cast<int>(t.frames.size()));
-  EXPECT_NE(run.dom.find("mg-replay-play"), std::string::npos);
-  EXPECT_NE(run.dom.find("mg-replay-speed"), std::string::npos);
+  EXPECT_NE(dom.find("mg-replay-play"), std::string::npos);
+  EXPECT_NE(dom.find("mg-replay-speed"), std::string::npos);
   ASSERT_TRUE(std::filesystem::exists(png));
   EXPECT_GT(std::filesystem::file_size(png), 10000u);  // a rendered scene, not a blank page
 }
 
 TEST(ReplayBrowser, ApiMountsPausedPlaysAtSpeedPausesAndDestroys) {
-  if (!find_chromium()) GTEST_SKIP() << "chromium is not on PATH";
+  MG_REQUIRE_BROWSER();
   const cli::Trajectory t = light_trajectory();
   ASSERT_FALSE(t.frames.empty());
   const std::string json = cli::trajectory_json(t);
@@ -80,31 +87,42 @@ setTimeout(function () {
   viewer.play();
   out.playing = box.dataset.replayState;
   setTimeout(function () {
-    // At 2x the replay runs twice as fast as the page's clock (no wrap: 2 * 0.4 s < 2 s).
-    var expected = 2 * (performance.now() - start) / 1000, got = viewer.time();
-    out.advanced = String(got > 0.5 && Math.abs(got - expected) < 0.02 && Number(box.dataset.replayFrame) > 0);
-    out.advancedDebug = got + ' vs ' + expected;
+    // At 2x the replay runs twice as fast as the page's clock. The timer
+    // fires at 0.4 s or, on a loaded machine, later; past the end of the
+    // replay (2 * elapsed > duration) time has looped, so the expected time
+    // is taken modulo the duration, and the frame and the 0.5 s mark say
+    // nothing then.
+    var elapsed = (performance.now() - start) / 1000, got = viewer.time();
+    var duration = traj.frames[traj.frames.length - 1].t, looped = 2 * elapsed > duration;
+    var expected = (2 * elapsed) % duration, off = Math.abs(got - expected);
+    off = Math.min(off, duration - off);
+    out.advanced = String(off < 0.02 && (looped || (got > 0.5 && Number(box.dataset.replayFrame) > 0)));
+    out.advancedDebug = got + ' vs ' + expected + ' after ' + elapsed + ' s';
     viewer.pause();
     var paused = viewer.time();
     setTimeout(function () {
       out.heldStill = String(viewer.time() === paused) + ':' + box.dataset.replayState;
       viewer.destroy();
       out.destroyed = String(box.children.length) + ':' + (box.dataset.replayState || 'none');
+      out.done = '1';
     }, 300);
   }, 400);
 }, 400);
 </script></body></html>)";
   const std::string path = artifact_path("replay_api.html");
   std::ofstream(path, std::ios::binary) << page;
-  const BrowserRun run = run_chromium(file_url(path), 2500);
-  ASSERT_TRUE(run.ok) << run.log;
-  EXPECT_TRUE(run.console_errors.empty()) << run.console_errors.front();
-  EXPECT_EQ(attribute(run.dom, "data-mounted"), "paused:0");
-  EXPECT_EQ(attribute(run.dom, "data-still-paused"), "paused:0:0");
-  EXPECT_EQ(attribute(run.dom, "data-playing"), "playing");
-  EXPECT_EQ(attribute(run.dom, "data-advanced"), "true") << attribute(run.dom, "data-advanced-debug");
-  EXPECT_EQ(attribute(run.dom, "data-held-still"), "true:paused");
-  EXPECT_EQ(attribute(run.dom, "data-destroyed"), "0:none");
+  Browser browser;
+  browser.open(file_url(path));
+  // data-done: the page's last check ran (or, an exception, data-done never comes and the wait says where it stopped).
+  const std::string dom = browser.dom_when("document.body.dataset.done === '1'");
+  const std::vector<std::string> errors = console_errors(browser.console());
+  EXPECT_TRUE(errors.empty()) << errors.front();
+  EXPECT_EQ(attribute(dom, "data-mounted"), "paused:0");
+  EXPECT_EQ(attribute(dom, "data-still-paused"), "paused:0:0");
+  EXPECT_EQ(attribute(dom, "data-playing"), "playing");
+  EXPECT_EQ(attribute(dom, "data-advanced"), "true") << attribute(dom, "data-advanced-debug");
+  EXPECT_EQ(attribute(dom, "data-held-still"), "true:paused");
+  EXPECT_EQ(attribute(dom, "data-destroyed"), "0:none");
 }
 
 }  // namespace
