@@ -248,7 +248,9 @@ struct Browser::Impl {
       const httplib::Result r = http.Get("/status");
       if (r && r->status == 200) {
         const json reply = json::parse(r->body, nullptr, false);
-        if (!reply.is_discarded() && reply["value"].value("ready", false)) return;
+        const bool ready = reply.is_object() && reply.contains("value") && reply["value"].is_object() &&
+                           reply["value"].value("ready", false);
+        if (ready) return;
       }
       if (driver.exited()) throw BrowserError("chromedriver exited before it was ready:\n" + tail(driver.log()));
       if (Clock::now() > end) throw BrowserError("chromedriver not ready within the deadline:\n" + tail(driver.log()));
