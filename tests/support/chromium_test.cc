@@ -141,6 +141,21 @@ TEST(ChromiumHarness, EndsEveryProcessItStarted) {
   EXPECT_FALSE(process_group_alive(group));
 }
 
+TEST(ChromiumHarness, EndsEveryProcessWhenATestThrows) {
+  MG_REQUIRE_BROWSER();
+  pid_t group = 0;
+  try {
+    Browser browser;
+    group = browser.process_group();
+    browser.open("data:text/html,<body></body>");
+    browser.wait_until("document.body.dataset.never", Browser::kBodyStart, std::chrono::milliseconds(100));
+    ADD_FAILURE() << "no BrowserError";
+  } catch (const BrowserError&) {
+  }
+  ASSERT_GT(group, 0);
+  EXPECT_FALSE(process_group_alive(group));
+}
+
 TEST(ChromiumHarness, MissingProgramsAreNamedAndCiIsRecognised) {
   {
     const ScopedEnv driver("MG_CHROMEDRIVER", "/nonexistent/chromedriver");
