@@ -78,6 +78,8 @@ TEST(ReplayBrowser, ApiMountsPausedPlaysAtSpeedPausesAndDestroys) {
   page += "var traj = " + json + ";\n";
   page += R"(
 var box = document.getElementById('v'), out = document.body.dataset;
+// A script error ends the checks; data-done then says which.
+window.addEventListener('error', function (e) { out.done = 'error: ' + e.message; });
 var viewer = MgReplay.mount(box, traj);
 out.mounted = box.dataset.replayState + ':' + box.dataset.replayFrame;
 setTimeout(function () {
@@ -113,8 +115,9 @@ setTimeout(function () {
   std::ofstream(path, std::ios::binary) << page;
   Browser browser;
   browser.open(file_url(path));
-  // data-done: the page's last check ran (or, an exception, data-done never comes and the wait says where it stopped).
-  const std::string dom = browser.dom_when("document.body.dataset.done === '1'");
+  // data-done: "1" once the page's last check has run, or the script error that ended them.
+  const std::string dom = browser.dom_when("document.body.dataset.done");
+  EXPECT_EQ(attribute(dom, "data-done"), "1");
   const std::vector<std::string> errors = console_errors(browser.console());
   EXPECT_TRUE(errors.empty()) << errors.front();
   EXPECT_EQ(attribute(dom, "data-mounted"), "paused:0");
