@@ -1,19 +1,20 @@
 // Headless Chromium for the browser tests (the replay viewer, the
 // dashboard), driven through WebDriver: a Browser starts Debian's
 // `chromedriver` on a free loopback port and one headless Chromium session
-// (a fresh profile, software WebGL (SwiftShader), a 1280x800 window, every
+// (a fresh profile, software WebGL (SwiftShader), a 1280x800 viewport, every
 // console message logged). A test opens a page, waits for the page's own
 // readiness markers (a script polled until it holds), then reads the DOM,
 // takes a screenshot and reads the console. Nothing waits for a fixed time:
 // every wait polls for state and gives up only at kBrowserDeadline, which
-// a working page reaches only under a fault (a page that never becomes
-// ready, a hung browser), however loaded the machine.
+// only a fault reaches (a page that never becomes ready, a hung browser),
+// however loaded the machine.
 //
 // Errors: whatever fails (chromedriver or Chromium does not start, a
 // WebDriver command fails, a wait reaches its deadline) throws
-// BrowserError with what was attempted and the tail of chromedriver's
-// log. GoogleTest reports the exception as the test's failure; the
-// Browser's destructor still ends every process it started.
+// BrowserError naming what was attempted, with the tail of chromedriver's
+// log when chromedriver failed and the page's state when a wait did.
+// GoogleTest reports the exception as the test's failure; the Browser's
+// destructor still ends every process it started.
 //
 // Thread rules: a Browser is used from one thread at a time.
 #pragma once
