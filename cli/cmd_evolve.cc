@@ -52,21 +52,15 @@ nlohmann::json stat_or_null(const coordinator::PopulationStats& s, double v) {
   return s.valid > 0 ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
-int run_evolve(const EvolveOptions& o) {
+// The ground's settings from the options, or the bad input's message.
+Result<coordinator::GroundSpec> ground_spec(const EvolveOptions& o) {
   const auto kind = proto::parse_task(o.task);
-  if (!kind) {
-    print_error("evolve", "--task: unknown task \"" + o.task + "\" (walk, jump or light)");
-    return kExitBadInput;
-  }
+  if (!kind) return Status::invalid_argument("--task: unknown task \"" + o.task + "\" (walk, jump or light)");
   if (!(o.eval_seconds > 0.0 && o.eval_seconds <= 3600.0)) {
-    print_error("evolve", "--eval-seconds: must be in (0, 3600], got " + std::to_string(o.eval_seconds));
-    return kExitBadInput;
+    return Status::invalid_argument("--eval-seconds: must be in (0, 3600], got " + std::to_string(o.eval_seconds));
   }
   auto vision = coordinator::parse_vision_list(o.vision);
-  if (!vision.ok()) {
-    print_error("evolve", "--vision: " + vision.status().message());
-    return kExitBadInput;
-  }
+  if (!vision.ok()) return Status::invalid_argument("--vision: " + vision.status().message());
   coordinator::GroundSpec spec;
   spec.experiment_seed = o.seed;
   spec.population = o.population;
@@ -80,71 +74,122 @@ int run_evolve(const EvolveOptions& o) {
   spec.operators.weights.probability = o.weight_probability;
   spec.operators.weights.sigma = o.weight_sigma;
   spec.infusion.weight_range = o.infusion_weight_range;
+  return spec;
+}
 
-  Result<coordinator::Ground> created = Status::internal("not created");
-  if (o.from.empty()) {
-    created = coordinator::Ground::create(spec);
-  } else {
-    auto text = read_text_file(o.from);
-    if (!text.ok()) {
-      print_error("evolve", text.status().message());
-      return kExitBadInput;
-    }
-    auto seed = proto::parse_genome_json(*text, spec.budget);
-    if (!seed.ok()) {
-      print_error("evolve", o.from + ": " + seed.status().message());
-      return kExitBadInput;
-    }
-    created = coordinator::Ground::create_from_seed(spec, *seed);
-  }
-  if (!created.ok()) {
-    print_error("evolve", created.status().message());
-    return kExitBadInput;
-  }
-  coordinator::Ground ground = std::move(created).value();
+// Tier 1 from random genotypes, or Tier 2 from the --from genome.
+Result<coordinator::Ground> create_ground(const EvolveOptions& o, const coordinator::GroundSpec& spec) {
+  if (o.from.empty()) return coordinator::Ground::create(spec);
+  auto text = read_text_file(o.from);
+  MG_RETURN_IF_ERROR(text);
+  auto seed = proto::parse_genome_json(*text, spec.budget);
+  if (!seed.ok()) return Status::invalid_argument(o.from + ": " + seed.status().message());
+  return coordinator::Ground::create_from_seed(spec, *seed);
+}
 
-  LocalEvaluator evaluator;
-  const bool progress = isatty(fileno(stderr)) != 0;
+// What the run did, for the summary.
+struct EvolveRecord {
   nlohmann::json curve = nlohmann::json::array();
   coordinator::PopulationStats initial;
   int census_passes = 0;
   int topped_up = 0;
   int fell_back = 0;
   std::int64_t ops[coordinator::kOperatorCount] = {};
+};
+
+void record_step(const coordinator::StepOutcome& out, EvolveRecord& r) {
+  if (out.census) {
+    ++r.census_passes;
+    if (!out.census_done) r.topped_up += static_cast<int>(out.births.size());
+    if (out.census_done) {
+      r.initial = out.stats;
+      r.curve.push_back({0, stat_or_null(r.initial, r.initial.best), stat_or_null(r.initial, r.initial.mean)});
+    }
+  }
+  for (const coordinator::TournamentRecord& t : out.tournaments) {
+    r.curve.push_back({t.index + 1, stat_or_null(t.stats, t.stats.best), stat_or_null(t.stats, t.stats.mean)});
+    ++r.ops[static_cast<int>(t.op)];
+    r.fell_back += t.fell_back ? 1 : 0;
+  }
+}
+
+// Steps the ground to its end; a progress line on a terminal.
+Status evolve(coordinator::Ground& ground, LocalEvaluator& evaluator, const EvolveOptions& o, EvolveRecord& r) {
+  const bool progress = isatty(fileno(stderr)) != 0;
   while (!ground.finished()) {
     auto out = ground.step(evaluator);
     if (!out.ok()) {
       if (progress) std::cerr << "\n";
-      print_error("evolve", out.status().message());
-      return kExitFailure;
+      return out.status();
     }
-    if (out->census) {
-      ++census_passes;
-      if (!out->census_done) topped_up += static_cast<int>(out->births.size());
-      if (out->census_done) {
-        initial = out->stats;
-        curve.push_back({0, stat_or_null(initial, initial.best), stat_or_null(initial, initial.mean)});
-      }
-    }
-    for (const coordinator::TournamentRecord& t : out->tournaments) {
-      curve.push_back({t.index + 1, stat_or_null(t.stats, t.stats.best), stat_or_null(t.stats, t.stats.mean)});
-      ++ops[static_cast<int>(t.op)];
-      fell_back += t.fell_back ? 1 : 0;
-    }
+    record_step(*out, r);
     if (progress && out->census) {
-      std::fprintf(stderr, "\revolve: census pass %d, %d of %d can move   ", census_passes, out->moving,
+      std::fprintf(stderr, "\revolve: census pass %d, %d of %d can move   ", r.census_passes, out->moving,
                    o.population);
     } else if (progress) {
       std::fprintf(stderr, "\revolve: tournament %lld/%lld  best %.4f  mean %.4f   ",
-                   static_cast<long long>(ground.state().tournaments),
-                   static_cast<long long>(spec.tournaments), out->stats.best, out->stats.mean);
+                   static_cast<long long>(ground.state().tournaments), static_cast<long long>(o.tournaments),
+                   out->stats.best, out->stats.mean);
     }
   }
   if (progress) std::cerr << "\n";
+  return Status::ok();
+}
 
+nlohmann::json summary_json(const EvolveOptions& o, const coordinator::Ground& ground, const EvolveRecord& r,
+                            const coordinator::Individual* best, std::uint64_t evaluations) {
   const coordinator::GaState& state = ground.state();
   const coordinator::PopulationStats final_stats = coordinator::population_stats(state);
-  const std::string digest = coordinator::population_digest(state).hex();
+  nlohmann::json operators = nlohmann::json::object();
+  for (int i = 0; i < coordinator::kOperatorCount; ++i) {
+    if (r.ops[i] > 0) operators[std::string(coordinator::operator_name(static_cast<coordinator::Operator>(i)))] = r.ops[i];
+  }
+  return nlohmann::json{
+      {"task", o.task},
+      {"tier", state.tier},
+      {"population", o.population},
+      {"tournaments", state.tournaments},
+      {"tournament_size", o.tournament_size},
+      {"round_size", coordinator::effective_round_size(ground.spec())},
+      {"seed", o.seed},
+      {"eval_seconds", o.eval_seconds},
+      {"vision", ground.spec().vision.to_string()},
+      {"from", o.from},
+      {"initial_best", stat_or_null(r.initial, r.initial.best)},
+      {"initial_mean", stat_or_null(r.initial, r.initial.mean)},
+      {"final_best", stat_or_null(final_stats, final_stats.best)},
+      {"final_mean", stat_or_null(final_stats, final_stats.mean)},
+      {"final_valid", final_stats.valid},
+      {"best_id", best != nullptr ? nlohmann::json(best->id) : nlohmann::json(nullptr)},
+      {"digest", coordinator::population_digest(state).hex()},
+      {"evaluations", evaluations},
+      {"census_passes", r.census_passes},
+      {"topped_up", r.topped_up},
+      {"operators", operators},
+      {"fell_back", r.fell_back},
+      {"curve", r.curve},
+  };
+}
+
+int run_evolve(const EvolveOptions& o) {
+  auto spec = ground_spec(o);
+  if (!spec.ok()) {
+    print_error("evolve", spec.status().message());
+    return kExitBadInput;
+  }
+  auto created = create_ground(o, *spec);
+  if (!created.ok()) {
+    print_error("evolve", created.status().message());
+    return kExitBadInput;
+  }
+  coordinator::Ground ground = std::move(created).value();
+  LocalEvaluator evaluator;
+  EvolveRecord record;
+  if (Status s = evolve(ground, evaluator, o, record); !s.is_ok()) {
+    print_error("evolve", s.message());
+    return kExitFailure;
+  }
+  const coordinator::GaState& state = ground.state();
   const coordinator::Individual* best = nullptr;
   for (const coordinator::Individual& ind : state.population) {
     if (ind.evaluated && ind.valid && (best == nullptr || ind.fitness > best->fitness)) best = &ind;
@@ -157,45 +202,16 @@ int run_evolve(const EvolveOptions& o) {
       return kExitFailure;
     }
   }
-
   if (o.json) {
-    nlohmann::json operators = nlohmann::json::object();
-    for (int i = 0; i < coordinator::kOperatorCount; ++i) {
-      if (ops[i] > 0) operators[std::string(coordinator::operator_name(static_cast<coordinator::Operator>(i)))] = ops[i];
-    }
-    nlohmann::json j{
-        {"task", o.task},
-        {"tier", state.tier},
-        {"population", o.population},
-        {"tournaments", state.tournaments},
-        {"tournament_size", o.tournament_size},
-        {"round_size", coordinator::effective_round_size(spec)},
-        {"seed", o.seed},
-        {"eval_seconds", o.eval_seconds},
-        {"vision", vision->to_string()},
-        {"from", o.from},
-        {"initial_best", stat_or_null(initial, initial.best)},
-        {"initial_mean", stat_or_null(initial, initial.mean)},
-        {"final_best", stat_or_null(final_stats, final_stats.best)},
-        {"final_mean", stat_or_null(final_stats, final_stats.mean)},
-        {"final_valid", final_stats.valid},
-        {"best_id", best != nullptr ? nlohmann::json(best->id) : nlohmann::json(nullptr)},
-        {"digest", digest},
-        {"evaluations", evaluator.evaluations()},
-        {"census_passes", census_passes},
-        {"topped_up", topped_up},
-        {"operators", operators},
-        {"fell_back", fell_back},
-        {"curve", curve},
-    };
-    std::cout << j.dump() << "\n";
-  } else {
-    std::cout << "evolve " << o.task << " (tier " << state.tier << "), population " << o.population
-              << ", " << state.tournaments << " tournaments, seed " << o.seed << ": initial best "
-              << initial.best << ", final best " << final_stats.best << ", final mean "
-              << final_stats.mean << ", " << evaluator.evaluations() << " evaluations, digest "
-              << digest << "\n";
+    std::cout << summary_json(o, ground, record, best, evaluator.evaluations()).dump() << "\n";
+    return kExitOk;
   }
+  const coordinator::PopulationStats final_stats = coordinator::population_stats(state);
+  std::cout << "evolve " << o.task << " (tier " << state.tier << "), population " << o.population << ", "
+            << state.tournaments << " tournaments, seed " << o.seed << ": initial best " << record.initial.best
+            << ", final best " << final_stats.best << ", final mean " << final_stats.mean << ", "
+            << evaluator.evaluations() << " evaluations, digest " << coordinator::population_digest(state).hex()
+            << "\n";
   return kExitOk;
 }
 

@@ -20,6 +20,70 @@ std::vector<std::uint16_t> valid_targets(const proto::Subnetwork& net) {
   return t;
 }
 
+using Candidates = std::map<int, std::vector<proto::NeuralLink>>;
+
+// The root's children whose parts all hang directly off the root (their
+// parent scope is the root's brain) get candidate links from the new
+// vision neurons; the others are skipped. Neurons at index >= first_new
+// are the new ones.
+void add_child_candidates(const proto::Genome& g, const std::vector<proto::UnrolledPart>& parts,
+                          std::uint16_t first_new, InfusionReport& report, Candidates& candidates) {
+  std::vector<int> children;
+  for (const proto::UnrolledPart& p : parts) {
+    if (p.parent == 0 && std::find(children.begin(), children.end(), p.node) == children.end()) {
+      children.push_back(p.node);
+    }
+  }
+  for (int c : children) {
+    bool only_root = true;
+    for (std::size_t i = 1; i < parts.size(); ++i) {
+      if (parts[i].node != c || parts[i].parent == 0) continue;
+      const int parent_node = parts[static_cast<std::size_t>(parts[i].parent)].node;
+      if (parent_node == 0 || g.nodes[static_cast<std::size_t>(parent_node)].brain.neurons.size() > first_new) {
+        only_root = false;
+        break;
+      }
+    }
+    if (!only_root) {
+      report.skipped_children.push_back(c);
+      continue;
+    }
+    report.linked_children.push_back(c);
+    for (int v : report.neurons) {
+      for (std::uint16_t t : valid_targets(g.nodes[static_cast<std::size_t>(c)].brain)) {
+        candidates[c].push_back({{proto::Scope::kParent, 0, static_cast<std::uint16_t>(v)}, t, 0.0});
+      }
+    }
+  }
+
+}
+
+// Per receiving node, as many candidates as its link budget leaves room
+// for (a seeded choice when there are more), each with a uniform weight.
+void add_chosen_links(proto::Genome& g, Candidates& candidates, const proto::GenomeBudget& budget,
+                      Rng& topology_rng, Rng& weight_rng, double weight_range, InfusionReport& report) {
+  for (auto& [node, links] : candidates) {
+    proto::Subnetwork& net = g.nodes[static_cast<std::size_t>(node)].brain;
+    const auto free_slots = static_cast<std::size_t>(
+        std::max(0, budget.max_links_per_subnetwork - static_cast<int>(net.links.size())));
+    std::vector<std::size_t> chosen(links.size());
+    for (std::size_t i = 0; i < chosen.size(); ++i) chosen[i] = i;
+    if (chosen.size() > free_slots) {
+      for (std::size_t i = 0; i < free_slots; ++i) {
+        std::swap(chosen[i], chosen[i + topology_rng.below(chosen.size() - i)]);
+      }
+      chosen.resize(free_slots);
+      std::sort(chosen.begin(), chosen.end());
+    }
+    for (std::size_t i : chosen) {
+      proto::NeuralLink l = links[i];
+      l.weight = weight_rng.uniform(-weight_range, weight_range);
+      net.links.push_back(l);
+      ++report.links;
+    }
+  }
+}
+
 }  // namespace
 
 std::string VisionSet::to_string() const {
@@ -99,60 +163,14 @@ Result<InfusionReport> infuse_vision(proto::Genome& genome, const VisionSet& vis
   }
 
   // Candidate links per receiving node, in a fixed order.
-  std::map<int, std::vector<proto::NeuralLink>> candidates;
+  Candidates candidates;
   for (int v : report.neurons) {
     for (std::uint16_t t : root_targets) {
       candidates[0].push_back({{proto::Scope::kLocal, 0, static_cast<std::uint16_t>(v)}, t, 0.0});
     }
   }
-  std::vector<int> children;
-  for (const proto::UnrolledPart& p : parts) {
-    if (p.parent == 0 && std::find(children.begin(), children.end(), p.node) == children.end()) {
-      children.push_back(p.node);
-    }
-  }
-  for (int c : children) {
-    bool only_root = true;
-    for (std::size_t i = 1; i < parts.size(); ++i) {
-      if (parts[i].node != c || parts[i].parent == 0) continue;
-      const int parent_node = parts[static_cast<std::size_t>(parts[i].parent)].node;
-      if (parent_node == 0 || g.nodes[static_cast<std::size_t>(parent_node)].brain.neurons.size() > first_new) {
-        only_root = false;
-        break;
-      }
-    }
-    if (!only_root) {
-      report.skipped_children.push_back(c);
-      continue;
-    }
-    report.linked_children.push_back(c);
-    for (int v : report.neurons) {
-      for (std::uint16_t t : valid_targets(g.nodes[static_cast<std::size_t>(c)].brain)) {
-        candidates[c].push_back({{proto::Scope::kParent, 0, static_cast<std::uint16_t>(v)}, t, 0.0});
-      }
-    }
-  }
-
-  for (auto& [node, links] : candidates) {
-    proto::Subnetwork& net = g.nodes[static_cast<std::size_t>(node)].brain;
-    const auto free_slots = static_cast<std::size_t>(
-        std::max(0, budget.max_links_per_subnetwork - static_cast<int>(net.links.size())));
-    std::vector<std::size_t> chosen(links.size());
-    for (std::size_t i = 0; i < chosen.size(); ++i) chosen[i] = i;
-    if (chosen.size() > free_slots) {
-      for (std::size_t i = 0; i < free_slots; ++i) {
-        std::swap(chosen[i], chosen[i + topology_rng.below(chosen.size() - i)]);
-      }
-      chosen.resize(free_slots);
-      std::sort(chosen.begin(), chosen.end());
-    }
-    for (std::size_t i : chosen) {
-      proto::NeuralLink l = links[i];
-      l.weight = weight_rng.uniform(-settings.weight_range, settings.weight_range);
-      net.links.push_back(l);
-      ++report.links;
-    }
-  }
+  add_child_candidates(g, parts, first_new, report, candidates);
+  add_chosen_links(g, candidates, budget, topology_rng, weight_rng, settings.weight_range, report);
   MG_RETURN_IF_ERROR(proto::validate_genome(g, budget).with_context("vision infusion"));
   genome = std::move(g);
   return report;

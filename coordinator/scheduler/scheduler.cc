@@ -20,6 +20,34 @@ SteadyTime after(SteadyTime now, double seconds) {
   return now + std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(seconds));
 }
 
+// Why a current result cannot be used (counted in `c`), or empty: the
+// worker's error, the wrong mode, or creatures that do not answer the
+// batch's items one for one.
+std::string result_problem(const proto::BatchResult& r, const std::vector<std::uint32_t>& items, bool stand_in,
+                           SchedulerCounters& c) {
+  if (!r.ok) {
+    ++c.results_error;
+    return r.error;
+  }
+  if (r.stand_in != stand_in) {
+    ++c.results_malformed;
+    return r.stand_in ? "stand-in results in a real run" : "real results in a stand-in run";
+  }
+  if (r.creatures.size() != items.size()) {
+    ++c.results_malformed;
+    return std::to_string(r.creatures.size()) + " creature results for " + std::to_string(items.size()) +
+           " creatures";
+  }
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (r.creatures[i].item != items[i]) {
+      ++c.results_malformed;
+      return "creatures[" + std::to_string(i) + "] answers item " + std::to_string(r.creatures[i].item) +
+             ", expected " + std::to_string(items[i]);
+    }
+  }
+  return {};
+}
+
 }  // namespace
 
 std::size_t Scheduler::Worker::load() const {
@@ -308,27 +336,7 @@ void Scheduler::result(const proto::BatchResult& r, SteadyTime now) {
   auto w = workers_.find(r.worker_id);
   if (w != workers_.end()) w->second.returned.insert(r.batch_id);
 
-  std::string problem;
-  if (!r.ok) {
-    ++counters_.results_error;
-    problem = r.error;
-  } else if (r.stand_in != settings_.stand_in) {
-    ++counters_.results_malformed;
-    problem = r.stand_in ? "stand-in results in a real run" : "real results in a stand-in run";
-  } else if (r.creatures.size() != b.items.size()) {
-    ++counters_.results_malformed;
-    problem = std::to_string(r.creatures.size()) + " creature results for " +
-              std::to_string(b.items.size()) + " creatures";
-  } else {
-    for (std::size_t i = 0; i < b.items.size(); ++i) {
-      if (r.creatures[i].item != b.items[i]) {
-        ++counters_.results_malformed;
-        problem = "creatures[" + std::to_string(i) + "] answers item " +
-                  std::to_string(r.creatures[i].item) + ", expected " + std::to_string(b.items[i]);
-        break;
-      }
-    }
-  }
+  const std::string problem = result_problem(r, b.items, settings_.stand_in, counters_);
   if (!problem.empty()) {
     const std::string what = "batch " + std::to_string(r.batch_id) + " (ground " +
                              std::to_string(b.msg.ground) + ", round " + std::to_string(b.msg.round) +

@@ -29,6 +29,32 @@ struct Names {
   }
 };
 
+using SummaryByLabel = std::map<std::string, const GroundSummary*, std::less<>>;
+
+// A ground's row without its seed individual.
+GroundStatusRow ground_status_row(const GroundRow& g, const Names& names, const SummaryByLabel& summary_of) {
+  GroundStatusRow r;
+  r.id = g.id;
+  r.name = g.name;
+  r.label = g.label;
+  r.replica = g.replica;
+  r.tier = g.tier;
+  r.task = g.task;
+  r.vision = g.vision;
+  r.state = std::string(status_name(g.status));
+  r.message = g.error;
+  r.tournaments_done = g.tournaments_done;
+  r.tournaments_total = g.tournaments_total;
+  r.evaluations = g.evaluations;
+  if (auto it = summary_of.find(g.label); it != summary_of.end()) {
+    r.best = it->second->best;
+    r.mean = it->second->mean;
+  }
+  r.source_pool = names.pool(g.source_pool_id);
+  r.promotion_pool = names.pool(g.promotion_pool_id);
+  return r;
+}
+
 Result<ExperimentStatus> experiment_status(const Store& store, const ExperimentRow& row) {
   ExperimentStatus e;
   e.id = row.id;
@@ -48,7 +74,7 @@ Result<ExperimentStatus> experiment_status(const Store& store, const ExperimentR
   Names names;
   for (const GroundRow& g : *grounds) names.ground_label[g.id] = g.label;
   for (const PoolRow& p : *pools) names.pool_name[p.id] = p.name;
-  std::map<std::string, const GroundSummary*, std::less<>> summary_of;
+  SummaryByLabel summary_of;
   for (const GroundSummary& s : *summary) summary_of[s.label] = &s;
 
   // Promotions, with the user-facing ids; by promotions row id for the
@@ -76,25 +102,7 @@ Result<ExperimentStatus> experiment_status(const Store& store, const ExperimentR
   }
 
   for (const GroundRow& g : *grounds) {
-    GroundStatusRow r;
-    r.id = g.id;
-    r.name = g.name;
-    r.label = g.label;
-    r.replica = g.replica;
-    r.tier = g.tier;
-    r.task = g.task;
-    r.vision = g.vision;
-    r.state = std::string(status_name(g.status));
-    r.message = g.error;
-    r.tournaments_done = g.tournaments_done;
-    r.tournaments_total = g.tournaments_total;
-    r.evaluations = g.evaluations;
-    if (auto it = summary_of.find(g.label); it != summary_of.end()) {
-      r.best = it->second->best;
-      r.mean = it->second->mean;
-    }
-    r.source_pool = names.pool(g.source_pool_id);
-    r.promotion_pool = names.pool(g.promotion_pool_id);
+    GroundStatusRow r = ground_status_row(g, names, summary_of);
     if (g.seed_promotion) {
       auto it = promotion_index.find(*g.seed_promotion);
       if (it == promotion_index.end()) {

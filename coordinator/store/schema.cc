@@ -1,12 +1,12 @@
 #include "coordinator/store/schema.h"
 
 namespace mg::coordinator {
+namespace {
 
 // Keep in step with docs/schema.md. Seeds, RNG keys and environment seeds
 // are unsigned 64-bit values stored in INTEGER columns by bit pattern (a
 // value above 2^63-1 reads back negative; add 2^64 to see it unsigned).
-std::string_view schema_sql() {
-  return R"sql(
+constexpr std::string_view kSchemaSql = R"sql(
 PRAGMA application_id = 1296519748;
 PRAGMA user_version = 2;
 
@@ -197,6 +197,9 @@ JOIN pools p ON p.id = pr.pool_id
 JOIN grounds g ON g.id = pr.ground_id
 JOIN individuals i ON i.ground_id = pr.ground_id AND i.individual = pr.individual;
 )sql";
-}
+
+}  // namespace
+
+std::string_view schema_sql() { return kSchemaSql; }
 
 }  // namespace mg::coordinator

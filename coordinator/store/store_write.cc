@@ -73,6 +73,108 @@ void bind_stat(sqlite::Stmt& s, int i, const PopulationStats& stats, double v) {
   }
 }
 
+// The step's evaluations rows, each with its tournament and rank.
+Status insert_evaluations(sqlite::Db& db, const StepRecord& r) {
+  const RoundPlan& plan = r.plan;
+  const StepOutcome& out = r.outcome;
+  // Each item's tournament (index and record), in item order.
+  std::vector<std::pair<std::int64_t, const TournamentRecord*>> item_tournament(plan.slots.size(), {-1, nullptr});
+  if (!plan.census) {
+    if (out.tournaments.size() != plan.tournaments.size()) {
+      return Status::internal("commit_step: outcome and plan disagree on the tournament count");
+    }
+    std::size_t item = 0;
+    for (std::size_t t = 0; t < plan.tournaments.size(); ++t) {
+      for (std::size_t m = 0; m < plan.tournaments[t].slots.size() && item < item_tournament.size(); ++m) {
+        item_tournament[item++] = {plan.tournaments[t].index, &out.tournaments[t]};
+      }
+    }
+    if (item != item_tournament.size()) return Status::internal("commit_step: tournaments do not cover the plan");
+  }
+  std::vector<HexDigest> sim_digests(r.results.size());
+  return insert_rows(
+      db,
+      "INSERT INTO evaluations (ground_id, step, item, individual, tournament, rank, env_seed, valid, fitness, "
+      "failure, detail, sim_steps, sim_digest)",
+      13, r.results.size(), [&](sqlite::Stmt& es, int p, std::size_t item) -> Status {
+        const proto::EvalResult& res = r.results[item];
+        const bool valid = res.valid && std::isfinite(res.fitness);
+        es.bind(p, r.ground_id).bind(p + 1, r.step).bind(p + 2, static_cast<std::int64_t>(item));
+        es.bind(p + 3, plan.ids[item]);
+        const auto [tournament, rec] = item_tournament[item];
+        if (rec != nullptr) {
+          es.bind(p + 4, tournament);
+          std::int64_t rank = -1;
+          for (std::size_t k = 0; k < rec->ranked.size(); ++k) {
+            if (rec->ranked[k].id == plan.ids[item]) rank = static_cast<std::int64_t>(k);
+          }
+          if (rank < 0) return Status::internal("tournament " + std::to_string(tournament) + " lacks a participant");
+          es.bind(p + 5, rank);
+        } else {
+          es.bind_null(p + 4).bind_null(p + 5);
+        }
+        es.bind(p + 6, plan.batch.items[item].env_seed).bind(p + 7, valid).bind(p + 8, valid ? res.fitness : 0.0);
+        es.bind_static(p + 9, proto::failure_name(res.failure)).bind_static(p + 10, res.detail).bind(p + 11, res.steps);
+        es.bind_static(p + 12, hex_into(res.state_digest, sim_digests[item]));
+        return Status::ok();
+      });
+}
+
+Status update_ground_best(sqlite::Db& db, const StepRecord& r) {
+  const RoundPlan& plan = r.plan;
+  // The ground's best valid evaluation ever (ground_best): this step's
+  // best (the first of equals) replaces it only when strictly fitter, so
+  // ties keep the earliest, as ORDER BY fitness DESC, step, item would.
+  std::optional<std::size_t> step_best;
+  for (std::size_t i = 0; i < r.results.size(); ++i) {
+    const proto::EvalResult& res = r.results[i];
+    if (!res.valid || !std::isfinite(res.fitness)) continue;
+    if (!step_best || res.fitness > r.results[*step_best].fitness) step_best = i;
+  }
+  if (step_best) {
+    auto best = db.prepare(
+        "INSERT INTO ground_best (ground_id, individual, fitness, step, item) VALUES (?1, ?2, ?3, ?4, ?5) "
+        "ON CONFLICT (ground_id) DO UPDATE SET individual = excluded.individual, fitness = excluded.fitness, "
+        "step = excluded.step, item = excluded.item WHERE excluded.fitness > ground_best.fitness");
+    MG_RETURN_IF_ERROR(best);
+    (*best)->bind(1, r.ground_id).bind(2, plan.ids[*step_best]).bind(3, r.results[*step_best].fitness);
+    (*best)->bind(4, r.step).bind(5, static_cast<std::int64_t>(*step_best));
+    MG_RETURN_IF_ERROR((*best)->run());
+  }
+  return Status::ok();
+}
+
+// The step's tournaments rows and tournament_stats rows.
+Status insert_tournaments(sqlite::Db& db, const StepRecord& r) {
+  const StepOutcome& out = r.outcome;
+  const std::vector<TournamentRecord>& tours = out.tournaments;
+  MG_RETURN_IF_ERROR(insert_rows(
+      db,
+      "INSERT INTO tournaments (ground_id, tournament, round, env_seed, winner, loser, offspring, operator, "
+      "fell_back)",
+      9, tours.size(), [&](sqlite::Stmt& ts, int p, std::size_t i) -> Status {
+        const TournamentRecord& rec = tours[i];
+        ts.bind(p, r.ground_id).bind(p + 1, rec.index).bind(p + 2, rec.round).bind(p + 3, rec.env_seed);
+        ts.bind(p + 4, rec.ranked.front().id).bind(p + 5, rec.loser).bind(p + 6, rec.offspring);
+        ts.bind_static(p + 7, operator_name(rec.op)).bind(p + 8, rec.fell_back);
+        return Status::ok();
+      }));
+  // tournament_stats: the census's (at 0 tournaments) when it ends, then
+  // one per tournament.
+  const bool census_stat = out.census && out.census_done;
+  return insert_rows(
+      db, "INSERT INTO tournament_stats (ground_id, tournaments, evaluated, valid, best, mean)", 6,
+      tours.size() + (census_stat ? 1 : 0), [&](sqlite::Stmt& ss, int p, std::size_t i) -> Status {
+        const bool census_row = census_stat && i == 0;
+        const std::int64_t tournaments = census_row ? 0 : tours[i - (census_stat ? 1 : 0)].index + 1;
+        const PopulationStats& ps = census_row ? out.stats : tours[i - (census_stat ? 1 : 0)].stats;
+        ss.bind(p, r.ground_id).bind(p + 1, tournaments).bind(p + 2, ps.evaluated).bind(p + 3, ps.valid);
+        bind_stat(ss, p + 4, ps, ps.best);
+        bind_stat(ss, p + 5, ps, ps.mean);
+        return Status::ok();
+      });
+}
+
 }  // namespace
 
 Result<std::int64_t> Store::create_experiment(const Topology& topology) {
@@ -284,93 +386,9 @@ Status Store::write_step(const StepRecord& r, bool with_state) {
   if (r.worker.empty()) rs.bind_null(8); else rs.bind(8, r.worker);
   MG_RETURN_IF_ERROR(rs.run());
 
-  // Each item's tournament (index and record), in item order.
-  std::vector<std::pair<std::int64_t, const TournamentRecord*>> item_tournament(plan.slots.size(), {-1, nullptr});
-  if (!plan.census) {
-    if (out.tournaments.size() != plan.tournaments.size()) {
-      return Status::internal("commit_step: outcome and plan disagree on the tournament count");
-    }
-    std::size_t item = 0;
-    for (std::size_t t = 0; t < plan.tournaments.size(); ++t) {
-      for (std::size_t m = 0; m < plan.tournaments[t].slots.size() && item < item_tournament.size(); ++m) {
-        item_tournament[item++] = {plan.tournaments[t].index, &out.tournaments[t]};
-      }
-    }
-    if (item != item_tournament.size()) return Status::internal("commit_step: tournaments do not cover the plan");
-  }
-  std::vector<HexDigest> sim_digests(r.results.size());
-  MG_RETURN_IF_ERROR(insert_rows(
-      *db_,
-      "INSERT INTO evaluations (ground_id, step, item, individual, tournament, rank, env_seed, valid, fitness, "
-      "failure, detail, sim_steps, sim_digest)",
-      13, r.results.size(), [&](sqlite::Stmt& es, int p, std::size_t item) -> Status {
-        const proto::EvalResult& res = r.results[item];
-        const bool valid = res.valid && std::isfinite(res.fitness);
-        es.bind(p, r.ground_id).bind(p + 1, r.step).bind(p + 2, static_cast<std::int64_t>(item));
-        es.bind(p + 3, plan.ids[item]);
-        const auto [tournament, rec] = item_tournament[item];
-        if (rec != nullptr) {
-          es.bind(p + 4, tournament);
-          std::int64_t rank = -1;
-          for (std::size_t k = 0; k < rec->ranked.size(); ++k) {
-            if (rec->ranked[k].id == plan.ids[item]) rank = static_cast<std::int64_t>(k);
-          }
-          if (rank < 0) return Status::internal("tournament " + std::to_string(tournament) + " lacks a participant");
-          es.bind(p + 5, rank);
-        } else {
-          es.bind_null(p + 4).bind_null(p + 5);
-        }
-        es.bind(p + 6, plan.batch.items[item].env_seed).bind(p + 7, valid).bind(p + 8, valid ? res.fitness : 0.0);
-        es.bind_static(p + 9, proto::failure_name(res.failure)).bind_static(p + 10, res.detail).bind(p + 11, res.steps);
-        es.bind_static(p + 12, hex_into(res.state_digest, sim_digests[item]));
-        return Status::ok();
-      }));
-  // The ground's best valid evaluation ever (ground_best): this step's
-  // best (the first of equals) replaces it only when strictly fitter, so
-  // ties keep the earliest, as ORDER BY fitness DESC, step, item would.
-  std::optional<std::size_t> step_best;
-  for (std::size_t i = 0; i < r.results.size(); ++i) {
-    const proto::EvalResult& res = r.results[i];
-    if (!res.valid || !std::isfinite(res.fitness)) continue;
-    if (!step_best || res.fitness > r.results[*step_best].fitness) step_best = i;
-  }
-  if (step_best) {
-    auto best = db_->prepare(
-        "INSERT INTO ground_best (ground_id, individual, fitness, step, item) VALUES (?1, ?2, ?3, ?4, ?5) "
-        "ON CONFLICT (ground_id) DO UPDATE SET individual = excluded.individual, fitness = excluded.fitness, "
-        "step = excluded.step, item = excluded.item WHERE excluded.fitness > ground_best.fitness");
-    MG_RETURN_IF_ERROR(best);
-    (*best)->bind(1, r.ground_id).bind(2, plan.ids[*step_best]).bind(3, r.results[*step_best].fitness);
-    (*best)->bind(4, r.step).bind(5, static_cast<std::int64_t>(*step_best));
-    MG_RETURN_IF_ERROR((*best)->run());
-  }
-
-  const std::vector<TournamentRecord>& tours = out.tournaments;
-  MG_RETURN_IF_ERROR(insert_rows(
-      *db_,
-      "INSERT INTO tournaments (ground_id, tournament, round, env_seed, winner, loser, offspring, operator, "
-      "fell_back)",
-      9, tours.size(), [&](sqlite::Stmt& ts, int p, std::size_t i) -> Status {
-        const TournamentRecord& rec = tours[i];
-        ts.bind(p, r.ground_id).bind(p + 1, rec.index).bind(p + 2, rec.round).bind(p + 3, rec.env_seed);
-        ts.bind(p + 4, rec.ranked.front().id).bind(p + 5, rec.loser).bind(p + 6, rec.offspring);
-        ts.bind_static(p + 7, operator_name(rec.op)).bind(p + 8, rec.fell_back);
-        return Status::ok();
-      }));
-  // tournament_stats: the census's (at 0 tournaments) when it ends, then
-  // one per tournament.
-  const bool census_stat = out.census && out.census_done;
-  MG_RETURN_IF_ERROR(insert_rows(
-      *db_, "INSERT INTO tournament_stats (ground_id, tournaments, evaluated, valid, best, mean)", 6,
-      tours.size() + (census_stat ? 1 : 0), [&](sqlite::Stmt& ss, int p, std::size_t i) -> Status {
-        const bool census_row = census_stat && i == 0;
-        const std::int64_t tournaments = census_row ? 0 : tours[i - (census_stat ? 1 : 0)].index + 1;
-        const PopulationStats& ps = census_row ? out.stats : tours[i - (census_stat ? 1 : 0)].stats;
-        ss.bind(p, r.ground_id).bind(p + 1, tournaments).bind(p + 2, ps.evaluated).bind(p + 3, ps.valid);
-        bind_stat(ss, p + 4, ps, ps.best);
-        bind_stat(ss, p + 5, ps, ps.mean);
-        return Status::ok();
-      }));
+  MG_RETURN_IF_ERROR(insert_evaluations(*db_, r));
+  MG_RETURN_IF_ERROR(update_ground_best(*db_, r));
+  MG_RETURN_IF_ERROR(insert_tournaments(*db_, r));
 
   MG_RETURN_IF_ERROR(insert_individuals(r.ground_id, r.births, r.step));
   if (with_state) MG_RETURN_IF_ERROR(write_state(r.ground_id, r.step, r.state));

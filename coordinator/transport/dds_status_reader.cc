@@ -65,6 +65,33 @@ int replica_of(const std::string& label) {
   return r;
 }
 
+// A promotion heard: its pool's members, the experiment's promotions, and
+// the promotion pool of the ground it came from.
+void add_promotion(ExperimentStatus& e, const PromotionHeard& p) {
+  PoolStatus* pool = nullptr;
+  for (PoolStatus& existing : e.pools) {
+    if (existing.name == p.pool) pool = &existing;
+  }
+  if (pool == nullptr) {
+    e.pools.push_back(PoolStatus{p.pool, {}});
+    pool = &e.pools.back();
+  }
+  for (std::size_t rank = 0; rank < p.creatures.size(); ++rank) {
+    const auto& [id, fitness] = p.creatures[rank];
+    pool->members.push_back({id, p.ground, static_cast<int>(rank), fitness});
+    PromotionStatus ps;
+    ps.individual = id;
+    ps.from_ground = p.ground;
+    ps.pool = p.pool;
+    ps.rank = static_cast<int>(rank);
+    ps.fitness = fitness;
+    e.promotions.push_back(std::move(ps));
+  }
+  for (GroundStatusRow& g : e.grounds) {
+    if (g.label == p.ground) g.promotion_pool = p.pool;
+  }
+}
+
 }  // namespace
 
 struct DdsStatusReader::Impl {
@@ -269,29 +296,7 @@ StatusReport DdsStatusReader::report() const {
     e.grounds.push_back(std::move(r));
   }
   for (const PromotionHeard& p : m.promotions) {
-    ExperimentStatus& e = experiment(p.experiment);
-    PoolStatus* pool = nullptr;
-    for (PoolStatus& existing : e.pools) {
-      if (existing.name == p.pool) pool = &existing;
-    }
-    if (pool == nullptr) {
-      e.pools.push_back(PoolStatus{p.pool, {}});
-      pool = &e.pools.back();
-    }
-    for (std::size_t rank = 0; rank < p.creatures.size(); ++rank) {
-      const auto& [id, fitness] = p.creatures[rank];
-      pool->members.push_back({id, p.ground, static_cast<int>(rank), fitness});
-      PromotionStatus ps;
-      ps.individual = id;
-      ps.from_ground = p.ground;
-      ps.pool = p.pool;
-      ps.rank = static_cast<int>(rank);
-      ps.fitness = fitness;
-      e.promotions.push_back(std::move(ps));
-    }
-    for (GroundStatusRow& g : e.grounds) {
-      if (g.label == p.ground) g.promotion_pool = p.pool;
-    }
+    add_promotion(experiment(p.experiment), p);
   }
   for (auto& [id, e] : experiments) {
     bool running = false;
