@@ -62,6 +62,8 @@ add_subdirectory(proto/idl)
 add_subdirectory(worker)
 add_subdirectory(coordinator)
 add_subdirectory(web)
+add_subdirectory(replay)
+add_subdirectory(plot)
 add_subdirectory(cli)
 
 if(MG_BUILD_TESTS)

@@ -15,7 +15,9 @@
 // (coordinator/transport/dds_submission.h); with --serve it also waits for
 // them when idle, until SIGTERM/SIGINT, instead of exiting.
 //
-// --http serves the dashboard (cli/dashboard_wiring.h) while it runs.
+// --http serves the dashboard (coordinator/service/dashboard_wiring.h)
+// while it runs. The process itself is coordinator/service/
+// coordinator_service.h; this file parses, checks and prints.
 //
 // Prints per experiment its status and digest, or with --json one object:
 // digest (of the database), experiments [{id, name, status, digest}],
@@ -31,40 +33,24 @@
 // --bench-stand-in is a BENCHMARK MODE: only workers in the same mode get
 // work and their fitness is a stand-in (worker/service/stand_in.h); never
 // use it on a database you care about.
-#include <sys/signalfd.h>
-#include <unistd.h>
-
-#include <algorithm>
-#include <chrono>
-#include <csignal>
 #include <cstdint>
-#include <cstdio>
-#include <ctime>
 #include <iostream>
 #include <memory>
-#include <optional>
-#include <random>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
-#include "cli/dashboard_wiring.h"
 #include "cli/io.h"
-#include "cli/run_publish.h"
-#include "coordinator/experiment/runner.h"
-#include "coordinator/experiment/submissions.h"
-#include "coordinator/scheduler/runtime.h"
-#include "coordinator/scheduler/runtime_backend.h"
-#include "coordinator/store/store.h"
-#include "coordinator/topology/topology.h"
-#include "coordinator/transport/dds_coordinator_transport.h"
-#include "coordinator/transport/dds_submission.h"
+#include "coordinator/service/coordinator_service.h"
+#include "coordinator/service/log_line.h"
+#include "coordinator/service/session_id.h"
+#include "coordinator/service/stop_signals.h"
+#include "replay/replay.h"
 
 namespace mg::cli {
 namespace {
-
 
 struct CoordinatorOptions {
   std::string db;
@@ -82,16 +68,7 @@ struct CoordinatorOptions {
   std::string http;  // --http ADDR:PORT: serve the dashboard (docs/cli.md "Dashboard")
 };
 
-void log_line(const std::string& line) {
-  const auto now = std::chrono::system_clock::now();
-  const std::time_t t = std::chrono::system_clock::to_time_t(now);
-  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
-  std::tm tm{};
-  localtime_r(&t, &tm);
-  char stamp[32];
-  std::snprintf(stamp, sizeof stamp, "%02d:%02d:%02d.%03d", tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>(ms));
-  std::cerr << stamp << " coordinator: " << line << std::endl;
-}
+void log_line(const std::string& line) { coordinator::log_line("coordinator", line); }
 
 nlohmann::json counters_json(const coordinator::SchedulerCounters& c, std::uint64_t transport_problems) {
   return {{"rounds_submitted", c.rounds_submitted},   {"rounds_completed", c.rounds_completed},
@@ -107,225 +84,74 @@ nlohmann::json counters_json(const coordinator::SchedulerCounters& c, std::uint6
           {"transport_problems", transport_problems}};
 }
 
-// SIGTERM and SIGINT, blocked and read through a signalfd that the runtime
-// polls. REQUIRES: constructed before any thread (DDS) exists.
-class StopSignals {
- public:
-  StopSignals() {
-    sigemptyset(&mask_);
-    sigaddset(&mask_, SIGINT);
-    sigaddset(&mask_, SIGTERM);
-    if (sigprocmask(SIG_BLOCK, &mask_, nullptr) == 0) fd_ = signalfd(-1, &mask_, SFD_NONBLOCK | SFD_CLOEXEC);
+// The command line's bad input, or empty.
+std::string check_options(const CoordinatorOptions& o) {
+  if (o.domain < -1 || o.domain > 230) return "--domain: must be in [0, 230], got " + std::to_string(o.domain);
+  if (o.batch_creatures < 1 || o.batch_creatures > proto::kMaxBatchCreatures) {
+    return "--batch-creatures: must be in [1, " + std::to_string(proto::kMaxBatchCreatures) + "]";
   }
-  ~StopSignals() {
-    if (fd_ >= 0) close(fd_);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-  int fd() const { return fd_; }
-
- private:
-  sigset_t mask_{};
-  int fd_ = -1;
-};
-
-// Submits each topology, or attaches the stored experiment with the same
-// name and text; then attaches every other stored experiment that is still
-// running. Returns the ids in that order.
-Result<std::vector<std::int64_t>> attach_work(coordinator::Store& store, coordinator::Runner& runner,
-                                              const std::vector<coordinator::Topology>& topologies, bool quiet) {
-  auto existing = store.experiments();
-  if (!existing.ok()) return existing.status();
-  std::vector<std::int64_t> ids;
-  for (const coordinator::Topology& t : topologies) {
-    if (const coordinator::ExperimentRow* stored = coordinator::find_stored_experiment(*existing, t.name, t.text)) {
-      MG_RETURN_IF_ERROR(runner.attach(stored->id));
-      ids.push_back(stored->id);
-      if (!quiet) log_line("resuming experiment " + std::to_string(stored->id) + " \"" + t.name + "\"");
-    } else {
-      auto id = runner.submit(t);
-      if (!id.ok()) return id.status();
-      ids.push_back(*id);
-      if (!quiet) log_line("submitted experiment " + std::to_string(*id) + " \"" + t.name + "\"");
-    }
-  }
-  for (const coordinator::ExperimentRow& e : *existing) {
-    if (e.status != coordinator::ExperimentStage::kRunning) continue;
-    if (std::find(ids.begin(), ids.end(), e.id) != ids.end()) continue;
-    MG_RETURN_IF_ERROR(runner.attach(e.id));
-    ids.push_back(e.id);
-    if (!quiet) log_line("resuming experiment " + std::to_string(e.id) + " \"" + e.name + "\"");
-  }
-  return ids;
+  if (!(o.lease_base_s > 0.0) || !(o.timeout_s >= 0.0)) return "--lease-base must be positive and --timeout not negative";
+  return {};
 }
 
-int run_coordinator(const CoordinatorOptions& o) {
-  if (o.domain < -1 || o.domain > 230) {
-    print_error("coordinator", "--domain: must be in [0, 230], got " + std::to_string(o.domain));
-    return kExitBadInput;
-  }
-  if (o.batch_creatures < 1 || o.batch_creatures > proto::kMaxBatchCreatures) {
-    print_error("coordinator", "--batch-creatures: must be in [1, " + std::to_string(proto::kMaxBatchCreatures) + "]");
-    return kExitBadInput;
-  }
-  if (!(o.lease_base_s > 0.0) || !(o.timeout_s >= 0.0)) {
-    print_error("coordinator", "--lease-base must be positive and --timeout not negative");
-    return kExitBadInput;
-  }
-  std::vector<coordinator::Topology> topologies;
-  for (const std::string& path : o.topologies) {
-    auto t = coordinator::load_topology_file(path);
-    if (!t.ok()) {
-      std::cerr << t.status().message() << "\n";
-      return kExitBadInput;
-    }
-    topologies.push_back(std::move(t).value());
-  }
-  StopSignals signals;
-  if (signals.fd() < 0) {
-    print_error("coordinator", "cannot watch SIGTERM/SIGINT (signalfd failed)");
-    return kExitFailure;
-  }
-  if (o.sync != "full" && o.sync != "normal") {
-    print_error("coordinator", "--sync: full or normal, got \"" + o.sync + "\"");
-    return kExitBadInput;
-  }
-  auto opened = coordinator::Store::open(o.db, coordinator::Store::Mode::kReadWrite,
-                                         o.sync == "full" ? coordinator::Store::Sync::kFull
-                                                          : coordinator::Store::Sync::kNormal);
-  if (!opened.ok()) {
-    print_error("coordinator", opened.status().message());
-    return exit_for(opened.status());
-  }
-  coordinator::Store& store = **opened;
-  LiveWorkers live;  // the workers the scheduler sees, updated after every pass (cli/run_publish.h)
-  std::unique_ptr<coordinator::Dashboard> dashboard;
-  if (!o.http.empty()) {
-    auto started = start_dashboard(o.http, o.db, live.getter());
-    if (!started.ok()) {
-      print_error("coordinator", started.status().message());
-      return exit_for(started.status());
-    }
-    dashboard = std::move(started).value();
-  }
+coordinator::DdsSettings dds_settings(const CoordinatorOptions& o, int stop_fd) {
+  coordinator::DdsSettings dds;
+  dds.domain = o.domain < 0 ? coordinator::kDefaultDomain : static_cast<std::uint32_t>(o.domain);
+  dds.stop_fd = stop_fd;
+  dds.scheduler.session = coordinator::random_session_id();
+  dds.scheduler.limits.max_creatures = o.batch_creatures;
+  dds.scheduler.lease_base_s = o.lease_base_s;
+  dds.scheduler.stand_in = o.stand_in;
+  if (!o.quiet) dds.scheduler.log = log_line;
+  return dds;
+}
 
-  const std::uint32_t domain = o.domain < 0 ? coordinator::kDefaultDomain : static_cast<std::uint32_t>(o.domain);
-  auto transport = coordinator::DdsCoordinatorTransport::create(domain);
-  if (!transport.ok()) {
-    print_error("coordinator", transport.status().message());
-    return kExitFailure;
+// The runner's events as log lines.
+void log_event(const coordinator::RunnerEvent& ev) {
+  using Kind = coordinator::RunnerEvent::Kind;
+  const std::string who = "[" + ev.experiment_name + "] " + ev.ground;
+  switch (ev.kind) {
+    case Kind::kGroundStarted: log_line(who + ": started, " + ev.message); break;
+    case Kind::kGroundFinished: log_line(who + ": finished, " + ev.message); break;
+    case Kind::kGroundFailed: log_line(who + ": FAILED: " + ev.message); break;
+    case Kind::kExperimentFinished: log_line("[" + ev.experiment_name + "] experiment " + ev.message); break;
+    case Kind::kStepCommitted: break;
   }
-  coordinator::SchedulerSettings settings;
-  std::random_device source;
-  settings.session = (static_cast<std::uint64_t>(source()) << 32) ^ source();
-  settings.limits.max_creatures = o.batch_creatures;
-  settings.lease_base_s = o.lease_base_s;
-  settings.stand_in = o.stand_in;
-  if (!o.quiet) settings.log = log_line;
-  coordinator::Runtime runtime(**transport, settings);
-  coordinator::RuntimeBackendSettings backend_settings;
-  backend_settings.stop_fd = signals.fd();
-  coordinator::RuntimeBackend backend(runtime, backend_settings);
+}
 
-  coordinator::RunnerOptions options;
-  coordinator::CoordinatorTransport& dds = **transport;
-  options.on_event = [&dds, &store, quiet = o.quiet](const coordinator::RunnerEvent& ev) {
-    using Kind = coordinator::RunnerEvent::Kind;
-    const std::string who = "[" + ev.experiment_name + "] " + ev.ground;
-    if (!quiet) {
-      switch (ev.kind) {
-        case Kind::kGroundStarted: log_line(who + ": started, " + ev.message); break;
-        case Kind::kGroundFinished: log_line(who + ": finished, " + ev.message); break;
-        case Kind::kGroundFailed: log_line(who + ": FAILED: " + ev.message); break;
-        case Kind::kExperimentFinished: log_line("[" + ev.experiment_name + "] experiment " + ev.message); break;
-        case Kind::kStepCommitted: break;
-      }
-    }
-    // The ground's status and, when it finished, its promotion events.
-    const Status published = publish_runner_event(dds, store, ev);
-    if (!published.is_ok() && !quiet) log_line(who + ": not published: " + published.message());
+Result<std::vector<std::int64_t>> attach_work(coordinator::CoordinatorService& service,
+                                              const std::vector<coordinator::Topology>& topologies, bool quiet) {
+  auto on_attached = [quiet](const coordinator::AttachedExperiment& a) {
+    if (quiet) return;
+    const char* what = a.how == coordinator::Attached::kSubmitted ? "submitted" : "resuming";
+    log_line(std::string(what) + " experiment " + std::to_string(a.id) + " \"" + a.name + "\"");
   };
-  coordinator::Runner runner(store, backend, options);
-  auto ids = attach_work(store, runner, topologies, o.quiet);
-  if (!ids.ok()) {
-    print_error("coordinator", ids.status().message());
-    return exit_for(ids.status());
-  }
-  if (!o.quiet) {
-    log_line(std::string(o.stand_in ? "BENCHMARK STAND-IN MODE (no physics), " : "") + std::to_string(ids->size()) +
-             " experiments, database " + o.db);
-  }
-
-  // `morphogrid submit` / `cancel` requests, answered between commits
-  // (and, with --serve, while idle).
-  auto submissions = coordinator::DdsSubmissionServer::create(domain);
-  if (!submissions.ok()) {
-    print_error("coordinator", submissions.status().message());
-    return kExitFailure;
-  }
-  coordinator::SubmissionDesk desk(runner);
-  auto serve_requests = [&]() -> Status {
-    std::vector<coordinator::SubmitRequest> submits;
-    std::vector<coordinator::CancelRequest> cancels;
-    MG_RETURN_IF_ERROR((*submissions)->take(submits, cancels));
-    for (const coordinator::SubmitRequest& r : submits) {
-      const coordinator::SubmitReply reply = desk.submit(r);
-      if (reply.accepted && std::find(ids->begin(), ids->end(), static_cast<std::int64_t>(reply.experiment)) == ids->end()) {
-        ids->push_back(static_cast<std::int64_t>(reply.experiment));
-      }
-      if (!o.quiet) {
-        log_line(r.submitter + " submitted " + r.topology_name + ": " +
-                 (reply.accepted ? "experiment " + std::to_string(reply.experiment) : "rejected: " + reply.message));
-      }
-      MG_RETURN_IF_ERROR((*submissions)->reply(reply));
-    }
-    for (const coordinator::CancelRequest& r : cancels) {
-      const coordinator::CancelReply reply = desk.cancel(r);
-      if (!o.quiet) log_line(r.submitter + " cancel " + std::to_string(r.experiment) + ": " + reply.message);
-      MG_RETURN_IF_ERROR((*submissions)->reply(reply));
-    }
-    return Status::ok();
-  };
-
-  Status s = Status::ok();
-  if (o.min_workers > 0) {
-    s = runtime.run_until([&] { return runtime.scheduler().usable_workers() >= o.min_workers; },
-                          {signals.fd(), o.timeout_s});
-  }
-  const auto start = std::chrono::steady_clock::now();
-  if (s.is_ok()) {
-    Status served = Status::ok();
-    auto stop = [&] {
-      live.update(runtime.scheduler());
-      served = serve_requests();
-      if (!served.is_ok() || runtime.stopped()) return true;
-      if (o.timeout_s > 0.0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > o.timeout_s) {
-        return true;
-      }
-      return false;
+  coordinator::CoordinatorService::EventObserver observer;
+  coordinator::CoordinatorService::PublishFailure on_failure;
+  if (!quiet) {
+    observer = log_event;
+    on_failure = [](const coordinator::RunnerEvent& ev, const Status& s) {
+      log_line("[" + ev.experiment_name + "] " + ev.ground + ": not published: " + s.message());
     };
-    s = runner.run(stop);
-    // --serve: idle until a request or SIGTERM/SIGINT, then run what came.
-    while (s.is_ok() && served.is_ok() && o.serve && !runtime.stopped()) {
-      s = runtime.turn(0.2, signals.fd());
-      live.update(runtime.scheduler());
-      if (s.is_ok()) served = serve_requests();
-      if (s.is_ok() && served.is_ok() && runner.has_work()) s = runner.run(stop);
-    }
-    if (s.is_ok()) s = served;
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const bool timed_out = s.is_ok() && runner.has_work() && !runtime.stopped();
+  return service.attach(topologies, coordinator::AttachScope::kTopologiesAndRunning, on_attached, observer,
+                        on_failure);
+}
 
+// Prints the experiments and the database digest; false when the store
+// could not be read (reported). `any_failed`: an experiment failed.
+bool print_report(coordinator::CoordinatorService& service, const CoordinatorOptions& o,
+                  const coordinator::ServeOutcome& outcome, bool& any_failed) {
+  coordinator::Store& store = service.store();
+  const coordinator::Runtime& runtime = *service.runtime();
   const coordinator::SchedulerCounters& c = runtime.scheduler().counters();
   nlohmann::json experiments = nlohmann::json::array();
-  bool any_failed = false;
-  for (std::int64_t id : *ids) {
+  for (std::int64_t id : service.experiments()) {
     auto e = store.experiment(id);
     auto d = store.experiment_digest(id);
     if (!e.ok() || !d.ok()) {
       print_error("coordinator", (!e.ok() ? e.status() : d.status()).message());
-      return kExitFailure;
+      return false;
     }
     any_failed = any_failed || e->status == coordinator::ExperimentStage::kFailed;
     experiments.push_back({{"id", id},
@@ -337,32 +163,91 @@ int run_coordinator(const CoordinatorOptions& o) {
   auto digest = store.digest();
   if (!digest.ok()) {
     print_error("coordinator", digest.status().message());
-    return kExitFailure;
+    return false;
   }
   if (o.json) {
     std::cout << nlohmann::json{{"digest", digest->hex()},
                                 {"stand_in", o.stand_in},
                                 {"experiments", experiments},
                                 {"evaluations", c.creatures_completed},
-                                {"seconds", seconds},
+                                {"seconds", outcome.seconds},
                                 {"counters", counters_json(c, runtime.transport_problems())}}
                      .dump()
               << "\n";
-  } else {
-    for (const auto& e : experiments) {
-      std::cout << "experiment " << e["id"].get<std::int64_t>() << " \"" << e["name"].get<std::string>()
-                << "\": " << e["status"].get<std::string>() << ", digest " << e["digest"].get<std::string>() << "\n";
-    }
-    std::cout << "database " << o.db << ": digest " << digest->hex() << " (" << c.creatures_completed
-              << " evaluations, " << c.batches_completed << " batches, " << c.batches_reissued << " re-issued, "
-              << c.results_late + c.results_duplicate + c.results_foreign << " results ignored)\n";
+    return true;
   }
-  if (!s.is_ok()) {
-    print_error("coordinator", s.message());
-    return exit_for(s);
+  for (const auto& e : experiments) {
+    std::cout << "experiment " << e["id"].get<std::int64_t>() << " \"" << e["name"].get<std::string>()
+              << "\": " << e["status"].get<std::string>() << ", digest " << e["digest"].get<std::string>() << "\n";
   }
-  if (runtime.stopped() && runner.has_work()) return kExitStopped;
-  if (timed_out) {
+  std::cout << "database " << o.db << ": digest " << digest->hex() << " (" << c.creatures_completed
+            << " evaluations, " << c.batches_completed << " batches, " << c.batches_reissued << " re-issued, "
+            << c.results_late + c.results_duplicate + c.results_foreign << " results ignored)\n";
+  return true;
+}
+
+// Starts the service on the database: the dashboard, DDS, the work and the requests.
+Result<std::unique_ptr<coordinator::CoordinatorService>> start_service(
+    const CoordinatorOptions& o, const std::vector<coordinator::Topology>& topologies, int stop_fd) {
+  coordinator::ServiceSettings settings;
+  settings.db_path = o.db;
+  settings.sync = o.sync == "full" ? coordinator::Store::Sync::kFull : coordinator::Store::Sync::kNormal;
+  settings.http = o.http;
+  settings.replay = [](const coordinator::Store& store, std::int64_t id) {
+    return replay::replay_trajectory_json(store, id, replay::ReplayOptions{});
+  };
+  auto service = coordinator::CoordinatorService::open(std::move(settings));
+  MG_RETURN_IF_ERROR(service);
+  const coordinator::DdsSettings dds = dds_settings(o, stop_fd);
+  if (Status s = (*service)->start_dds(dds); !s.is_ok()) return Status::internal(s.message());
+  auto ids = attach_work(**service, topologies, o.quiet);
+  MG_RETURN_IF_ERROR(ids);
+  if (!o.quiet) {
+    log_line(std::string(o.stand_in ? "BENCHMARK STAND-IN MODE (no physics), " : "") + std::to_string(ids->size()) +
+             " experiments, database " + o.db);
+  }
+  // `morphogrid submit` / `cancel` requests, answered between commits
+  // (and, with --serve, while idle).
+  coordinator::SubmissionService::Log log;
+  if (!o.quiet) log = log_line;
+  if (Status s = (*service)->open_submissions(dds.domain, log); !s.is_ok()) return Status::internal(s.message());
+  return service;
+}
+
+int run_coordinator(const CoordinatorOptions& o) {
+  if (const std::string bad = check_options(o); !bad.empty()) {
+    print_error("coordinator", bad);
+    return kExitBadInput;
+  }
+  auto topologies = coordinator::load_topologies(o.topologies);
+  if (!topologies.ok()) {
+    std::cerr << topologies.status().message() << "\n";
+    return kExitBadInput;
+  }
+  coordinator::StopSignals signals;
+  if (!signals.ok()) {
+    print_error("coordinator", "cannot watch SIGTERM/SIGINT (signalfd failed)");
+    return kExitFailure;
+  }
+  if (o.sync != "full" && o.sync != "normal") {
+    print_error("coordinator", "--sync: full or normal, got \"" + o.sync + "\"");
+    return kExitBadInput;
+  }
+  auto service = start_service(o, *topologies, signals.fd());
+  if (!service.ok()) {
+    print_error("coordinator", service.status().message());
+    return exit_for(service.status());
+  }
+  const coordinator::ServeOutcome outcome = (*service)->serve({o.min_workers, o.timeout_s, o.serve, signals.fd()});
+  bool any_failed = false;
+  if (!print_report(**service, o, outcome, any_failed)) return kExitFailure;
+  const coordinator::Runtime& runtime = *(*service)->runtime();
+  if (!outcome.status.is_ok()) {
+    print_error("coordinator", outcome.status.message());
+    return exit_for(outcome.status);
+  }
+  if (runtime.stopped() && (*service)->runner().has_work()) return kExitStopped;
+  if (outcome.timed_out) {
     print_error("coordinator", "timed out after " + std::to_string(o.timeout_s) + " s with work left");
     return kExitFailure;
   }

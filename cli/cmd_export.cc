@@ -10,7 +10,6 @@
 
 #include "cli/commands.h"
 #include "cli/io.h"
-#include "cli/replay_source.h"
 #include "coordinator/store/store.h"
 #include "proto/genome/json_codec.h"
 
@@ -27,17 +26,17 @@ int run_export(const ExportOptions& o) {
   auto store = coordinator::Store::open(o.db, coordinator::Store::Mode::kReadOnly);
   if (!store.ok()) {
     print_error("export", store.status().message());
-    return exit_status_of(store.status());
+    return exit_for(store.status());
   }
   auto ref = (*store)->individual_by_id(o.individual);
   if (!ref.ok()) {
     print_error("export", "--individual " + std::to_string(o.individual) + ": " + ref.status().message());
-    return exit_status_of(ref.status());
+    return exit_for(ref.status());
   }
   auto genome = (*store)->genome(ref->ground_id, ref->number);
   if (!genome.ok()) {
     print_error("export", genome.status().message());
-    return exit_status_of(genome.status());
+    return exit_for(genome.status());
   }
   std::cout << proto::genome_to_json(*genome, o.compact ? -1 : 2) << "\n";
   return kExitOk;

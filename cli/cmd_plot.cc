@@ -15,9 +15,9 @@
 
 #include "cli/commands.h"
 #include "cli/io.h"
-#include "cli/plot_cairo.h"
 #include "coordinator/figures/fitness_series.h"
 #include "coordinator/store/store.h"
+#include "plot/fitness_figure.h"
 
 namespace mg::cli {
 namespace {
@@ -32,7 +32,7 @@ struct PlotOptions {
 };
 
 int run_plot(const PlotOptions& o) {
-  if (auto format = plot_format(o.out); !format.ok()) {
+  if (auto format = plot::plot_format(o.out); !format.ok()) {
     print_error("plot", format.status().message());
     return kExitBadInput;
   }
@@ -55,8 +55,8 @@ int run_plot(const PlotOptions& o) {
     print_error("plot", figure.status().message());
     return exit_for(figure.status());
   }
-  const PlotSize size = resolved_plot_size({o.width, o.height}, static_cast<int>(figure->panels.size()));
-  if (Status s = draw_fitness_figure(*figure, o.out, size); !s.is_ok()) {
+  const plot::PlotSize size = plot::resolved_plot_size({o.width, o.height}, static_cast<int>(figure->panels.size()));
+  if (Status s = plot::draw_fitness_figure(*figure, o.out, size); !s.is_ok()) {
     print_error("plot", s.message());
     return exit_for(s);
   }
@@ -80,9 +80,9 @@ void add_plot_command(CLI::App& app, CommandList& commands) {
                   "Panels: one per Tier-2 vision setting (default when there is a Tier-2 ground) or per ground")
       ->check(CLI::IsMember({"vision", "ground"}));
   sub->add_option("--width", opts->width, "Figure width in px (default: from the number of panels)")
-      ->check(CLI::Range(kMinPlotSide, kMaxPlotSide));
+      ->check(CLI::Range(plot::kMinPlotSide, plot::kMaxPlotSide));
   sub->add_option("--height", opts->height, "Figure height in px (default: from the number of panels)")
-      ->check(CLI::Range(kMinPlotSide, kMaxPlotSide));
+      ->check(CLI::Range(plot::kMinPlotSide, plot::kMaxPlotSide));
   commands.push_back({sub, [opts]() { return run_plot(*opts); }});
 }
 

@@ -1,7 +1,8 @@
-// `morphogrid replay --db FILE --individual ID --out FILE.svg|.json|.html
+// `morphogrid replay --db FILE --individual ID --out FILE.svg|.png|.json|.html
 // [--light on|off] [--seed N] [--frame-interval S]`: re-simulates a stored
-// individual with its ground's settings and writes a time-lapse SVG, the
-// trajectory JSON or a standalone 3-D viewer page (docs/replay.md). Prints
+// individual with its ground's settings (replay/replay.h) and writes a
+// time-lapse SVG or PNG, the trajectory JSON or a standalone 3-D viewer
+// page (plot/replay_file.h, docs/replay.md). Prints
 // one line saying what was written. Opens the database read-only. Exit 2:
 // no such file, not a morphogrid database, another schema version, an
 // unknown id, an unknown --out extension; 1: the output cannot be written.
@@ -13,9 +14,9 @@
 
 #include "cli/commands.h"
 #include "cli/io.h"
-#include "cli/replay.h"
-#include "cli/replay_source.h"
 #include "coordinator/store/store.h"
+#include "plot/replay_file.h"
+#include "replay/replay.h"
 
 namespace mg::cli {
 namespace {
@@ -37,26 +38,26 @@ int run_replay(const ReplayCommandOptions& o) {
   auto store = coordinator::Store::open(o.db, coordinator::Store::Mode::kReadOnly);
   if (!store.ok()) {
     print_error("replay", store.status().message());
-    return exit_status_of(store.status());
+    return exit_for(store.status());
   }
-  ReplayOptions options;
+  replay::ReplayOptions options;
   options.light = o.light == "on";
   options.seed = o.seed;
   options.frame_interval_s = o.frame_interval_s;
-  if (Status st = check_replay_path(o.out); !st.is_ok()) {
+  if (Status st = plot::check_replay_path(o.out); !st.is_ok()) {
     print_error("replay", st.message());
     return kExitBadInput;
   }
-  auto t = replay_individual(**store, o.individual, options);
+  auto t = replay::replay_individual(**store, o.individual, options);
   if (!t.ok()) {
     const bool unknown = t.status().code() == Status::Code::kNotFound;
     print_error("replay", (unknown ? "--individual " + std::to_string(o.individual) + ": " : std::string()) +
                               t.status().message());
-    return exit_status_of(t.status());
+    return exit_for(t.status());
   }
-  if (Status st = write_trajectory(*t, o.out); !st.is_ok()) {
+  if (Status st = plot::write_trajectory(*t, o.out); !st.is_ok()) {
     print_error("replay", st.message());
-    return exit_status_of(st);
+    return exit_for(st);
   }
   std::cout << "wrote " << o.out << ": ground " << t->ground << ", individual " << t->individual << ", task "
             << t->task << (t->light_off ? " (light off)" : "") << ", seed " << t->seed << ", ";
@@ -75,10 +76,10 @@ int run_replay(const ReplayCommandOptions& o) {
 void add_replay_command(CLI::App& app, CommandList& commands) {
   auto opts = std::make_shared<ReplayCommandOptions>();
   CLI::App* sub = app.add_subcommand(
-      "replay", "Re-simulate a stored individual: time-lapse SVG, trajectory JSON or 3-D HTML viewer");
+      "replay", "Re-simulate a stored individual: time-lapse SVG/PNG, trajectory JSON or 3-D HTML viewer");
   sub->add_option("--db", opts->db, "Database file")->required();
   sub->add_option("--individual", opts->individual, "Individual id (as status prints it)")->required();
-  sub->add_option("--out", opts->out, "Output file: .svg, .json or .html")->required();
+  sub->add_option("--out", opts->out, "Output file: .svg, .png, .json or .html")->required();
   sub->add_option("--light", opts->light, "on, or off: no light source (light-task creatures)")
       ->capture_default_str();
   sub->add_option("--seed", opts->seed,

@@ -13,11 +13,11 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
-#include <random>
 #include <string>
 
 #include "cli/commands.h"
 #include "cli/io.h"
+#include "coordinator/service/session_id.h"
 #include "coordinator/topology/topology.h"
 #include "coordinator/transport/dds_submission.h"
 
@@ -40,9 +40,7 @@ std::string submitter() {
 
 // Unique per request: who, which process, and a random part.
 std::string request_id() {
-  std::random_device source;
-  const std::uint64_t r = (static_cast<std::uint64_t>(source()) << 32) ^ source();
-  return submitter() + ":" + std::to_string(getpid()) + ":" + std::to_string(r);
+  return submitter() + ":" + std::to_string(getpid()) + ":" + std::to_string(coordinator::random_session_id());
 }
 
 Status check_common(const RequestOptions& o) {

@@ -14,14 +14,11 @@
 // with --once; 130 on SIGINT/SIGTERM; 1 DDS or a database read failed; 2
 // bad command line, no such database file, another schema version, an
 // unknown --experiment id.
-#include <poll.h>
 #include <sys/ioctl.h>
-#include <sys/signalfd.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
-#include <csignal>
 #include <cstdint>
 #include <deque>
 #include <iostream>
@@ -31,6 +28,7 @@
 
 #include "cli/commands.h"
 #include "cli/io.h"
+#include "coordinator/service/stop_signals.h"
 #include "coordinator/status/status_source.h"
 #include "coordinator/status/status_text.h"
 #include "coordinator/transport/dds_coordinator_transport.h"
@@ -49,34 +47,6 @@ struct WatchOptions {
   bool once = false;
 };
 
-// SIGINT and SIGTERM, blocked and readable from a signalfd.
-class StopSignals {
- public:
-  StopSignals() {
-    sigemptyset(&set_);
-    sigaddset(&set_, SIGINT);
-    sigaddset(&set_, SIGTERM);
-    sigprocmask(SIG_BLOCK, &set_, nullptr);
-    fd_ = signalfd(-1, &set_, SFD_CLOEXEC);
-  }
-  ~StopSignals() {
-    if (fd_ >= 0) close(fd_);
-    sigprocmask(SIG_UNBLOCK, &set_, nullptr);
-  }
-  StopSignals(const StopSignals&) = delete;
-  StopSignals& operator=(const StopSignals&) = delete;
-  bool ok() const { return fd_ >= 0; }
-  // True when a stop signal came within `wait`.
-  bool wait(std::chrono::milliseconds wait) const {
-    pollfd p{fd_, POLLIN, 0};
-    return ::poll(&p, 1, static_cast<int>(wait.count())) > 0;
-  }
-
- private:
-  sigset_t set_{};
-  int fd_ = -1;
-};
-
 int terminal_width() {
   winsize ws{};
   if (ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0) return ws.ws_col;
@@ -85,7 +55,7 @@ int terminal_width() {
 
 class Watch {
  public:
-  Watch(coordinator::StatusSource& source, const WatchOptions& o, const StopSignals& stop)
+  Watch(coordinator::StatusSource& source, const WatchOptions& o, coordinator::StopSignals& stop)
       : source_(source), o_(o), stop_(stop), terminal_(isatty(STDOUT_FILENO) == 1) {}
 
   int run() {
@@ -111,7 +81,7 @@ class Watch {
   // heard of yet is an empty report (it may come), except with --once.
   Result<coordinator::StatusReport> next(std::chrono::milliseconds interval, bool first, bool& stopped) {
     if (!source_.is_cluster()) {
-      if (!first && stop_.wait(interval)) {
+      if (!first && stop_.wait(static_cast<int>(interval.count()))) {
         stopped = true;
         return coordinator::StatusReport{};
       }
@@ -121,7 +91,7 @@ class Watch {
     const auto deadline = std::chrono::steady_clock::now() + interval;
     do {
       report = source_.read(kSlice);
-      if (stop_.wait(std::chrono::milliseconds(0))) {
+      if (stop_.wait(0)) {
         stopped = true;
         return report;
       }
@@ -166,7 +136,7 @@ class Watch {
 
   coordinator::StatusSource& source_;
   const WatchOptions& o_;
-  const StopSignals& stop_;
+  coordinator::StopSignals& stop_;
   bool terminal_;
   coordinator::StatusReport previous_;
   std::deque<std::string> recent_;  // at most kRecentPromotions
@@ -186,7 +156,7 @@ int run_watch(const WatchOptions& o) {
     print_error("watch", "--db and --domain: give one (a database or the cluster)");
     return kExitBadInput;
   }
-  const StopSignals stop;
+  coordinator::StopSignals stop;
   if (!stop.ok()) {
     print_error("watch", "signalfd: cannot create");
     return kExitFailure;

@@ -17,20 +17,17 @@
 // --bench-stand-in is a BENCHMARK MODE: no physics, a stand-in fitness
 // (worker/service/stand_in.h); only a coordinator in the same mode uses
 // such a worker.
-#include <sys/signalfd.h>
 #include <unistd.h>
 
-#include <chrono>
-#include <csignal>
 #include <cstdint>
-#include <cstdio>
-#include <ctime>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "cli/commands.h"
 #include "cli/io.h"
+#include "coordinator/service/log_line.h"
+#include "coordinator/service/stop_signals.h"
 #include "worker/service/process_pool.h"
 #include "worker/service/service.h"
 #include "worker/transport/dds_worker_transport.h"
@@ -55,18 +52,6 @@ std::string host_name() {
   return buf;
 }
 
-// "HH:MM:SS.mmm worker NAME: line" on stderr.
-void log_line(const std::string& who, const std::string& line) {
-  const auto now = std::chrono::system_clock::now();
-  const std::time_t t = std::chrono::system_clock::to_time_t(now);
-  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
-  std::tm tm{};
-  localtime_r(&t, &tm);
-  char stamp[32];
-  std::snprintf(stamp, sizeof stamp, "%02d:%02d:%02d.%03d", tm.tm_hour, tm.tm_min, tm.tm_sec, static_cast<int>(ms));
-  std::cerr << stamp << " " << who << ": " << line << std::endl;
-}
-
 int run_worker(const WorkerOptions& o) {
   if (o.procs < 1 || o.procs > 1024) {
     print_error("worker", "--procs: must be in [1, 1024], got " + std::to_string(o.procs));
@@ -80,16 +65,8 @@ int run_worker(const WorkerOptions& o) {
     print_error("worker", "--drain-timeout: must be in [0, 86400] seconds");
     return kExitBadInput;
   }
-  sigset_t mask;
-  sigemptyset(&mask);
-  sigaddset(&mask, SIGTERM);
-  sigaddset(&mask, SIGINT);
-  if (sigprocmask(SIG_BLOCK, &mask, nullptr) != 0) {
-    print_error("worker", "cannot block SIGTERM/SIGINT");
-    return kExitFailure;
-  }
-  const int stop_fd = signalfd(-1, &mask, SFD_NONBLOCK | SFD_CLOEXEC);
-  if (stop_fd < 0) {
+  coordinator::StopSignals signals;  // before the evaluators and DDS
+  if (!signals.ok()) {
     print_error("worker", "cannot watch SIGTERM/SIGINT (signalfd failed)");
     return kExitFailure;
   }
@@ -105,7 +82,7 @@ int run_worker(const WorkerOptions& o) {
   settings.drain_timeout_s = o.drain_timeout_s;
   settings.log_batches = o.log_batches;
   const std::string who = "worker " + settings.worker_id;
-  if (!o.quiet) settings.log = [who](const std::string& line) { log_line(who, line); };
+  if (!o.quiet) settings.log = [who](const std::string& line) { coordinator::log_line(who, line); };
 
   // Fork the evaluators while this process is still single-threaded.
   std::unique_ptr<worker::ProcessPool> pool;
@@ -125,19 +102,18 @@ int run_worker(const WorkerOptions& o) {
   }
   worker::WorkerService service(**transport, pool.get(), settings);
   if (!o.quiet) {
-    log_line(who, std::string(o.stand_in ? "BENCHMARK STAND-IN MODE (no physics), " : "") + "serving with " +
+    coordinator::log_line(who, std::string(o.stand_in ? "BENCHMARK STAND-IN MODE (no physics), " : "") + "serving with " +
                       std::to_string(pool ? pool->size() : 0) + " evaluator processes, capacity " +
                       std::to_string(service.status().capacity) + " batches");
   }
-  const Status s = service.run(stop_fd);
+  const Status s = service.run(signals.fd());
   const worker::WorkerCounters& c = service.counters();
   if (!o.quiet) {
-    log_line(who, "done: " + std::to_string(c.batches_done) + " batches, " + std::to_string(c.creatures_done) +
+    coordinator::log_line(who, "done: " + std::to_string(c.batches_done) + " batches, " + std::to_string(c.creatures_done) +
                       " creatures, " + std::to_string(c.batches_rejected) + " rejected, " +
                       std::to_string(c.batches_failed) + " failed, " + std::to_string(c.batches_dropped) +
                       " dropped");
   }
-  close(stop_fd);
   if (!s.is_ok()) {
     print_error("worker", s.message());
     return kExitFailure;

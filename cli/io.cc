@@ -32,22 +32,6 @@ int exit_for(const Status& s) {
   }
 }
 
-std::string xml_escape(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 void print_error(const std::string& command, const std::string& message) {
   std::cerr << "morphogrid " << command << ": " << message << "\n";
 }

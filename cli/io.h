@@ -2,7 +2,6 @@
 #pragma once
 
 #include <string>
-#include <string_view>
 
 #include "proto/status.h"
 
@@ -15,10 +14,6 @@ Result<std::string> read_text_file(const std::string& path);
 // kIoError and kInternal are run-time failures (1); every other code
 // (invalid argument, over budget, corruption, not found) is bad input (2).
 int exit_for(const Status& s);
-
-// Text made safe inside XML, SVG and HTML (element text and quoted
-// attribute values): & < > " ' replaced by entities.
-std::string xml_escape(std::string_view text);
 
 // Prints "morphogrid <command>: <message>" on stderr.
 void print_error(const std::string& command, const std::string& message);

@@ -28,3 +28,6 @@ pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 target_link_libraries(mg_coordinator PRIVATE PkgConfig::CPP_HTTPLIB mg_web)
 # figures/: the fitness figure as data (series, envelopes, axis ticks); no
 # drawing library here (cairo is linked only by cli/, which draws it).
+
+# service/: the coordinator process of `run` and `coordinator` (its own target, mg_service).
+add_subdirectory(service)

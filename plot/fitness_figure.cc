@@ -1,19 +1,17 @@
-#include "cli/plot_cairo.h"
+#include "plot/fitness_figure.h"
 
-#include <cairo-svg.h>
 #include <cairo.h>
 
 #include <algorithm>
 #include <cctype>
-#include <fstream>
-#include <memory>
-#include <string_view>
+#include <cstdio>
 #include <vector>
 
-#include "cli/io.h"
-#include "cli/plot_panel.h"
+#include "plot/cairo_output.h"
+#include "plot/fitness_panel.h"
+#include "web/xml_escape.h"
 
-namespace mg::cli {
+namespace mg::plot {
 namespace {
 
 using coordinator::FitnessFigure;
@@ -64,19 +62,6 @@ Status check_size(const PlotSize& size, int panels) {
   return Status::ok();
 }
 
-Status cairo_error(const std::string& what, cairo_status_t s) {
-  return Status::internal(what + ": cairo: " + cairo_status_to_string(s));
-}
-
-struct SurfaceCloser {
-  void operator()(cairo_surface_t* s) const { cairo_surface_destroy(s); }
-};
-struct ContextCloser {
-  void operator()(cairo_t* c) const { cairo_destroy(c); }
-};
-using SurfacePtr = std::unique_ptr<cairo_surface_t, SurfaceCloser>;
-using ContextPtr = std::unique_ptr<cairo_t, ContextCloser>;
-
 void draw_panel_at(cairo_t* cr, const FitnessFigure& figure, std::size_t i, const Cell& cell) {
   const auto& panel = figure.panels[i];
   const auto y = shared_y_ticks(figure, std::string(coordinator::fitness_unit(panel.task)));
@@ -84,81 +69,24 @@ void draw_panel_at(cairo_t* cr, const FitnessFigure& figure, std::size_t i, cons
 }
 
 Status write_png(const FitnessFigure& figure, const std::string& path, const PlotSize& size) {
-  SurfacePtr surface(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, size.width, size.height));
-  ContextPtr cr(cairo_create(surface.get()));
-  draw_figure_header(cr.get(), figure, size.width, size.height);
   const auto cells = layout(static_cast<int>(figure.panels.size()), size);
-  for (std::size_t i = 0; i < cells.size(); ++i) {
-    cairo_save(cr.get());
-    cairo_translate(cr.get(), cells[i].x, cells[i].y);
-    draw_panel_at(cr.get(), figure, i, cells[i]);
-    cairo_restore(cr.get());
-  }
-  if (cairo_status(cr.get()) != CAIRO_STATUS_SUCCESS) return cairo_error(path, cairo_status(cr.get()));
-  cairo_surface_flush(surface.get());
-  const cairo_status_t s = cairo_surface_write_to_png(surface.get(), path.c_str());
-  if (s == CAIRO_STATUS_WRITE_ERROR || s == CAIRO_STATUS_FILE_NOT_FOUND) {
-    return Status::io_error(path + ": cannot write the PNG file (" + cairo_status_to_string(s) + ")");
-  }
-  if (s != CAIRO_STATUS_SUCCESS) return cairo_error(path, s);
-  return Status::ok();
-}
-
-cairo_status_t append_to_string(void* closure, const unsigned char* data, unsigned int length) {
-  static_cast<std::string*>(closure)->append(reinterpret_cast<const char*>(data), length);
-  return CAIRO_STATUS_SUCCESS;
-}
-
-// Renders one part into its own SVG document, returned as text.
-template <typename Draw>
-Result<std::string> render_svg_part(double width, double height, const Draw& draw) {
-  std::string svg;
-  {
-    SurfacePtr surface(cairo_svg_surface_create_for_stream(append_to_string, &svg, width, height));
-    ContextPtr cr(cairo_create(surface.get()));
-    draw(cr.get());
-    if (cairo_status(cr.get()) != CAIRO_STATUS_SUCCESS) return cairo_error("SVG", cairo_status(cr.get()));
-    cr.reset();
-    cairo_surface_finish(surface.get());
-    const cairo_status_t s = cairo_surface_status(surface.get());
-    if (s != CAIRO_STATUS_SUCCESS) return cairo_error("SVG", s);
-  }
-  return svg;
-}
-
-void replace_all(std::string& s, std::string_view from, std::string_view to) {
-  for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) {
-    s.replace(at, from.size(), to);
-  }
-}
-
-// The children of a cairo SVG document's root element, every id in it
-// (glyphs, clip paths, surfaces) and every reference to one prefixed so
-// that several parts can live in one document.
-Result<std::string> svg_body(const std::string& svg, const std::string& prefix) {
-  const std::size_t root = svg.find("<svg");
-  const std::size_t open_end = root == std::string::npos ? root : svg.find('>', root);
-  const std::size_t close = svg.rfind("</svg>");
-  if (open_end == std::string::npos || close == std::string::npos || close < open_end) {
-    return Status::internal("cairo wrote an SVG document without a root element");
-  }
-  std::string body = svg.substr(open_end + 1, close - open_end - 1);
-  replace_all(body, "id=\"", "id=\"" + prefix);
-  replace_all(body, "href=\"#", "href=\"#" + prefix);
-  replace_all(body, "url(#", "url(#" + prefix);
-  return body;
+  return write_png_file(size.width, size.height, [&](cairo_t* cr) {
+    draw_figure_header(cr, figure, size.width, size.height);
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      cairo_save(cr);
+      cairo_translate(cr, cells[i].x, cells[i].y);
+      draw_panel_at(cr, figure, i, cells[i]);
+      cairo_restore(cr);
+    }
+  }, path);
 }
 
 Status write_svg(const FitnessFigure& figure, const std::string& path, const PlotSize& size) {
   const double w = size.width;
   const double h = size.height;
-  std::string doc = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
-  doc += "<svg xmlns=\"http://www.w3.org/2000/svg\" xmlns:xlink=\"http://www.w3.org/1999/xlink\" version=\"1.1\" ";
-  doc += "width=\"" + std::to_string(size.width) + "px\" height=\"" + std::to_string(size.height) + "px\" ";
-  doc += "viewBox=\"0 0 " + std::to_string(size.width) + " " + std::to_string(size.height) + "\">\n";
-  doc += "<title>" + xml_escape(figure.experiment_name) + " (experiment " + std::to_string(figure.experiment_id) +
-         "): fitness against tournaments</title>\n";
-
+  std::string doc = svg_document_head(size.width, size.height,
+                                      figure.experiment_name + " (experiment " +
+                                          std::to_string(figure.experiment_id) + "): fitness against tournaments");
   auto header = render_svg_part(w, h, [&](cairo_t* cr) { draw_figure_header(cr, figure, w, h); });
   MG_RETURN_IF_ERROR(header);
   auto header_body = svg_body(*header, "header-");
@@ -176,16 +104,10 @@ Status write_svg(const FitnessFigure& figure, const std::string& path, const Plo
     char translate[96];
     std::snprintf(translate, sizeof translate, "translate(%.2f %.2f)", c.x, c.y);
     doc += "<g class=\"panel\" id=\"" + id + "\" transform=\"" + translate + "\">\n<title>" +
-           xml_escape(panel_heading(figure.panels[i])) + "</title>" + *body + "</g>\n";
+           web::xml_escape(panel_heading(figure.panels[i])) + "</title>" + *body + "</g>\n";
   }
   doc += "</svg>\n";
-
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) return Status::io_error(path + ": cannot open for writing");
-  out << doc;
-  out.close();
-  if (!out) return Status::io_error(path + ": write failed");
-  return Status::ok();
+  return write_text_file(path, doc);
 }
 
 }  // namespace
@@ -236,4 +158,4 @@ Status write_fitness_plot(const coordinator::Store& store, std::optional<std::in
   return draw_fitness_figure(*figure, out_path, size);
 }
 
-}  // namespace mg::cli
+}  // namespace mg::plot

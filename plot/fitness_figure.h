@@ -20,7 +20,7 @@
 #include "coordinator/store/store.h"
 #include "proto/status.h"
 
-namespace mg::cli {
+namespace mg::plot {
 
 enum class PlotFormat : std::uint8_t { kSvg, kPng };
 
@@ -52,4 +52,4 @@ Status draw_fitness_figure(const coordinator::FitnessFigure& figure, const std::
 Status write_fitness_plot(const coordinator::Store& store, std::optional<std::int64_t> experiment,
                           const std::string& out_path, coordinator::PlotGrouping by, PlotSize size = {});
 
-}  // namespace mg::cli
+}  // namespace mg::plot

@@ -1,4 +1,4 @@
-#include "cli/plot_panel.h"
+#include "plot/fitness_panel.h"
 
 #include <algorithm>
 #include <array>
@@ -8,7 +8,7 @@
 #include <optional>
 #include <vector>
 
-namespace mg::cli {
+namespace mg::plot {
 namespace {
 
 using coordinator::AxisTicks;
@@ -329,4 +329,4 @@ void draw_fitness_panel(cairo_t* cr, const FitnessPanel& panel, const AxisTicks&
   cairo_restore(cr);
 }
 
-}  // namespace mg::cli
+}  // namespace mg::plot

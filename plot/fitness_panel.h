@@ -1,5 +1,5 @@
 // The drawing routines of the fitness figure, for any cairo context (an
-// image surface or an SVG surface; cli/plot_cairo.h chooses). Coordinates
+// image surface or an SVG surface; fitness_figure.h chooses). Coordinates
 // are px with the origin at the top left of the part being drawn.
 //
 // A panel: its title (setting and number of runs), axes with ticks and
@@ -16,7 +16,7 @@
 #include "coordinator/figures/axis_ticks.h"
 #include "coordinator/figures/fitness_series.h"
 
-namespace mg::cli {
+namespace mg::plot {
 
 // The y axis shared by every panel whose task has `unit`: nice ticks over
 // the range of all their stored values, reaching 0 when none is negative;
@@ -37,4 +37,4 @@ void draw_fitness_panel(cairo_t* cr, const coordinator::FitnessPanel& panel, con
 // "signed distance + alpha · 3 runs": what a panel's title says.
 std::string panel_heading(const coordinator::FitnessPanel& panel);
 
-}  // namespace mg::cli
+}  // namespace mg::plot

@@ -1,21 +1,17 @@
-#include "cli/replay.h"
+#include "replay/replay.h"
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <optional>
-#include <string_view>
 
 #include <nlohmann/json.hpp>
 
-#include "cli/replay_html.h"
-#include "cli/replay_source.h"
-#include "cli/timelapse_svg.h"
 #include "proto/eval_result.h"
 #include "proto/task.h"
+#include "replay/stored_individual.h"
 #include "worker/eval/observer.h"
 
-namespace mg::cli {
+namespace mg::replay {
 namespace {
 
 // Records the measurement's poses; reads the world only.
@@ -97,13 +93,6 @@ double rounded(double v, double quantum) {
 
 nlohmann::json vec_json(const std::array<double, 3>& v, double quantum) {
   return nlohmann::json::array({rounded(v[0], quantum), rounded(v[1], quantum), rounded(v[2], quantum)});
-}
-
-std::string extension_of(const std::string& path) {
-  const std::size_t slash = path.find_last_of('/');
-  const std::size_t dot = path.find_last_of('.');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return {};
-  return path.substr(dot);
 }
 
 }  // namespace
@@ -222,38 +211,4 @@ Result<std::string> replay_trajectory_json(const coordinator::Store& store, std:
   return trajectory_json(*t);
 }
 
-Status check_replay_path(const std::string& out_path) {
-  const std::string ext = extension_of(out_path);
-  if (ext == ".svg" || ext == ".json" || ext == ".html") return Status::ok();
-  return Status::invalid_argument("--out " + out_path + ": unknown extension \"" + ext +
-                                  "\" (.svg, .json or .html)");
-}
-
-Status write_trajectory(const Trajectory& trajectory, const std::string& out_path) {
-  MG_RETURN_IF_ERROR(check_replay_path(out_path));
-  const std::string ext = extension_of(out_path);
-  std::string text;
-  if (ext == ".svg") {
-    text = timelapse_svg(trajectory);
-  } else if (ext == ".json") {
-    text = trajectory_json(trajectory) + "\n";
-  } else {
-    text = replay_html(trajectory);
-  }
-  std::ofstream out(out_path, std::ios::binary | std::ios::trunc);
-  if (!out) return Status::io_error(out_path + ": cannot open for writing");
-  out.write(text.data(), static_cast<std::streamsize>(text.size()));
-  out.close();
-  if (!out) return Status::io_error(out_path + ": write failed");
-  return Status::ok();
-}
-
-Status write_replay(const coordinator::Store& store, std::int64_t individual_id, const std::string& out_path,
-                    const ReplayOptions& options) {
-  MG_RETURN_IF_ERROR(check_replay_path(out_path));
-  auto t = replay_individual(store, individual_id, options);
-  MG_RETURN_IF_ERROR(t);
-  return write_trajectory(*t, out_path);
-}
-
-}  // namespace mg::cli
+}  // namespace mg::replay

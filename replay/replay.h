@@ -27,8 +27,9 @@
 // while settling has no frames.
 //
 // Errors: unknown id kNotFound, options out of range kInvalidArgument,
-// stored rows that do not read back kCorruption (load_stored_individual);
-// a write failure kIoError naming the path.
+// stored rows that do not read back kCorruption (load_stored_individual).
+// Writing a replay to a file (a time-lapse figure, the JSON, the HTML
+// page) is plot/replay_file.h.
 #pragma once
 
 #include <array>
@@ -40,7 +41,7 @@
 #include "coordinator/store/store.h"
 #include "proto/status.h"
 
-namespace mg::cli {
+namespace mg::replay {
 
 struct ReplayOptions {
   bool light = true;                    // false: no light source (light task only)
@@ -104,15 +105,4 @@ std::string trajectory_json(const Trajectory& trajectory);
 Result<std::string> replay_trajectory_json(const coordinator::Store& store, std::int64_t individual_id,
                                            const ReplayOptions& options);
 
-// Replays and writes `out_path` in the format its extension names: .svg
-// (timelapse_svg), .json (trajectory_json), .html (replay_html). Any other
-// extension is kInvalidArgument naming it (checked before replaying).
-Status write_replay(const coordinator::Store& store, std::int64_t individual_id, const std::string& out_path,
-                    const ReplayOptions& options);
-
-// The pieces of write_replay: whether `out_path` names a known format,
-// and writing a trajectory in that format.
-Status check_replay_path(const std::string& out_path);
-Status write_trajectory(const Trajectory& trajectory, const std::string& out_path);
-
-}  // namespace mg::cli
+}  // namespace mg::replay

@@ -1,11 +1,11 @@
-#include "cli/replay_html.h"
+#include "replay/replay_html.h"
 
 #include <string_view>
 
-#include "cli/io.h"
 #include "web/assets.h"
+#include "web/xml_escape.h"
 
-namespace mg::cli {
+namespace mg::replay {
 namespace {
 
 // Script text inlined in <script>: "</script" must not occur in it.
@@ -51,7 +51,7 @@ std::string replay_html(const Trajectory& trajectory) {
   std::string html;
   html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
   html += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
-  html += "<title>" + xml_escape(title) + "</title>\n";
+  html += "<title>" + web::xml_escape(title) + "</title>\n";
   html += "<style>\n"
           "html, body { margin: 0; height: 100%; background: #f4f4f4; }\n"
           "#replay { position: absolute; inset: 0; }\n"
@@ -88,4 +88,4 @@ std::string replay_html(const Trajectory& trajectory) {
   return html;
 }
 
-}  // namespace mg::cli
+}  // namespace mg::replay

@@ -11,10 +11,10 @@
 
 #include <string>
 
-#include "cli/replay.h"
+#include "replay/replay.h"
 
-namespace mg::cli {
+namespace mg::replay {
 
 std::string replay_html(const Trajectory& trajectory);
 
-}  // namespace mg::cli
+}  // namespace mg::replay

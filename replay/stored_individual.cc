@@ -1,9 +1,8 @@
-#include "cli/replay_source.h"
+#include "replay/stored_individual.h"
 
-#include "cli/commands.h"
 #include "coordinator/topology/topology.h"
 
-namespace mg::cli {
+namespace mg::replay {
 
 Result<StoredIndividual> load_stored_individual(const coordinator::Store& store, std::int64_t individual_id) {
   auto ref = store.individual_by_id(individual_id);
@@ -78,9 +77,4 @@ std::optional<coordinator::EvaluationRow> evaluation_with_seed(const StoredIndiv
   return std::nullopt;
 }
 
-int exit_status_of(const Status& status) {
-  const Status::Code code = status.code();
-  return code == Status::Code::kIoError || code == Status::Code::kInternal ? kExitFailure : kExitBadInput;
-}
-
-}  // namespace mg::cli
+}  // namespace mg::replay

@@ -1,7 +1,7 @@
 // An individual as stored, with everything needed to evaluate it again
 // exactly as its ground did: the genome, the ground's settings (task,
 // physics, budget from the experiment's stored topology text) and its
-// stored evaluations. Shared by `export` and `replay`.
+// stored evaluations. Shared by `export` and `replay` (replay.h).
 //
 // Errors: an unknown individual id is kNotFound naming the id; a ground
 // or experiment row that the individual refers to but the file lacks, or
@@ -19,7 +19,7 @@
 #include "proto/genome/genome.h"
 #include "proto/status.h"
 
-namespace mg::cli {
+namespace mg::replay {
 
 struct StoredIndividual {
   coordinator::IndividualRef ref;        // ref.id: the user-facing id
@@ -41,9 +41,4 @@ std::optional<coordinator::EvaluationRow> default_replay_evaluation(const Stored
 std::optional<coordinator::EvaluationRow> evaluation_with_seed(const StoredIndividual& individual,
                                                                std::uint64_t seed);
 
-// The exit status (docs/cli.md) of a failed open, load or replay: 1 for
-// kIoError and kInternal (failed at run time), else 2 (bad input: no such
-// file, another schema version, not a database, an unknown id).
-int exit_status_of(const Status& status);
-
-}  // namespace mg::cli
+}  // namespace mg::replay

@@ -40,4 +40,4 @@ list(JOIN MG_WEB_ENTRIES "\n" MG_WEB_ENTRIES)
 configure_file(assets.cc.in ${CMAKE_CURRENT_BINARY_DIR}/assets.cc @ONLY)
 set_source_files_properties(${CMAKE_CURRENT_BINARY_DIR}/assets.cc PROPERTIES OBJECT_DEPENDS "${MG_WEB_FILES}")
 
-mg_library(mg_web SOURCES ${CMAKE_CURRENT_BINARY_DIR}/assets.cc)
+mg_library(mg_web SOURCES ${CMAKE_CURRENT_BINARY_DIR}/assets.cc ${CMAKE_CURRENT_SOURCE_DIR}/xml_escape.cc)

@@ -51,7 +51,7 @@ class Dashboard {
  public:
   // Binds host:port (port 0: any free port) and serves on a thread of its
   // own until destroyed. host is given as is to bind(); policy about which
-  // addresses are allowed is the caller's (cli/dashboard_wiring.h).
+  // addresses are allowed is the caller's (coordinator/service/dashboard_wiring.h).
   // kIoError naming the address when it cannot be bound.
   static Result<std::unique_ptr<Dashboard>> start(const std::string& host, int port, DashboardSources sources);
   // Stops the server and joins its thread.

@@ -2,7 +2,7 @@
 // experiment grouped into panels, each panel's runs (one ground instance =
 // one run) with their best- and mean-of-population curves, and per measure
 // the envelope (min..max over runs) and the mean over runs on a common grid
-// of tournament counts. Pure: no drawing here (cli/plot_cairo.h draws it).
+// of tournament counts. Pure: no drawing here (plot/fitness_figure.h draws it).
 //
 // Grouping (docs/cli.md "plot"):
 //   kVision: one panel per Tier-2 (task, vision) setting; its runs are the

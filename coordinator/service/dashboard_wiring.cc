@@ -1,5 +1,4 @@
-// cli::start_dashboard (dashboard_wiring.h).
-#include "cli/dashboard_wiring.h"
+#include "coordinator/service/dashboard_wiring.h"
 
 #include <arpa/inet.h>
 
@@ -7,10 +6,8 @@
 #include <iostream>
 #include <utility>
 
-#include "cli/replay.h"
-#include "coordinator/store/store.h"
 
-namespace mg::cli {
+namespace mg::coordinator {
 namespace {
 
 struct HostPort {
@@ -50,23 +47,25 @@ Result<HostPort> parse_addr_port(const std::string& text) {
 
 }  // namespace
 
-Result<std::unique_ptr<coordinator::Dashboard>> start_dashboard(const std::string& addr_port,
-                                                                const std::string& db_path,
-                                                                std::function<nlohmann::json()> live_workers) {
+Result<std::unique_ptr<Dashboard>> start_dashboard(const std::string& addr_port, const std::string& db_path,
+                                                   std::function<nlohmann::json()> live_workers,
+                                                   ReplayJsonFunction replay) {
   auto hp = parse_addr_port(addr_port);
   if (!hp.ok()) return hp.status();
-  coordinator::DashboardSources sources;
+  DashboardSources sources;
   sources.db_path = db_path;
   sources.live_workers = std::move(live_workers);
-  sources.replay_json = [db_path](std::int64_t individual_id) -> Result<std::string> {
-    auto store = coordinator::Store::open(db_path, coordinator::Store::Mode::kReadOnly);
-    if (!store.ok()) return store.status();
-    return replay_trajectory_json(**store, individual_id, ReplayOptions{});
-  };
-  auto dashboard = coordinator::Dashboard::start(hp->host, hp->port, std::move(sources));
+  if (replay) {
+    sources.replay_json = [db_path, replay = std::move(replay)](std::int64_t individual_id) -> Result<std::string> {
+      auto store = Store::open(db_path, Store::Mode::kReadOnly);
+      if (!store.ok()) return store.status();
+      return replay(**store, individual_id);
+    };
+  }
+  auto dashboard = Dashboard::start(hp->host, hp->port, std::move(sources));
   if (!dashboard.ok()) return dashboard.status();
   std::cerr << "dashboard: http://" << (*dashboard)->host() << ":" << (*dashboard)->port() << "/" << std::endl;
   return dashboard;
 }
 
-}  // namespace mg::cli
+}  // namespace mg::coordinator

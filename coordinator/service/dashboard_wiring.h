@@ -1,11 +1,12 @@
-// The dashboard as the CLI starts it (`morphogrid coordinator --http` and
-// `morphogrid run --http`): parses ADDR:PORT, starts a
-// coordinator::Dashboard (coordinator/dashboard/dashboard.h) on the
-// database and prints its URL on standard error.
+// The dashboard of a coordinator process (`morphogrid coordinator --http`
+// and `morphogrid run --http`): parses ADDR:PORT, starts a Dashboard
+// (coordinator/dashboard/dashboard.h) on the database and prints its URL
+// on standard error.
 //
-// The replay panel's trajectories come from cli::replay_trajectory_json
-// (cli/replay.h) with default options, on a read-only Store opened per
-// request.
+// replay: the replay panel's trajectory JSON of an individual, given a
+// read-only Store opened per request (the caller wires re-simulation in,
+// which the coordinator cannot do itself); may be empty (no function),
+// then the panel's requests get 404.
 //
 // addr_port: "HOST:PORT" with HOST an IPv4 address or "localhost" and PORT
 // in [0, 65535] (0: any free port; see Dashboard::port()). Only loopback
@@ -21,6 +22,7 @@
 // kIoError when the port cannot be bound.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
@@ -28,12 +30,16 @@
 #include <nlohmann/json.hpp>
 
 #include "coordinator/dashboard/dashboard.h"
+#include "coordinator/store/store.h"
 #include "proto/status.h"
 
-namespace mg::cli {
+namespace mg::coordinator {
 
-Result<std::unique_ptr<coordinator::Dashboard>> start_dashboard(const std::string& addr_port,
-                                                                const std::string& db_path,
-                                                                std::function<nlohmann::json()> live_workers);
+// The trajectory JSON of an individual of `store` (errors as the replay's).
+using ReplayJsonFunction = std::function<Result<std::string>(const Store& store, std::int64_t individual_id)>;
 
-}  // namespace mg::cli
+Result<std::unique_ptr<Dashboard>> start_dashboard(const std::string& addr_port, const std::string& db_path,
+                                                   std::function<nlohmann::json()> live_workers,
+                                                   ReplayJsonFunction replay);
+
+}  // namespace mg::coordinator

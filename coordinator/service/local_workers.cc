@@ -1,4 +1,4 @@
-#include "cli/local_workers.h"
+#include "coordinator/service/local_workers.h"
 
 #include <signal.h>
 #include <sys/prctl.h>
@@ -15,7 +15,7 @@
 
 extern char** environ;
 
-namespace mg::cli {
+namespace mg::coordinator {
 namespace {
 
 // deploy/dds/loopback.xml without its comments; the file documents the
@@ -187,4 +187,4 @@ void LocalWorkers::stop() {
   group_ = 0;
 }
 
-}  // namespace mg::cli
+}  // namespace mg::coordinator

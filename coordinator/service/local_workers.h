@@ -33,7 +33,7 @@
 
 #include "proto/status.h"
 
-namespace mg::cli {
+namespace mg::coordinator {
 
 inline constexpr std::uint32_t kRunFirstDomain = 210;
 inline constexpr std::uint32_t kRunDomainCount = 20;
@@ -96,4 +96,4 @@ class LocalWorkers {
   int restarts_ = 0;
 };
 
-}  // namespace mg::cli
+}  // namespace mg::coordinator

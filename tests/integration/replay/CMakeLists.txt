@@ -1,4 +1,4 @@
-# export and replay (cli/replay*.h, cli/timelapse_svg.h, cli/replay_html.h,
+# export and replay (replay/*.h, plot/timelapse.h, plot/replay_file.h,
 # web/replay_viewer.js): the library functions, the commands as child
 # processes, and the viewer in headless Chromium. Each binary runs a small
 # two-tier experiment in-process first (replay_db.h).
@@ -6,7 +6,7 @@ find_package(SQLite3 REQUIRED)
 
 add_library(mg_test_replay STATIC replay_db.cc xml_check.cc)
 target_include_directories(mg_test_replay PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(mg_test_replay PUBLIC mg_cli mg_coordinator mg_worker mg_proto mg_web
+target_link_libraries(mg_test_replay PUBLIC mg_cli mg_plot mg_replay mg_coordinator mg_worker mg_proto mg_web
                       nlohmann_json::nlohmann_json GTest::gtest)
 mg_target_warnings(mg_test_replay)
 

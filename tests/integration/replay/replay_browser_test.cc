@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "cli/replay.h"
-#include "cli/replay_html.h"
+#include "replay/replay.h"
+#include "replay/replay_html.h"
 #include "tests/integration/replay/replay_db.h"
 #include "tests/support/chromium.h"
 #include "web/assets.h"
@@ -18,13 +18,13 @@ namespace {
 
 using coordinator::Store;
 
-cli::Trajectory light_trajectory() {
+replay::Trajectory light_trajectory() {
   auto store = Store::open(replay_db().path, Store::Mode::kReadOnly);
   EXPECT_TRUE(store.ok());
   if (!store.ok()) return {};
-  auto t = cli::replay_individual(**store, best_individual(**store, replay_db().light_ground).id, {});
+  auto t = replay::replay_individual(**store, best_individual(**store, replay_db().light_ground).id, {});
   EXPECT_TRUE(t.ok());
-  return t.ok() ? *t : cli::Trajectory{};
+  return t.ok() ? *t : replay::Trajectory{};
 }
 
 std::string attribute(const std::string& dom, const std::string& name) {
@@ -35,10 +35,10 @@ std::string attribute(const std::string& dom, const std::string& name) {
 
 TEST(ReplayBrowser, StandalonePagePlaysWithoutErrors) {
   if (!find_chromium()) GTEST_SKIP() << "chromium is not on PATH";
-  const cli::Trajectory t = light_trajectory();
+  const replay::Trajectory t = light_trajectory();
   ASSERT_FALSE(t.frames.empty());
   const std::string page = artifact_path("replay.html");
-  std::ofstream(page, std::ios::binary) << cli::replay_html(t);
+  std::ofstream(page, std::ios::binary) << replay::replay_html(t);
   const std::string png = artifact_path("replay.png");
   // 4 s of virtual time: on a loaded machine, loading three.js and the
   // first frames took all of 1.5 s once (the replay was still at frame 0).
@@ -62,9 +62,9 @@ TEST(ReplayBrowser, StandalonePagePlaysWithoutErrors) {
 
 TEST(ReplayBrowser, ApiMountsPausedPlaysAtSpeedPausesAndDestroys) {
   if (!find_chromium()) GTEST_SKIP() << "chromium is not on PATH";
-  const cli::Trajectory t = light_trajectory();
+  const replay::Trajectory t = light_trajectory();
   ASSERT_FALSE(t.frames.empty());
-  const std::string json = cli::trajectory_json(t);
+  const std::string json = replay::trajectory_json(t);
   std::string page = "<!DOCTYPE html><html><body><div id=\"v\" style=\"width:640px;height:400px\"></div>\n<script>" +
                      std::string(*web::asset("three.min.js")) + "</script>\n<script>" +
                      std::string(*web::asset("replay_viewer.js")) + "</script>\n<script>\n";

@@ -97,7 +97,7 @@ TEST(ExportCli, LightGenomeRoundTripsThroughEvalWithTheGroundsLight) {
 TEST(ReplayCli, WritesEveryFormat) {
   const BestIndividual best = best_of(replay_db().light_ground);
   const std::string dir = make_temp_dir();
-  for (const char* ext : {"svg", "json", "html"}) {
+  for (const char* ext : {"svg", "png", "json", "html"}) {
     const std::string out = dir + "/r." + ext;
     const CommandResult r = run_cli("replay --db " + replay_db().path + " --individual " + std::to_string(best.id) +
                                     " --out " + out);
@@ -110,6 +110,7 @@ TEST(ReplayCli, WritesEveryFormat) {
   EXPECT_EQ(j["fitness"].get<double>(), best.fitness);
   EXPECT_EQ(j["stored_fitness"].get<double>(), best.fitness);
   EXPECT_TRUE(j["light"].is_object());
+  EXPECT_EQ(read_bytes(dir + "/r.png").substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
 }
 
 TEST(ReplayCli, LightOffAndSeed) {
@@ -153,7 +154,7 @@ TEST(ReplayCli, BadInputExitsTwoWithAClearMessage) {
       {"replay --db " + dir + "/missing.db --individual " + id + " --out " + dir + "/x.svg", "no such database"},
       {"replay --db " + dir + "/text.db --individual " + id + " --out " + dir + "/x.svg", "text.db"},
       {"replay --db " + dir + "/v2.db --individual " + id + " --out " + dir + "/x.svg", "version"},
-      {"replay --db " + db + " --individual " + id + " --out " + dir + "/x.png", "extension"},
+      {"replay --db " + db + " --individual " + id + " --out " + dir + "/x.gif", "extension"},
       {"replay --db " + db + " --individual " + id + " --light dim --out " + dir + "/x.svg", "--light"},
       {"replay --db " + db + " --individual " + id + " --frame-interval 0 --out " + dir + "/x.svg", "frame_interval"},
       {"replay --db " + db + " --individual " + id, "--out"},
@@ -169,7 +170,7 @@ TEST(ReplayCli, BadInputExitsTwoWithAClearMessage) {
     EXPECT_TRUE(r.out.empty()) << c.args << "\n" << r.out;
   }
   EXPECT_FALSE(std::filesystem::exists(dir + "/x.svg"));
-  EXPECT_FALSE(std::filesystem::exists(dir + "/x.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/x.gif"));
 }
 
 TEST(ReplayCli, NeverChangesTheDatabase) {

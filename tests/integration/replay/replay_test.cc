@@ -1,4 +1,4 @@
-// Replays through the library (cli/replay.h): stored fitness reproduced
+// Replays through the library (replay/replay.h): stored fitness reproduced
 // exactly, frames and bodies as documented, the JSON format, light off,
 // the SVG and HTML renderers, determinism and input errors.
 #include <cmath>
@@ -9,10 +9,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "cli/replay.h"
-#include "cli/replay_html.h"
-#include "cli/replay_source.h"
-#include "cli/timelapse_svg.h"
+#include "plot/replay_file.h"
+#include "plot/timelapse.h"
+#include "replay/replay.h"
+#include "replay/replay_html.h"
+#include "replay/stored_individual.h"
 #include "tests/integration/replay/replay_db.h"
 #include "tests/integration/replay/xml_check.h"
 #include "tests/support/chromium.h"
@@ -39,13 +40,13 @@ TEST(Replay, ReproducesEveryStoredEvaluationOfTheBestIndividuals) {
   ASSERT_TRUE(store);
   for (std::int64_t ground : {replay_db().walk_ground, replay_db().light_ground}) {
     const BestIndividual best = best_individual(*store, ground);
-    auto ind = cli::load_stored_individual(*store, best.id);
+    auto ind = replay::load_stored_individual(*store, best.id);
     ASSERT_TRUE(ind.ok()) << ind.status().message();
     ASSERT_FALSE(ind->evaluations.empty());
     for (const coordinator::EvaluationRow& e : ind->evaluations) {
-      cli::ReplayOptions options;
+      replay::ReplayOptions options;
       options.seed = e.env_seed;
-      auto t = cli::replay_individual(*store, best.id, options);
+      auto t = replay::replay_individual(*store, best.id, options);
       ASSERT_TRUE(t.ok()) << t.status().message();
       EXPECT_EQ(t->valid, e.valid) << "ground " << ground << " step " << e.step;
       EXPECT_EQ(t->fitness, e.fitness) << "ground " << ground << " step " << e.step;  // bit for bit
@@ -66,9 +67,9 @@ TEST(Replay, ReproducesOtherIndividualsOfTheLightGround) {
     auto evals = store->evaluations_of(replay_db().light_ground, number);
     ASSERT_TRUE(evals.ok());
     if (evals->empty()) continue;
-    cli::ReplayOptions options;
+    replay::ReplayOptions options;
     options.seed = evals->front().env_seed;
-    auto t = cli::replay_individual(*store, ref->id, options);
+    auto t = replay::replay_individual(*store, ref->id, options);
     ASSERT_TRUE(t.ok()) << t.status().message();
     EXPECT_EQ(t->fitness, evals->front().fitness) << "individual " << number;
     ++checked;
@@ -80,7 +81,7 @@ TEST(Replay, DefaultSeedIsThatOfTheBestEvaluation) {
   auto store = open_db();
   ASSERT_TRUE(store);
   const BestIndividual best = best_individual(*store, replay_db().light_ground);
-  auto t = cli::replay_individual(*store, best.id, {});
+  auto t = replay::replay_individual(*store, best.id, {});
   ASSERT_TRUE(t.ok()) << t.status().message();
   EXPECT_EQ(t->seed, best.seed);
   EXPECT_EQ(t->seed_source, "best_evaluation");
@@ -96,12 +97,12 @@ TEST(Replay, FramesCoverTheMeasurementAndBodiesArePhenotypeParts) {
   ASSERT_TRUE(store);
   for (std::int64_t ground : {replay_db().walk_ground, replay_db().light_ground}) {
     const BestIndividual best = best_individual(*store, ground);
-    auto ind = cli::load_stored_individual(*store, best.id);
+    auto ind = replay::load_stored_individual(*store, best.id);
     ASSERT_TRUE(ind.ok());
     for (double interval : {1.0 / 30.0, 0.01, 0.25}) {
-      cli::ReplayOptions options;
+      replay::ReplayOptions options;
       options.frame_interval_s = interval;
-      auto t = cli::replay_individual(*store, best.id, options);
+      auto t = replay::replay_individual(*store, best.id, options);
       ASSERT_TRUE(t.ok());
       ASSERT_TRUE(t->valid);
       const double dt = ind->spec.physics.dt_s;
@@ -122,7 +123,7 @@ TEST(Replay, FramesCoverTheMeasurementAndBodiesArePhenotypeParts) {
         EXPECT_EQ(t->bodies[b].parent, phenotype->parts[b].parent);
         EXPECT_DOUBLE_EQ(t->bodies[b].size[0], 2.0 * phenotype->parts[b].half_extents.x());
       }
-      for (const cli::TrajectoryFrame& f : t->frames) ASSERT_EQ(f.bodies.size(), t->bodies.size());
+      for (const replay::TrajectoryFrame& f : t->frames) ASSERT_EQ(f.bodies.size(), t->bodies.size());
     }
   }
 }
@@ -130,7 +131,7 @@ TEST(Replay, FramesCoverTheMeasurementAndBodiesArePhenotypeParts) {
 TEST(Replay, WalkFitnessIsTheRootsHorizontalDisplacement) {
   auto store = open_db();
   ASSERT_TRUE(store);
-  auto t = cli::replay_individual(*store, best_individual(*store, replay_db().walk_ground).id, {});
+  auto t = replay::replay_individual(*store, best_individual(*store, replay_db().walk_ground).id, {});
   ASSERT_TRUE(t.ok());
   ASSERT_FALSE(t->light.has_value());
   const auto& a = t->frames.front().bodies.front().p;
@@ -142,7 +143,7 @@ TEST(Replay, JsonHasTheDocumentedShape) {
   auto store = open_db();
   ASSERT_TRUE(store);
   const BestIndividual best = best_individual(*store, replay_db().light_ground);
-  auto text = cli::replay_trajectory_json(*store, best.id, {});
+  auto text = replay::replay_trajectory_json(*store, best.id, {});
   ASSERT_TRUE(text.ok());
   const nlohmann::json j = nlohmann::json::parse(*text);
   EXPECT_EQ(j["format"], "morphogrid-trajectory/1");
@@ -185,10 +186,10 @@ TEST(Replay, LightOffRemovesTheLightAndScoresTheWalk) {
   auto store = open_db();
   ASSERT_TRUE(store);
   const BestIndividual best = best_individual(*store, replay_db().light_ground);
-  cli::ReplayOptions off;
+  replay::ReplayOptions off;
   off.light = false;
-  auto dark = cli::replay_individual(*store, best.id, off);
-  auto lit = cli::replay_individual(*store, best.id, {});
+  auto dark = replay::replay_individual(*store, best.id, off);
+  auto lit = replay::replay_individual(*store, best.id, {});
   ASSERT_TRUE(dark.ok() && lit.ok());
   EXPECT_TRUE(dark->light_off);
   EXPECT_FALSE(dark->light.has_value());
@@ -200,46 +201,49 @@ TEST(Replay, LightOffRemovesTheLightAndScoresTheWalk) {
   const auto& a = dark->frames.front().bodies.front().p;
   const auto& b = dark->frames.back().bodies.front().p;
   EXPECT_NEAR(dark->fitness, std::hypot(b[0] - a[0], b[1] - a[1]), 1e-12);
-  const nlohmann::json j = nlohmann::json::parse(cli::trajectory_json(*dark));
+  const nlohmann::json j = nlohmann::json::parse(replay::trajectory_json(*dark));
   EXPECT_TRUE(j["light"].is_null());
   EXPECT_EQ(j["light_off"], true);
   // Without vision input the brain behaves differently, so does the body.
-  EXPECT_NE(cli::trajectory_json(*dark), cli::trajectory_json(*lit));
+  EXPECT_NE(replay::trajectory_json(*dark), replay::trajectory_json(*lit));
   // Light off on a walking creature changes nothing.
   const std::int64_t walker = best_individual(*store, replay_db().walk_ground).id;
-  auto w_off = cli::replay_individual(*store, walker, off);
-  auto w_on = cli::replay_individual(*store, walker, {});
+  auto w_off = replay::replay_individual(*store, walker, off);
+  auto w_on = replay::replay_individual(*store, walker, {});
   ASSERT_TRUE(w_off.ok() && w_on.ok());
   EXPECT_FALSE(w_off->light_off);
-  EXPECT_EQ(cli::trajectory_json(*w_off), cli::trajectory_json(*w_on));
+  EXPECT_EQ(replay::trajectory_json(*w_off), replay::trajectory_json(*w_on));
 }
 
 TEST(Replay, IsDeterministic) {
   auto store = open_db();
   ASSERT_TRUE(store);
   const std::int64_t id = best_individual(*store, replay_db().light_ground).id;
-  auto a = cli::replay_individual(*store, id, {});
-  auto b = cli::replay_individual(*store, id, {});
+  auto a = replay::replay_individual(*store, id, {});
+  auto b = replay::replay_individual(*store, id, {});
   ASSERT_TRUE(a.ok() && b.ok());
-  EXPECT_EQ(cli::trajectory_json(*a), cli::trajectory_json(*b));
-  EXPECT_EQ(cli::timelapse_svg(*a), cli::timelapse_svg(*b));
-  EXPECT_EQ(cli::replay_html(*a), cli::replay_html(*b));
+  EXPECT_EQ(replay::trajectory_json(*a), replay::trajectory_json(*b));
+  auto svg_a = plot::timelapse_svg(*a);
+  auto svg_b = plot::timelapse_svg(*b);
+  ASSERT_TRUE(svg_a.ok() && svg_b.ok());
+  EXPECT_EQ(*svg_a, *svg_b);
+  EXPECT_EQ(replay::replay_html(*a), replay::replay_html(*b));
 }
 
 TEST(Replay, UnknownIdAndBadOptionsAreErrors) {
   auto store = open_db();
   ASSERT_TRUE(store);
   for (std::int64_t id : {0L, -3L, 1000000L}) {
-    auto t = cli::replay_individual(*store, id, {});
+    auto t = replay::replay_individual(*store, id, {});
     ASSERT_FALSE(t.ok());
     EXPECT_EQ(t.status().code(), Status::Code::kNotFound);
     EXPECT_NE(t.status().message().find(std::to_string(id)), std::string::npos) << t.status().message();
   }
   const std::int64_t id = best_individual(*store, replay_db().walk_ground).id;
   for (double interval : {0.0, -1.0, 11.0, std::nan("")}) {
-    cli::ReplayOptions o;
+    replay::ReplayOptions o;
     o.frame_interval_s = interval;
-    auto t = cli::replay_individual(*store, id, o);
+    auto t = replay::replay_individual(*store, id, o);
     ASSERT_FALSE(t.ok());
     EXPECT_EQ(t.status().code(), Status::Code::kInvalidArgument);
   }
@@ -250,23 +254,24 @@ TEST(WriteReplay, ChoosesTheFormatFromTheExtension) {
   ASSERT_TRUE(store);
   const std::int64_t id = best_individual(*store, replay_db().walk_ground).id;
   const std::string dir = replay_db().dir;
-  for (const char* ext : {".svg", ".json", ".html"}) {
+  for (const char* ext : {".svg", ".png", ".json", ".html"}) {
     const std::string out = dir + "/w" + ext;
-    ASSERT_TRUE(cli::write_replay(*store, id, out, {}).is_ok()) << ext;
-    std::ifstream in(out);
+    ASSERT_TRUE(plot::write_replay(*store, id, out, {}).is_ok()) << ext;
+    std::ifstream in(out, std::ios::binary);
     std::string head(16, '\0');
     in.read(head.data(), 16);
-    const std::string expected = std::string(ext) == ".svg" ? "<?xml" : std::string(ext) == ".json" ? "{\"" : "<!DOCTYPE";
+    const std::string e = ext;
+    const std::string expected = e == ".svg" ? "<?xml" : e == ".png" ? "\x89PNG\r\n" : e == ".json" ? "{\"" : "<!DOCTYPE";
     EXPECT_EQ(head.substr(0, expected.size()), expected) << ext;
   }
-  for (const char* bad : {"/x.png", "/x", "/x.SVG", "/dir.svg/x"}) {
-    const Status st = cli::write_replay(*store, id, dir + bad, {});
+  for (const char* bad : {"/x.gif", "/x", "/x.SVG", "/dir.svg/x"}) {
+    const Status st = plot::write_replay(*store, id, dir + bad, {});
     ASSERT_FALSE(st.is_ok()) << bad;
     EXPECT_EQ(st.code(), Status::Code::kInvalidArgument);
     EXPECT_NE(st.message().find("extension"), std::string::npos) << st.message();
     EXPECT_FALSE(std::filesystem::exists(dir + bad));
   }
-  const Status unwritable = cli::write_replay(*store, id, dir + "/no/such/dir/x.svg", {});
+  const Status unwritable = plot::write_replay(*store, id, dir + "/no/such/dir/x.svg", {});
   EXPECT_EQ(unwritable.code(), Status::Code::kIoError) << unwritable.message();
 }
 
@@ -275,21 +280,24 @@ TEST(TimelapseSvg, IsWellFormedWithPathLightScaleAndCaption) {
   ASSERT_TRUE(store);
   for (std::int64_t ground : {replay_db().walk_ground, replay_db().light_ground}) {
     const BestIndividual best = best_individual(*store, ground);
-    auto t = cli::replay_individual(*store, best.id, {});
+    auto t = replay::replay_individual(*store, best.id, {});
     ASSERT_TRUE(t.ok());
-    const std::string svg = cli::timelapse_svg(*t);
+    auto drawn = plot::timelapse_svg(*t);
+    ASSERT_TRUE(drawn.ok()) << drawn.status().message();
+    const std::string& svg = *drawn;
     EXPECT_EQ(xml_wellformedness_error(svg), "");
     EXPECT_NE(svg.find("<svg xmlns=\"http://www.w3.org/2000/svg\""), std::string::npos);
     EXPECT_EQ(svg.find("nan"), std::string::npos);
     EXPECT_EQ(svg.find("inf"), std::string::npos);
-    // Path and poses in both panels; the scale bar in metres; the caption.
+    // Path and poses in both panels; the scale bar in metres; the caption
+    // (cairo draws text as outlines: its words are in the groups' titles).
     std::size_t paths = 0, poses = 0;
     for (std::size_t at = svg.find("class=\"mg-path\""); at != std::string::npos; at = svg.find("class=\"mg-path\"", at + 1)) ++paths;
     for (std::size_t at = svg.find("class=\"mg-pose\""); at != std::string::npos; at = svg.find("class=\"mg-pose\"", at + 1)) ++poses;
     EXPECT_EQ(paths, 2u);
     EXPECT_EQ(poses, 2u * std::min<std::size_t>(8, t->frames.size()));
     EXPECT_NE(svg.find("class=\"mg-scale\""), std::string::npos);
-    EXPECT_TRUE(svg.find(" m</text>") != std::string::npos || svg.find(" cm</text>") != std::string::npos);
+    EXPECT_TRUE(svg.find(" m</title>") != std::string::npos || svg.find(" cm</title>") != std::string::npos);
     EXPECT_NE(svg.find("individual " + std::to_string(best.id)), std::string::npos);
     EXPECT_NE(svg.find("task " + t->task), std::string::npos);
     EXPECT_NE(svg.find("Ground " + t->ground), std::string::npos);
@@ -302,25 +310,29 @@ TEST(TimelapseSvg, IsWellFormedWithPathLightScaleAndCaption) {
 TEST(TimelapseSvg, LightOffHasNoLightMarker) {
   auto store = open_db();
   ASSERT_TRUE(store);
-  cli::ReplayOptions off;
+  replay::ReplayOptions off;
   off.light = false;
-  auto t = cli::replay_individual(*store, best_individual(*store, replay_db().light_ground).id, off);
+  auto t = replay::replay_individual(*store, best_individual(*store, replay_db().light_ground).id, off);
   ASSERT_TRUE(t.ok());
-  const std::string svg = cli::timelapse_svg(*t);
+  auto drawn = plot::timelapse_svg(*t);
+  ASSERT_TRUE(drawn.ok()) << drawn.status().message();
+  const std::string& svg = *drawn;
   EXPECT_EQ(xml_wellformedness_error(svg), "");
   EXPECT_EQ(svg.find("class=\"mg-light\""), std::string::npos);
   EXPECT_NE(svg.find("light off"), std::string::npos);
 }
 
 TEST(TimelapseSvg, TrajectoryWithoutFramesSaysSo) {
-  cli::Trajectory t;
+  replay::Trajectory t;
   t.ground = "g<&>\"'";
   t.task = "walk";
   t.failure = "non_finite";
   t.detail = "part 2 (node 1): <nan>";
   t.bodies.push_back({{0.1, 0.2, 0.3}, -1});
   t.frames.push_back({});  // a frame without poses is skipped, not drawn
-  const std::string svg = cli::timelapse_svg(t);
+  auto drawn = plot::timelapse_svg(t);
+  ASSERT_TRUE(drawn.ok()) << drawn.status().message();
+  const std::string& svg = *drawn;
   EXPECT_EQ(xml_wellformedness_error(svg), "");
   EXPECT_NE(svg.find("no poses"), std::string::npos);
   EXPECT_NE(svg.find("g&lt;&amp;&gt;&quot;&apos;"), std::string::npos);
@@ -338,9 +350,9 @@ TEST(XmlCheck, RejectsMalformedDocuments) {
 TEST(ReplayHtml, InlinesThreeViewerAndTrajectory) {
   auto store = open_db();
   ASSERT_TRUE(store);
-  auto t = cli::replay_individual(*store, best_individual(*store, replay_db().light_ground).id, {});
+  auto t = replay::replay_individual(*store, best_individual(*store, replay_db().light_ground).id, {});
   ASSERT_TRUE(t.ok());
-  const std::string html = cli::replay_html(*t);
+  const std::string html = replay::replay_html(*t);
   EXPECT_NE(html.find("REVISION=\"111\""), std::string::npos);  // three.js r111
   EXPECT_NE(html.find("global.MgReplay"), std::string::npos);
   EXPECT_NE(html.find("\"format\":\"morphogrid-trajectory/1\""), std::string::npos);
@@ -354,10 +366,10 @@ TEST(ReplayHtml, InlinesThreeViewerAndTrajectory) {
 }
 
 TEST(ReplayHtml, TextThatWouldEndAScriptIsEscaped) {
-  cli::Trajectory t;
+  replay::Trajectory t;
   t.ground = "</script><b>x</b>";
   t.task = "walk";
-  const std::string html = cli::replay_html(t);
+  const std::string html = replay::replay_html(t);
   EXPECT_EQ(html.find("</script><b>"), std::string::npos);
   EXPECT_NE(html.find("\\u003c/script>\\u003cb>"), std::string::npos);
 }

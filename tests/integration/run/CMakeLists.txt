@@ -1,12 +1,12 @@
 # `morphogrid run` (docs/cli.md "run"): its parts without processes (the
 # embedded DDS configuration, session domains, live-workers snapshot), and
 # end to end with local worker processes on loopback DDS (each run picks
-# its own domain in 210-229 and discovery tag, cli/local_workers.h).
+# its own domain in 210-229 and discovery tag, coordinator/service/local_workers.h).
 mg_add_test(run_parts_test SOURCES run_parts_test.cc
-            DEPS mg_cli mg_coordinator nlohmann_json::nlohmann_json LABELS unit)
+            DEPS mg_cli mg_service mg_coordinator nlohmann_json::nlohmann_json LABELS unit)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MG_RUN_TEST_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 mg_add_test(run_workers_test SOURCES run_workers_test.cc
             ${PROJECT_SOURCE_DIR}/tests/integration/runtime/child_process.cc
-            DEPS mg_cli mg_coordinator mg_wire mg_test_chromium PkgConfig::MG_RUN_TEST_HTTPLIB nlohmann_json::nlohmann_json util LABELS integration TIMEOUT 600)
+            DEPS mg_service mg_coordinator mg_wire mg_test_chromium PkgConfig::MG_RUN_TEST_HTTPLIB nlohmann_json::nlohmann_json util LABELS integration TIMEOUT 600)
 add_dependencies(run_workers_test morphogrid)

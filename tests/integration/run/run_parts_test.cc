@@ -9,13 +9,20 @@
 
 #include <gtest/gtest.h>
 
-#include "cli/local_workers.h"
 #include "cli/progress.h"
-#include "cli/run_publish.h"
 #include "coordinator/scheduler/scheduler.h"
+#include "coordinator/service/live_workers.h"
+#include "coordinator/service/local_workers.h"
 
 namespace mg::cli {
 namespace {
+
+using coordinator::kRunDomainCount;
+using coordinator::kRunFirstDomain;
+using coordinator::LiveWorkers;
+using coordinator::LocalSession;
+using coordinator::loopback_dds_config;
+using coordinator::make_local_session;
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path);

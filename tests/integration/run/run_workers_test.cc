@@ -33,7 +33,7 @@
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 
-#include "cli/local_workers.h"
+#include "coordinator/service/local_workers.h"
 #include "coordinator/store/store.h"
 #include "proto/genome/binary_codec.h"
 #include "proto/idl/dds_handle.h"
@@ -132,7 +132,7 @@ bool alive(pid_t pid) {
 class PromotionListener {
  public:
   PromotionListener(std::uint32_t domain, const std::string& tag) {
-    domain_ = dds_create_domain(domain, cli::loopback_dds_config(tag).c_str());
+    domain_ = dds_create_domain(domain, coordinator::loopback_dds_config(tag).c_str());
     EXPECT_GT(domain_, 0) << dds_strretcode(domain_);
     participant_ = dds_create_participant(domain, nullptr, nullptr);
     EXPECT_GT(participant_, 0) << dds_strretcode(participant_);
@@ -233,8 +233,8 @@ TEST(RunWorkers, SameDigestWithZeroOneAndTwoWorkersAndPromotionsOnDds) {
     std::string tag;
     ASSERT_TRUE(wait_for([&] { return announced_session(run.err(), domain, tag) || !run.running(); }, 60.0));
     ASSERT_TRUE(announced_session(run.err(), domain, tag)) << run.err();
-    EXPECT_GE(domain, cli::kRunFirstDomain);
-    EXPECT_LT(domain, cli::kRunFirstDomain + cli::kRunDomainCount);
+    EXPECT_GE(domain, coordinator::kRunFirstDomain);
+    EXPECT_LT(domain, coordinator::kRunFirstDomain + coordinator::kRunDomainCount);
     PromotionListener listener(domain, tag);
     std::vector<proto::PromotionEvent> events;
     // The two Tier-1 replicas promote; the Tier-2 ground has no promotion rule.

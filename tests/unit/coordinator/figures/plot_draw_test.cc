@@ -1,9 +1,9 @@
-// The cairo drawing of the fitness figure (cli/plot_cairo.h) on hand-made
+// The cairo drawing of the fitness figure (plot/fitness_figure.h) on hand-made
 // figures: SVG panel groups and PNG size for any panel count, panels with
 // no values or non-finite ones, size and extension errors. A study-sized
 // figure of synthetic curves (4 settings x 115 runs x 301 points) is kept
 // as a test artifact to show how the real one reads.
-#include "cli/plot_cairo.h"
+#include "plot/fitness_figure.h"
 
 #include <cmath>
 #include <cstdint>
@@ -15,7 +15,7 @@
 
 #include <gtest/gtest.h>
 
-namespace mg::cli {
+namespace mg::plot {
 namespace {
 
 namespace fs = std::filesystem;
@@ -158,4 +158,4 @@ TEST(PlotDraw, StudySizedSyntheticFigure) {
 }
 
 }  // namespace
-}  // namespace mg::cli
+}  // namespace mg::plot

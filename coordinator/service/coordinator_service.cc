@@ -1,0 +1,155 @@
+#include "coordinator/service/coordinator_service.h"
+
+#include <chrono>
+#include <cstdlib>
+#include <iostream>
+#include <thread>
+
+#include "coordinator/service/publish.h"
+#include "coordinator/service/session_id.h"
+#include "proto/assert.h"
+
+namespace mg::coordinator {
+namespace {
+
+void install_commit_pause_hook(Store& store) {
+  const char* pause = std::getenv("MG_TEST_PAUSE_IN_COMMIT");
+  if (pause == nullptr) return;
+  const long target = std::strtol(pause, nullptr, 10);
+  const char* secs = std::getenv("MG_TEST_PAUSE_SECONDS");
+  const long seconds = secs != nullptr ? std::strtol(secs, nullptr, 10) : 60;
+  auto count = std::make_shared<long>(0);
+  store.set_commit_hook([target, seconds, count](std::string_view what) {
+    if (what != "commit_step" || ++*count != target) return;
+    std::cerr << "paused inside commit " << target << std::endl;
+    std::this_thread::sleep_for(std::chrono::seconds(seconds));
+  });
+}
+
+}  // namespace
+
+Result<std::unique_ptr<CoordinatorService>> CoordinatorService::open(ServiceSettings settings) {
+  std::unique_ptr<CoordinatorService> service(new CoordinatorService());
+  if (!settings.http.empty()) {
+    std::function<nlohmann::json()> live;
+    if (settings.dashboard_live_workers) live = service->live_.getter();
+    auto dashboard = start_dashboard(settings.http, settings.db_path, std::move(live), std::move(settings.replay));
+    MG_RETURN_IF_ERROR(dashboard);
+    service->dashboard_ = std::move(dashboard).value();
+  }
+  auto store = Store::open(settings.db_path, Store::Mode::kReadWrite, settings.sync);
+  MG_RETURN_IF_ERROR(store);
+  service->store_ = std::move(store).value();
+  if (settings.commit_pause_hook) install_commit_pause_hook(*service->store_);
+  return service;
+}
+
+CoordinatorService::~CoordinatorService() { shut_down(); }
+
+Status CoordinatorService::start_dds(DdsSettings settings) {
+  MG_ASSERT(backend_ == nullptr, "CoordinatorService: one evaluation side");
+  auto transport = DdsCoordinatorTransport::create(settings.domain, settings.config);
+  MG_RETURN_IF_ERROR(transport);
+  transport_ = std::move(transport).value();
+  runtime_ = std::make_unique<Runtime>(*transport_, std::move(settings.scheduler));
+  RuntimeBackendSettings backend_settings;
+  backend_settings.stop_fd = settings.stop_fd;
+  backend_ = std::make_unique<RuntimeBackend>(*runtime_, backend_settings);
+  return Status::ok();
+}
+
+Status CoordinatorService::start_local_workers(int count, int stop_fd) {
+  MG_ASSERT(backend_ == nullptr, "CoordinatorService: one evaluation side");
+  session_ = make_local_session(random_session_id());
+  LocalWorkerOptions options;
+  options.count = count;
+  auto started = LocalWorkers::start(*session_, options);
+  MG_RETURN_IF_ERROR(started);
+  workers_ = std::move(started).value();
+  DdsSettings dds;
+  dds.domain = session_->domain;
+  dds.config = session_->config;
+  dds.scheduler.session = session_->session;
+  dds.stop_fd = stop_fd;
+  return start_dds(std::move(dds));
+}
+
+void CoordinatorService::evaluate_in_process(Evaluator& evaluator) {
+  MG_ASSERT(backend_ == nullptr, "CoordinatorService: one evaluation side");
+  backend_ = std::make_unique<InProcessBackend>(evaluator, "local");
+}
+
+Result<std::vector<std::int64_t>> CoordinatorService::attach(
+    const std::vector<Topology>& topologies, AttachScope scope,
+    const std::function<void(const AttachedExperiment&)>& on_attached, EventObserver observer,
+    PublishFailure on_publish_failure) {
+  MG_ASSERT(backend_ != nullptr && runner_ == nullptr, "CoordinatorService::attach: once, after the evaluation side");
+  RunnerOptions options;
+  options.on_event = [this, observer = std::move(observer),
+                      on_failure = std::move(on_publish_failure)](const RunnerEvent& ev) {
+    if (observer) observer(ev);
+    if (!transport_) return;
+    // The ground's status and, when it finished, its promotion events.
+    const Status published = publish_runner_event(*transport_, *store_, ev);
+    if (!published.is_ok() && on_failure) on_failure(ev, published);
+  };
+  runner_ = std::make_unique<Runner>(*store_, *backend_, std::move(options));
+  auto ids = attach_experiments(*store_, *runner_, topologies, scope, on_attached);
+  MG_RETURN_IF_ERROR(ids);
+  experiments_ = *ids;
+  return ids;
+}
+
+Status CoordinatorService::open_submissions(std::uint32_t domain, SubmissionService::Log log) {
+  MG_ASSERT(runner_ != nullptr, "CoordinatorService::open_submissions: after attach");
+  auto submissions = SubmissionService::create(domain, *runner_, std::move(log));
+  MG_RETURN_IF_ERROR(submissions);
+  submissions_ = std::move(submissions).value();
+  return Status::ok();
+}
+
+Status CoordinatorService::tend() {
+  if (workers_) MG_RETURN_IF_ERROR(workers_->check());
+  if (runtime_) live_.update(runtime_->scheduler());
+  if (submissions_) MG_RETURN_IF_ERROR(submissions_->serve(experiments_));
+  return Status::ok();
+}
+
+Status CoordinatorService::run(const std::function<bool()>& should_stop) {
+  Status tended = Status::ok();
+  const Status ran = runner_->run([&] {
+    tended = tend();
+    return !tended.is_ok() || should_stop();
+  });
+  return ran.is_ok() ? tended : ran;
+}
+
+ServeOutcome CoordinatorService::serve(const ServeLimits& limits) {
+  MG_ASSERT(runtime_ != nullptr, "CoordinatorService::serve: over DDS");
+  ServeOutcome out;
+  Runtime& rt = *runtime_;
+  if (limits.min_workers > 0) {
+    out.status = rt.run_until([&] { return rt.scheduler().usable_workers() >= limits.min_workers; },
+                              {limits.stop_fd, limits.timeout_s});
+  }
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  auto stop = [&] { return rt.stopped() || (limits.timeout_s > 0.0 && elapsed() > limits.timeout_s); };
+  if (out.status.is_ok()) out.status = run(stop);
+  // --serve: idle until a request or a stop signal, then run what came.
+  while (out.status.is_ok() && limits.serve && !rt.stopped()) {
+    out.status = rt.turn(0.2, limits.stop_fd);
+    if (out.status.is_ok()) out.status = tend();
+    if (out.status.is_ok() && runner_->has_work()) out.status = run(stop);
+  }
+  out.seconds = elapsed();
+  out.timed_out = out.status.is_ok() && runner_->has_work() && !rt.stopped();
+  return out;
+}
+
+void CoordinatorService::shut_down() {
+  dashboard_.reset();
+  if (workers_) workers_->stop();
+}
+
+}  // namespace mg::coordinator
