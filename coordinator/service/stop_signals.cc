@@ -14,6 +14,9 @@ StopSignals::StopSignals() {
 }
 
 StopSignals::~StopSignals() {
+  // A signal still pending (the runtime only polls the descriptor) would
+  // take its default action, termination, the moment the mask is restored.
+  stop_requested();
   if (fd_ >= 0) ::close(fd_);
   sigprocmask(SIG_SETMASK, &old_, nullptr);
 }

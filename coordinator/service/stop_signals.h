@@ -7,7 +7,9 @@
 // REQUIRES: constructed before any other thread exists (DDS, the
 // dashboard), so that every thread inherits the blocked mask; processes
 // forked afterwards inherit it too and must set their own mask.
-// The destructor closes the descriptor and restores the previous mask.
+// The destructor reads what is pending (so a signal already noticed does
+// not terminate the process), closes the descriptor and restores the
+// previous mask.
 //
 // Thread rules: one thread (the one that constructed it).
 #pragma once
