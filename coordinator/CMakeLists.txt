@@ -11,3 +11,6 @@ endforeach()
 add_library(mg_coordinator INTERFACE)
 list(TRANSFORM MG_COORDINATOR_PARTS PREPEND mg_coordinator_ OUTPUT_VARIABLE MG_COORDINATOR_TARGETS)
 target_link_libraries(mg_coordinator INTERFACE ${MG_COORDINATOR_TARGETS})
+
+# service/: the coordinator process of `run` and `coordinator` (its own target, mg_service).
+add_subdirectory(service)
