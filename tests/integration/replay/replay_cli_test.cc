@@ -121,7 +121,7 @@ TEST(ReplayCli, WritesEveryFormat) {
   EXPECT_EQ(j["fitness"].get<double>(), best.fitness);
   EXPECT_EQ(j["stored_fitness"].get<double>(), best.fitness);
   EXPECT_TRUE(j["light"].is_object());
-  EXPECT_EQ(read_bytes(dir + "/r.png").substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+  EXPECT_EQ(read_file(dir + "/r.png").substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
 }
 
 TEST(ReplayCli, LightOffAndSeed) {

@@ -142,7 +142,7 @@ TEST(Store, CreatesTheSchemaAndReopensIt) {
 }
 
 TEST(Store, StampsANewFileWithTheSchemaVersionOfThisBuild) {
-  testing::TempDir dir;
+  mg::testing::TestDir dir;
   const std::string path = dir.file("new.db");
   { ASSERT_NE(open_rw(path), nullptr); }
   EXPECT_EQ(raw_text(path, "PRAGMA application_id"), std::to_string(kApplicationId));
