@@ -613,7 +613,7 @@ void BM_StoreCommit(benchmark::State& state) {
     auto store = coordinator::Store::open((dir / "bench.db").string(), coordinator::Store::Mode::kReadWrite,
                                           coordinator::Store::Sync::kNormal);
     if (!topo.ok() || !store.ok()) return state.SkipWithError("topology or store");
-    auto id = (*store)->create_experiment(*topo);
+    auto id = (*store)->create_experiment(*topo, coordinator::EvaluationMode::kStandIn);  // stand-in results below
     auto rows = id.ok() ? (*store)->grounds(*id) : Result<std::vector<coordinator::GroundRow>>(id.status());
     if (!rows.ok()) return state.SkipWithError(rows.status().message().c_str());
     auto made = make_grounds(*topo);

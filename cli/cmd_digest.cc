@@ -2,14 +2,17 @@
 // 32-hex-digit Digest128 of the database's scientific content (genomes,
 // fitnesses, tournaments, promotions; never timestamps, worker names or
 // timings; docs/schema.md "Digest"), of one experiment or of all of them.
+// A stand-in experiment among them gets a note on standard error.
 // Opens the database read-only. Exit 2: no such file, not a morphogrid
 // database, another schema version, an unknown experiment id.
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "cli/commands.h"
 #include "cli/io.h"
+#include "coordinator/status/status.h"
 #include "coordinator/store/store.h"
 
 namespace mg::cli {
@@ -32,6 +35,13 @@ int run_digest(const DigestOptions& o) {
     print_error("digest", digest.status().message());
     return digest.status().code() == Status::Code::kNotFound ? kExitBadInput : kExitFailure;
   }
+  // Standard output stays the hash alone; a stand-in run says so here.
+  auto notes = coordinator::digest_notes(**store, o.experiment > 0 ? std::optional(o.experiment) : std::nullopt);
+  if (!notes.ok()) {
+    print_error("digest", notes.status().message());
+    return kExitFailure;
+  }
+  for (const std::string& note : *notes) std::cerr << "digest: note: " << note << "\n";
   std::cout << digest->hex() << "\n";
   return kExitOk;
 }

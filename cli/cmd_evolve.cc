@@ -172,7 +172,7 @@ int run_evolve(const EvolveOptions& o) {
         {"round_size", coordinator::effective_round_size(spec)},
         {"seed", o.seed},
         {"eval_seconds", o.eval_seconds},
-        {"vision", vision->to_string()},
+        {"vision", coordinator::format_vision_list(*vision)},
         {"from", o.from},
         {"initial_best", stat_or_null(initial, initial.best)},
         {"initial_mean", stat_or_null(initial, initial.mean)},

@@ -31,6 +31,7 @@
 
 #include "cli/commands.h"
 #include "cli/io.h"
+#include "proto/worker_name.h"
 #include "worker/service/process_pool.h"
 #include "worker/service/service.h"
 #include "worker/transport/dds_worker_transport.h"
@@ -80,6 +81,12 @@ int run_worker(const WorkerOptions& o) {
     print_error("worker", "--drain-timeout: must be in [0, 86400] seconds");
     return kExitBadInput;
   }
+  const std::string host = host_name();
+  const std::string name = o.name.empty() ? host : o.name;
+  if (const Status s = proto::check_worker_name(o.name.empty() ? "host name" : "--name", name); !s.is_ok()) {
+    print_error("worker", s.message());
+    return kExitBadInput;
+  }
   sigset_t mask;
   sigemptyset(&mask);
   sigaddset(&mask, SIGTERM);
@@ -94,9 +101,8 @@ int run_worker(const WorkerOptions& o) {
     return kExitFailure;
   }
 
-  const std::string host = host_name();
   worker::WorkerSettings settings;
-  settings.name = o.name.empty() ? host : o.name;
+  settings.name = name;
   settings.host = host;
   settings.version = kVersion;
   settings.worker_id = worker::make_worker_id(settings.name, host);

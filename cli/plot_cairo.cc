@@ -158,6 +158,7 @@ Status write_svg(const FitnessFigure& figure, const std::string& path, const Plo
   doc += "viewBox=\"0 0 " + std::to_string(size.width) + " " + std::to_string(size.height) + "\">\n";
   doc += "<title>" + xml_escape(figure.experiment_name) + " (experiment " + std::to_string(figure.experiment_id) +
          "): fitness against tournaments</title>\n";
+  if (!figure.note.empty()) doc += "<desc id=\"figure-note\">" + xml_escape(figure.note) + "</desc>\n";
 
   auto header = render_svg_part(w, h, [&](cairo_t* cr) { draw_figure_header(cr, figure, w, h); });
   MG_RETURN_IF_ERROR(header);

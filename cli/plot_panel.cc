@@ -286,6 +286,15 @@ void draw_figure_header(cairo_t* cr, const coordinator::FitnessFigure& figure, d
   const std::string key =
       "thin lines: each run \u00b7 shaded: min\u2013max over runs \u00b7 thick line: mean over runs";
   const std::string detail = key + " (at each tournament count, over the runs that have reached it)";
+  if (!figure.note.empty()) {
+    // A warning in red in place of the key, cut at its first ':' when the
+    // whole does not fit.
+    set_font(cr, kTickSize, true);
+    set_colour(cr, Rgb{0.8, 0.0, 0.0});
+    const std::string brief = figure.note.substr(0, figure.note.find(':'));
+    text_at(cr, text_width(cr, figure.note) <= width - 32.0 ? figure.note : brief, 16.0, 40.0);
+    return;
+  }
   text_at(cr, text_width(cr, detail) <= width - 32.0 ? detail : key, 16.0, 40.0);
 }
 

@@ -27,7 +27,8 @@ coordinator::AxisTicks shared_y_ticks(const coordinator::FitnessFigure& figure, 
 inline constexpr double kHeaderHeight = 52.0;
 
 // A white background over width x height and the header: the experiment and
-// what the lines, bands and thick lines mean.
+// what the lines, bands and thick lines mean, or in their place, in red,
+// the figure's note when it has one (a stand-in run).
 void draw_figure_header(cairo_t* cr, const coordinator::FitnessFigure& figure, double width, double height);
 
 // One panel into the box (0, 0, width, height).

@@ -126,7 +126,7 @@ Result<Trajectory> replay_individual(const coordinator::Store& store, std::int64
   t.ground = ind.ground.label;
   t.tier = ind.ground.tier;
   t.task = std::string(proto::task_name(ind.spec.task.kind));
-  t.vision = ind.ground.vision;
+  t.vision = coordinator::format_vision_list(ind.ground.vision);
   t.eval_seconds = ind.spec.task.eval_seconds;
 
   if (options.seed) {

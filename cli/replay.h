@@ -76,7 +76,7 @@ struct Trajectory {
   std::string ground;            // ground label
   int tier = 1;
   std::string task;              // the ground's task
-  std::string vision;            // e.g. "svd,sva"; empty: none
+  std::string vision;            // e.g. "sva,svd" (format_vision_list); empty: none
   std::uint64_t seed = 0;        // environment seed replayed
   std::string seed_source;       // "option", "best_evaluation", "first_evaluation", "none"
   double eval_seconds = 0.0;

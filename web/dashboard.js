@@ -15,7 +15,9 @@
 // .mg-chart[data-curve-points] per ground; body[data-errors] and the
 // hidden #mg-errors (JSON list) collect window errors, unhandled
 // rejections and console.error calls; body[data-replay-frame-changes]
-// counts the replay viewer's frame changes (#mg-replay[data-replay-frame]).
+// counts the replay viewer's frame changes (#mg-replay[data-replay-frame]);
+// body[data-evaluation] is the shown experiment's evaluation mode
+// ("physics", "stand_in"), and #mg-stand-in is visible for "stand_in".
 (function () {
   "use strict";
 
@@ -145,6 +147,11 @@
     var badge = document.getElementById("mg-experiment-state");
     badge.textContent = current ? current.status : "no experiments";
     badge.className = "mg-badge mg-state-" + (current ? stateOf(current.status) : "waiting");
+    // A stand-in experiment's fitness is no physics: say so beside its state.
+    var standIn = document.getElementById("mg-stand-in");
+    standIn.hidden = !(current && current.evaluation === "stand_in");
+    standIn.title = current && current.note ? current.note : "";
+    document.body.dataset.evaluation = current && current.evaluation ? current.evaluation : "";
   }
 
   // ---- topology graph
@@ -205,7 +212,7 @@
                          "data-state": st, "data-label": g.label, transform: "translate(" + n.x + "," + n.y + ")"});
     node.appendChild(svg("rect", {"class": "mg-box", width: n.w, height: n.h, rx: 8,
                                   fill: kStateFill[st], stroke: kStateColour[st]}));
-    var kind = (g.task || "?") + (g.vision ? " · " + g.vision : "");
+    var kind = (g.task || "?") + (g.vision && g.vision.length ? " · " + g.vision.join(",") : "");
     node.appendChild(svg("text", {"class": "mg-title", x: 10, y: 18, text: g.label}));
     node.appendChild(svg("text", {"class": "mg-detail", x: n.w - 10, y: 18, "text-anchor": "end", text: kind}));
     node.appendChild(svg("text", {x: 10, y: 37, text: done + "/" + total + " tournaments · " + st}));
@@ -322,7 +329,7 @@
 
   function updateChartHead(entry, g) {
     var st = stateOf(g.state);
-    entry.head.children[1].textContent = (g.task || "") + (g.vision ? " · " + g.vision : "") + " · best " +
+    entry.head.children[1].textContent = (g.task || "") + (g.vision && g.vision.length ? " · " + g.vision.join(",") : "") + " · best " +
                                          fmt(g.best) + " · mean " + fmt(g.mean);
     entry.head.children[2].textContent = (g.tournaments_done || 0) + "/" + (g.tournaments_total || 0) + " " + st;
     entry.head.children[2].className = "mg-state mg-state-text-" + st;

@@ -27,6 +27,9 @@ Result<nlohmann::json> dashboard_status_json(const Store& store, std::optional<s
   if (!report.ok()) return report.status();
   nlohmann::json j = status_json(*report);
   for (nlohmann::json& e : j["experiments"]) {
+    const bool stand_in = e["evaluation"].is_string() &&
+                          e["evaluation"].get<std::string>() == evaluation_mode_name(EvaluationMode::kStandIn);
+    e["note"] = stand_in ? nlohmann::json(std::string(kStandInNote)) : nlohmann::json(nullptr);
     for (nlohmann::json& g : e["grounds"]) {
       if (!g.contains("id") || !g["id"].is_number_integer()) continue;
       const std::int64_t ground_id = g["id"].get<std::int64_t>();

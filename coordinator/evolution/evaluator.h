@@ -16,6 +16,8 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
+#include <string_view>
 #include <vector>
 
 #include "proto/eval_result.h"
@@ -24,6 +26,30 @@
 #include "proto/task.h"
 
 namespace mg::coordinator {
+
+// How creatures are evaluated. kPhysics: the simulation (the study's
+// fitness). kStandIn: the benchmark stand-in of `--bench-stand-in`, a
+// fitness hashed from genome and seed with no physics at all, for
+// measuring the runtime only; its results mean nothing. An experiment
+// records its mode (experiments.evaluation, docs/schema.md) and is only
+// ever continued in it.
+enum class EvaluationMode : std::uint8_t { kPhysics = 0, kStandIn = 1 };
+
+// "physics", "stand_in": the stored and printed names.
+constexpr std::string_view evaluation_mode_name(EvaluationMode m) {
+  return m == EvaluationMode::kStandIn ? "stand_in" : "physics";
+}
+// The inverse of evaluation_mode_name; empty for any other text.
+constexpr std::optional<EvaluationMode> parse_evaluation_mode(std::string_view name) {
+  if (name == "physics") return EvaluationMode::kPhysics;
+  if (name == "stand_in") return EvaluationMode::kStandIn;
+  return std::nullopt;
+}
+
+// The note every view of a stand-in experiment shows (status, plot,
+// digest, dashboard).
+inline constexpr std::string_view kStandInNote =
+    "BENCHMARK STAND-IN run: fitness is a hash of genome and seed, not physics; the results mean nothing";
 
 struct EvalItem {
   std::vector<std::uint8_t> genome;  // proto::encode_genome bytes

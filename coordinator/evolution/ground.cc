@@ -32,7 +32,7 @@ Result<proto::Genome> random_infused_genome(const GroundSpec& spec, MakeRng make
     if (r.ok()) return g;
     last = r.status();
   }
-  return last.with_context("random genome with vision " + spec.vision.to_string() + ": no draw of " +
+  return last.with_context("random genome with vision " + format_vision_list(spec.vision) + ": no draw of " +
                            std::to_string(kMaxGenomeAttempts) + " fits");
 }
 

@@ -65,7 +65,7 @@ struct GroundSpec {
   proto::GenomeBudget budget;
   proto::RandomGenomeSettings random;
   OperatorSettings operators;
-  VisionSet vision;                // infused into every initial genome (Tier 2: into each clone)
+  VisionList vision;               // infused into every initial genome (Tier 2: into each clone)
   InfusionSettings infusion;
   CensusSettings census;
 };

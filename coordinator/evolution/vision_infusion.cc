@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <map>
 
+#include "proto/assert.h"
 #include "proto/genome/unroll.h"
 #include "proto/genome/validate.h"
 
@@ -22,54 +23,18 @@ std::vector<std::uint16_t> valid_targets(const proto::Subnetwork& net) {
 
 }  // namespace
 
-std::string VisionSet::to_string() const {
-  std::string s;
-  auto add = [&](bool on, const char* name) {
-    if (!on) return;
-    if (!s.empty()) s += ",";
-    s += name;
-  };
-  add(sva, "sva");
-  add(svd, "svd");
-  add(svaz, "svaz");
-  return s;
-}
-
-Result<VisionSet> parse_vision_list(std::string_view text) {
-  VisionSet set;
-  if (text.empty() || text == "none") return set;
-  std::size_t start = 0;
-  int item = 0;
-  while (start <= text.size()) {
-    const std::size_t comma = std::min(text.find(',', start), text.size());
-    const std::string_view name = text.substr(start, comma - start);
-    bool* slot = name == "sva" ? &set.sva : name == "svd" ? &set.svd : name == "svaz" ? &set.svaz : nullptr;
-    const std::string where = "vision[" + std::to_string(item) + "]";
-    if (slot == nullptr) {
-      return Status::invalid_argument(where + ": unknown vision neuron '" + std::string(name) +
-                                      "' (expected sva, svd or svaz)");
-    }
-    if (*slot) return Status::invalid_argument(where + ": '" + std::string(name) + "' given twice");
-    *slot = true;
-    start = comma + 1;
-    ++item;
-  }
-  return set;
-}
-
-Result<InfusionReport> infuse_vision(proto::Genome& genome, const VisionSet& vision,
+Result<InfusionReport> infuse_vision(proto::Genome& genome, const VisionList& vision,
                                      Rng& topology_rng, Rng& weight_rng,
                                      const proto::GenomeBudget& budget,
                                      const InfusionSettings& settings) {
+  MG_ASSERT(is_canonical(vision), "infuse_vision: the vision list is not canonical");
   InfusionReport report;
   if (vision.empty()) return report;
   proto::Genome g = genome;
   proto::Subnetwork& root = g.nodes[0].brain;
 
   std::vector<NeuronKind> kinds;
-  if (vision.sva) kinds.push_back(NeuronKind::kVisionAlpha);
-  if (vision.svd) kinds.push_back(NeuronKind::kVisionSignedDistance);
-  if (vision.svaz) kinds.push_back(NeuronKind::kVisionBeta);
+  for (VisionNeuron v : vision) kinds.push_back(vision_neuron_kind(v));
   for (NeuronKind k : kinds) {
     for (const proto::Neuron& n : root.neurons) {
       if (n.kind == k) {

@@ -23,36 +23,22 @@
 //   copies of one topology stream and different weight streams therefore
 //   share morphology and network topology and differ only in weights.
 //
+// `vision` is canonical (vision_list.h).
+//
 // Errors (the genome is left unchanged): a chosen kind already present in
 // the root (kInvalidArgument); the root's neurons over max_neurons_per_node
 // or the result over another budget (kOverBudget).
 #pragma once
 
-#include <string>
-#include <string_view>
 #include <vector>
 
+#include "coordinator/evolution/vision_list.h"
 #include "proto/genome/genome.h"
 #include "proto/genome/limits.h"
 #include "proto/rng.h"
 #include "proto/status.h"
 
 namespace mg::coordinator {
-
-struct VisionSet {
-  bool sva = false;
-  bool svd = false;
-  bool svaz = false;
-  bool empty() const { return !sva && !svd && !svaz; }
-  int count() const { return int{sva} + int{svd} + int{svaz}; }
-  // "sva,svd,svaz" order; "" when empty.
-  std::string to_string() const;
-  friend bool operator==(const VisionSet&, const VisionSet&) = default;
-};
-
-// Parses a comma-separated list of sva, svd, svaz ("" or "none": empty).
-// Unknown or repeated names are errors naming the item.
-Result<VisionSet> parse_vision_list(std::string_view text);
 
 struct InfusionSettings {
   double weight_range = 1.0;  // new link weights uniform in [-weight_range, weight_range]
@@ -66,7 +52,7 @@ struct InfusionReport {
 };
 
 // REQUIRES: `genome` passes validate_genome(genome, budget).
-Result<InfusionReport> infuse_vision(proto::Genome& genome, const VisionSet& vision,
+Result<InfusionReport> infuse_vision(proto::Genome& genome, const VisionList& vision,
                                      Rng& topology_rng, Rng& weight_rng,
                                      const proto::GenomeBudget& budget,
                                      const InfusionSettings& settings = {});

@@ -34,7 +34,9 @@ namespace mg::coordinator {
 struct BatchDone {
   std::uint64_t key = 0;
   Result<std::vector<proto::EvalResult>> results = Status::internal("not evaluated");
-  std::string worker;  // who evaluated it (metadata, never part of the digest)
+  // Who evaluated it: worker ids (proto/worker_name.h), in any order
+  // (metadata, never part of the digest; empty: none named).
+  std::vector<std::string> workers;
 };
 
 class EvalBackend {
@@ -53,6 +55,9 @@ class EvalBackend {
   virtual Result<std::vector<BatchDone>> collect(std::chrono::milliseconds max_wait) = 0;
   // Forgets a submitted step; it is never returned.
   virtual void discard(std::uint64_t key) = 0;
+  // How it evaluates: what the runner records in a new experiment and
+  // requires of an experiment it continues.
+  virtual EvaluationMode evaluation() const { return EvaluationMode::kPhysics; }
 };
 
 // plan.batch with its genome bytes moved out of the plan (left empty there)

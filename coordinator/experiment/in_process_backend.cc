@@ -26,7 +26,7 @@ Result<std::vector<BatchDone>> InProcessBackend::collect(std::chrono::millisecon
   queue_.pop_front();
   BatchDone done;
   done.key = key;
-  done.worker = worker_;
+  done.workers = {worker_};
   done.results = evaluator_.evaluate(batch);
   if (done.results.ok()) evaluations_ += done.results->size();
   out.push_back(std::move(done));

@@ -91,7 +91,7 @@ Runner::Runner(Store& store, EvalBackend& backend, RunnerOptions options)
 Runner::~Runner() = default;
 
 Result<std::int64_t> Runner::submit(const Topology& topology) {
-  auto id = store_.create_experiment(topology);
+  auto id = store_.create_experiment(topology, backend_.evaluation());
   MG_RETURN_IF_ERROR(id);
   MG_RETURN_IF_ERROR(attach(*id));
   return *id;
@@ -103,6 +103,13 @@ Status Runner::attach(std::int64_t id) {
   }
   auto row = store_.experiment(id);
   MG_RETURN_IF_ERROR(row);
+  if (row->evaluation != backend_.evaluation()) {
+    return Status::invalid_argument(
+        "experiment " + std::to_string(id) + " (" + row->name + ") is evaluated in " +
+        std::string(evaluation_mode_name(row->evaluation)) + " mode and this coordinator evaluates in " +
+        std::string(evaluation_mode_name(backend_.evaluation())) +
+        " mode; an experiment is only continued in its own mode (--bench-stand-in)");
+  }
   auto e = std::make_unique<Experiment>();
   e->row = std::move(row).value();
   auto topology = parse_topology(e->row.topology, e->row.topology_file);
@@ -313,7 +320,7 @@ Status Runner::handle(BatchDone& done) {
     problem = "the backend returned " + std::to_string(done.results->size()) + " results for " +
               std::to_string(n) + " evaluations";
   }
-  if (problem.empty()) return commit(e, g, std::move(done.results).value(), done.worker);
+  if (problem.empty()) return commit(e, g, std::move(done.results).value(), std::move(done.workers));
   g.plan.reset();
   g.assigned -= n;
   e.assigned -= n;
@@ -324,7 +331,8 @@ Status Runner::handle(BatchDone& done) {
   return Status::ok();  // planned and submitted again by the next fill_backend()
 }
 
-Status Runner::commit(Experiment& e, Active& g, std::vector<proto::EvalResult> results, const std::string& worker) {
+Status Runner::commit(Experiment& e, Active& g, std::vector<proto::EvalResult> results,
+                      std::vector<std::string> workers) {
   RoundPlan plan = std::move(*g.plan);
   g.plan.reset();
   auto outcome = g.ground->apply(plan, results);
@@ -345,7 +353,7 @@ Status Runner::commit(Experiment& e, Active& g, std::vector<proto::EvalResult> r
     forget(e);  // the ground in memory is a step ahead of the database
     return rec.status();
   }
-  rec->worker = worker;
+  rec->workers = std::move(workers);
   if (p.finished) {
     std::ostringstream msg;
     if (g.promotion_pool) {

@@ -107,12 +107,15 @@ class Runner {
   Runner(const Runner&) = delete;
   Runner& operator=(const Runner&) = delete;
 
-  // Stores a validated topology as a new experiment and attaches it.
+  // Stores a validated topology as a new experiment, recorded in the
+  // backend's evaluation mode, and attaches it.
   Result<std::int64_t> submit(const Topology& topology);
   // Loads a stored experiment (from its stored topology text) to run or
   // resume it; an ended experiment is loaded but has nothing to do.
   // Errors: unknown id (kNotFound), rows inconsistent with the topology
-  // (kCorruption naming the table and row).
+  // (kCorruption naming the table and row), an experiment recorded in
+  // another evaluation mode than the backend's (kInvalidArgument: a physics
+  // experiment never gets stand-in results, nor the reverse).
   Status attach(std::int64_t experiment);
   // Cancels an attached or stored experiment: its steps in flight are
   // discarded and its unfinished grounds marked cancelled. Errors: unknown
@@ -147,7 +150,8 @@ class Runner {
   Status resume_ground(Experiment& e, Active& g);
   Status fill_backend();
   Status handle(BatchDone& done);
-  Status commit(Experiment& e, Active& g, std::vector<proto::EvalResult> results, const std::string& worker);
+  Status commit(Experiment& e, Active& g, std::vector<proto::EvalResult> results,
+                std::vector<std::string> workers);
   // Events and state changes of the steps committed so far; a failed
   // commit forgets the experiments whose steps it dropped (attach() reloads
   // them from the database) and returns the error.

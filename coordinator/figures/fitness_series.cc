@@ -8,21 +8,9 @@
 namespace mg::coordinator {
 namespace {
 
-std::string_view vision_word(std::string_view name) {
-  if (name == "svd") return "signed distance";
-  if (name == "sva") return "alpha";
-  if (name == "svaz") return "beta";
-  return name;
-}
-
-// The study's order of the vision neurons (SPEC.md section 7: "signed
-// distance + alpha", "alpha + beta", ...); unknown names after them.
-int vision_rank(std::string_view name) {
-  if (name == "svd") return 0;
-  if (name == "sva") return 1;
-  if (name == "svaz") return 2;
-  return 3;
-}
+// The study's order of the vision neurons in panel titles ("signed
+// distance + alpha", "alpha + beta", ...).
+constexpr VisionNeuron kStudyOrder[] = {VisionNeuron::kSvd, VisionNeuron::kSva, VisionNeuron::kSvaz};
 
 }  // namespace
 
@@ -41,21 +29,13 @@ PlotGrouping resolve_grouping(const std::vector<GroundRow>& grounds, PlotGroupin
   return tier2 ? PlotGrouping::kVision : PlotGrouping::kGround;
 }
 
-std::string vision_title(std::string_view vision) {
+std::string vision_title(const VisionList& vision) {
   if (vision.empty()) return "no vision";
-  std::vector<std::string_view> names;
-  std::size_t start = 0;
-  while (start <= vision.size()) {
-    const std::size_t comma = std::min(vision.find(',', start), vision.size());
-    names.push_back(vision.substr(start, comma - start));
-    start = comma + 1;
-  }
-  std::stable_sort(names.begin(), names.end(),
-                   [](std::string_view a, std::string_view b) { return vision_rank(a) < vision_rank(b); });
   std::string out;
-  for (std::string_view n : names) {
+  for (VisionNeuron v : kStudyOrder) {
+    if (!has_vision_neuron(vision, v)) continue;
     if (!out.empty()) out += " + ";
-    out += vision_word(n);
+    out += vision_neuron_word(v);
   }
   return out;
 }
@@ -84,7 +64,7 @@ Result<std::vector<FitnessPanel>> group_grounds(const std::vector<GroundRow>& gr
   std::map<std::string, std::size_t> index;  // key -> panels[i]
   for (const GroundRow& g : grounds) {
     if (by == PlotGrouping::kVision && g.tier < 2) continue;
-    const std::string key = by == PlotGrouping::kVision ? g.task + "|" + g.vision : g.name;
+    const std::string key = by == PlotGrouping::kVision ? g.task + "|" + format_vision_list(g.vision) : g.name;
     auto [it, fresh] = index.emplace(key, panels.size());
     if (fresh) {
       FitnessPanel p;
@@ -188,21 +168,24 @@ int runs_with_points(const FitnessPanel& panel) {
 
 Result<FitnessFigure> load_fitness_figure(const Store& store, std::optional<std::int64_t> experiment,
                                           PlotGrouping by) {
-  FitnessFigure fig;
+  ExperimentRow row;
   if (experiment) {
-    auto row = store.experiment(*experiment);
-    MG_RETURN_IF_ERROR(row);
-    fig.experiment_id = row->id;
-    fig.experiment_name = row->name;
+    auto one = store.experiment(*experiment);
+    MG_RETURN_IF_ERROR(one);
+    row = std::move(one).value();
   } else {
     auto rows = store.experiments();
     MG_RETURN_IF_ERROR(rows);
     if (rows->empty()) return Status::not_found(store.path() + ": the database holds no experiments");
     const auto latest = std::max_element(rows->begin(), rows->end(),
                                           [](const ExperimentRow& a, const ExperimentRow& b) { return a.id < b.id; });
-    fig.experiment_id = latest->id;
-    fig.experiment_name = latest->name;
+    row = std::move(*latest);
   }
+  FitnessFigure fig;
+  fig.experiment_id = row.id;
+  fig.experiment_name = row.name;
+  fig.evaluation = row.evaluation;
+  if (row.evaluation == EvaluationMode::kStandIn) fig.note = std::string(kStandInNote);
   auto grounds = store.grounds(fig.experiment_id);
   MG_RETURN_IF_ERROR(grounds);
   fig.grouping = resolve_grouping(*grounds, by);

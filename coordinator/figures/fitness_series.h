@@ -58,6 +58,10 @@ struct FitnessFigure {
   std::int64_t experiment_id = 0;
   std::string experiment_name;
   PlotGrouping grouping = PlotGrouping::kVision;  // never kAuto once resolved
+  EvaluationMode evaluation = EvaluationMode::kPhysics;  // the experiment's (experiments.evaluation)
+  // A warning the figure shows in its header, "" for none: kStandInNote
+  // for a stand-in experiment.
+  std::string note;
   std::vector<FitnessPanel> panels;
 };
 
@@ -69,10 +73,9 @@ PlotGrouping resolve_grouping(const std::vector<GroundRow>& grounds, PlotGroupin
 // REQUIRES: by != kAuto.
 Result<std::vector<FitnessPanel>> group_grounds(const std::vector<GroundRow>& grounds, PlotGrouping by);
 
-// "signed distance + alpha" for "svd,sva" or "sva,svd": the words in the
-// study's order (signed distance, alpha, beta); "no vision" for "".
-// Unknown names are kept as they are, after the known ones.
-std::string vision_title(std::string_view vision);
+// "signed distance + alpha" for {sva, svd}: the words in the study's order
+// (signed distance, alpha, beta); "no vision" for an empty list.
+std::string vision_title(const VisionList& vision);
 
 // The task's fitness unit: walk and jump "m", light "m/s", else "".
 std::string_view fitness_unit(std::string_view task);
@@ -107,7 +110,8 @@ std::optional<ValueRange> value_range(const std::vector<FitnessPanel>& panels, s
 // Runs that have at least one stored point (what a panel's title counts).
 int runs_with_points(const FitnessPanel& panel);
 
-// Loads the figure of one experiment from a store (read-only use).
+// Loads the figure of one experiment from a store (read-only use), with
+// its evaluation mode and note.
 // experiment: the id, or empty for the experiment with the largest id.
 // Errors: kNotFound for an unknown id or a file without experiments;
 // kInvalidArgument when nothing can be plotted (see group_grounds); store

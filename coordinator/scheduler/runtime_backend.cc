@@ -27,7 +27,7 @@ std::size_t RuntimeBackend::free_slots() const {
 
 Status RuntimeBackend::submit(std::uint64_t key, RoundPlan& plan) {
   if (plan.batch.items.empty()) {
-    done_.push_back({key, std::vector<proto::EvalResult>{}, ""});
+    done_.push_back({key, std::vector<proto::EvalResult>{}, {}});
     return Status::ok();
   }
   RoundWork work;
@@ -38,9 +38,7 @@ Status RuntimeBackend::submit(std::uint64_t key, RoundPlan& plan) {
   Scheduler& scheduler = runtime_.scheduler();
   const JobId job = scheduler.add_job("step " + std::to_string(key));
   const Status s = scheduler.submit(job, std::move(work), [this, key, job](RoundOutcome outcome) {
-    std::string workers;
-    for (const std::string& w : outcome.workers) workers += (workers.empty() ? "" : ",") + w;
-    done_.push_back({key, std::move(outcome.results), std::move(workers)});
+    done_.push_back({key, std::move(outcome.results), std::move(outcome.workers)});
     jobs_.erase(key);
     runtime_.scheduler().cancel_job(job);  // the job is spent: one round each
   });
@@ -62,6 +60,10 @@ Result<std::vector<BatchDone>> RuntimeBackend::collect(std::chrono::milliseconds
   std::vector<BatchDone> out = std::move(done_);
   done_.clear();
   return out;
+}
+
+EvaluationMode RuntimeBackend::evaluation() const {
+  return runtime_.scheduler().stand_in() ? EvaluationMode::kStandIn : EvaluationMode::kPhysics;
 }
 
 void RuntimeBackend::discard(std::uint64_t key) {

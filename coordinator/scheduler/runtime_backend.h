@@ -42,6 +42,8 @@ class RuntimeBackend : public EvalBackend {
   // Errors: the transport failed.
   Result<std::vector<BatchDone>> collect(std::chrono::milliseconds max_wait) override;
   void discard(std::uint64_t key) override;
+  // kStandIn when the scheduler runs the benchmark stand-in mode.
+  EvaluationMode evaluation() const override;
 
   std::size_t in_flight() const { return jobs_.size(); }
 

@@ -157,6 +157,7 @@ class Scheduler {
 
   std::optional<SteadyTime> next_deadline() const;
   const SchedulerCounters& counters() const { return counters_; }
+  bool stand_in() const { return settings_.stand_in; }  // the benchmark mode of the settings
   std::vector<WorkerView> workers() const;
   std::size_t usable_workers() const;
   std::size_t open_rounds() const { return rounds_.size(); }

@@ -13,6 +13,14 @@ nlohmann::json or_null(const std::optional<T>& v) {
   return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
 
+// A vision list as an array of names in canonical order; null when unknown.
+nlohmann::json vision_json(const std::optional<VisionList>& vision) {
+  if (!vision) return nullptr;
+  nlohmann::json names = nlohmann::json::array();
+  for (VisionNeuron v : *vision) names.push_back(std::string(vision_neuron_name(v)));
+  return names;
+}
+
 // Label and pool name lookups of one experiment.
 struct Names {
   std::map<std::int64_t, std::string> ground_label;  // grounds row id -> label
@@ -35,6 +43,7 @@ Result<ExperimentStatus> experiment_status(const Store& store, const ExperimentR
   e.name = row.name;
   e.status = std::string(status_name(row.status));
   e.seed = row.seed;
+  e.evaluation = row.evaluation;
 
   auto grounds = store.grounds(row.id);
   MG_RETURN_IF_ERROR(grounds);
@@ -176,6 +185,25 @@ Result<StatusReport> status_from_store(const Store& store, std::optional<std::in
   return report;
 }
 
+Result<std::vector<std::string>> digest_notes(const Store& store, std::optional<std::int64_t> experiment) {
+  std::vector<ExperimentRow> rows;
+  if (experiment) {
+    auto row = store.experiment(*experiment);
+    MG_RETURN_IF_ERROR(row);
+    rows.push_back(std::move(row).value());
+  } else {
+    auto all = store.experiments();
+    MG_RETURN_IF_ERROR(all);
+    rows = std::move(all).value();
+  }
+  std::vector<std::string> notes;
+  for (const ExperimentRow& r : rows) {
+    if (r.evaluation != EvaluationMode::kStandIn) continue;
+    notes.push_back("experiment " + std::to_string(r.id) + " \"" + r.name + "\": " + std::string(kStandInNote));
+  }
+  return notes;
+}
+
 bool all_ended(const StatusReport& report) {
   if (report.experiments.empty()) return false;
   for (const ExperimentStatus& e : report.experiments) {
@@ -202,7 +230,7 @@ nlohmann::json status_json(const StatusReport& report) {
                          {"replica", g.replica},
                          {"tier", or_null(g.tier)},
                          {"task", or_null(g.task)},
-                         {"vision", or_null(g.vision)},
+                         {"vision", vision_json(g.vision)},
                          {"state", g.state},
                          {"message", g.message},
                          {"tournaments_done", g.tournaments_done},
@@ -235,6 +263,7 @@ nlohmann::json status_json(const StatusReport& report) {
                            {"name", e.name},
                            {"status", e.status},
                            {"seed", or_null(e.seed)},
+                           {"evaluation", e.evaluation ? json(std::string(evaluation_mode_name(*e.evaluation))) : json(nullptr)},
                            {"grounds", grounds},
                            {"pools", pools},
                            {"promotions", promotions}});

@@ -45,7 +45,7 @@ struct GroundStatusRow {
   int replica = 0;
   std::optional<int> tier;
   std::optional<std::string> task;
-  std::optional<std::string> vision;  // "svd,svaz"; "" none; nullopt unknown
+  std::optional<VisionList> vision;   // canonical; empty: none; nullopt unknown
   std::string state;                  // "waiting", "running", "finished", "failed", "cancelled"
   std::string message;                // why it failed, or the coordinator's latest note ("" none)
   std::int64_t tournaments_done = 0;
@@ -84,6 +84,9 @@ struct ExperimentStatus {
   std::string name;
   std::string status;  // "running", "finished", "failed", "cancelled"
   std::optional<std::uint64_t> seed;
+  // How its creatures were evaluated (experiments.evaluation); unknown
+  // from the cluster.
+  std::optional<EvaluationMode> evaluation;
   std::vector<GroundStatusRow> grounds;  // by (ground_index, replica); cluster: by label
   std::vector<PoolStatus> pools;         // by pool_index; cluster: by name
   std::vector<PromotionStatus> promotions;
@@ -112,6 +115,13 @@ struct StatusReport {
 Result<StatusReport> status_from_store(const Store& store, std::optional<std::int64_t> experiment = std::nullopt);
 
 nlohmann::json status_json(const StatusReport& report);
+
+// What `morphogrid digest` says on standard error about the experiments it
+// hashes (`experiment`, or every one in the file): one line per experiment
+// evaluated in stand-in mode, 'experiment 2 "smoke": ' followed by
+// kStandInNote; none when all were evaluated with physics. Errors: an
+// unknown experiment id (kNotFound); a store read that fails.
+Result<std::vector<std::string>> digest_notes(const Store& store, std::optional<std::int64_t> experiment);
 
 // True when every experiment of the report has ended (finished, failed or
 // cancelled); false for a report without experiments.

@@ -30,6 +30,12 @@ std::string known(const std::optional<T>& v) {
   }
 }
 
+// "svd,svaz", "-" for none, "?" when unknown.
+std::string vision_text(const std::optional<VisionList>& vision) {
+  if (!vision) return "?";
+  return vision->empty() ? "-" : format_vision_list(*vision);
+}
+
 // A plain text table: columns padded to their widest cell.
 class Table {
  public:
@@ -93,7 +99,9 @@ std::string status_text(const StatusReport& report) {
   for (const ExperimentStatus& e : report.experiments) {
     out << "\nexperiment " << e.id << " \"" << e.name << "\": " << e.status;
     if (e.seed) out << ", seed " << *e.seed;
+    if (e.evaluation) out << ", evaluation " << evaluation_mode_name(*e.evaluation);
     out << "\n";
+    if (e.evaluation == EvaluationMode::kStandIn) out << "  " << kStandInNote << "\n";
 
     // Tiers: grounds per tier and their progress.
     std::map<std::string, std::tuple<int, int, std::int64_t, std::int64_t>> tiers;  // grounds, finished, done, total
@@ -113,7 +121,7 @@ std::string status_text(const StatusReport& report) {
 
     Table grounds({"ground", "tier", "task", "vision", "state", "tournaments", "best", "mean", "seed", "promotes to"});
     for (const GroundStatusRow& g : e.grounds) {
-      grounds.add({g.label, known(g.tier), known(g.task), known(g.vision), g.state, tournaments(g), fitness(g.best),
+      grounds.add({g.label, known(g.tier), known(g.task), vision_text(g.vision), g.state, tournaments(g), fitness(g.best),
                    fitness(g.mean), seed_text(g), g.promotion_pool.value_or("-")});
     }
     out << "  grounds\n" << grounds.str("    ");

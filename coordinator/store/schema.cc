@@ -8,13 +8,13 @@ namespace mg::coordinator {
 std::string_view schema_sql() {
   return R"sql(
 PRAGMA application_id = 1296519748;
-PRAGMA user_version = 2;
+PRAGMA user_version = 3;
 
 CREATE TABLE meta (
   key   TEXT PRIMARY KEY,
   value TEXT NOT NULL
 );
-INSERT INTO meta (key, value) VALUES ('schema_version', '2'), ('application', 'morphogrid');
+INSERT INTO meta (key, value) VALUES ('schema_version', '3'), ('application', 'morphogrid');
 
 CREATE TABLE experiments (
   id            INTEGER PRIMARY KEY,
@@ -26,6 +26,7 @@ CREATE TABLE experiments (
   topology_hash TEXT NOT NULL,
   status        TEXT NOT NULL CHECK (status IN ('running', 'finished', 'failed', 'cancelled')),
   error         TEXT,
+  evaluation    TEXT NOT NULL CHECK (evaluation IN ('physics', 'stand_in')),
   created_at    TEXT NOT NULL,
   finished_at   TEXT
 );

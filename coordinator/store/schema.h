@@ -8,7 +8,7 @@
 
 namespace mg::coordinator {
 
-inline constexpr int kSchemaVersion = 2;
+inline constexpr int kSchemaVersion = 3;
 // PRAGMA application_id of every morphogrid database: "MGRD".
 inline constexpr std::int32_t kApplicationId = 0x4D475244;
 

@@ -7,12 +7,14 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
 #include "coordinator/store/schema.h"
 #include "coordinator/store/sqlite_db.h"
 #include "proto/genome/binary_codec.h"
+#include "proto/worker_name.h"
 
 namespace mg::coordinator {
 namespace {
@@ -28,6 +30,14 @@ std::optional<E> parse_enum(std::string_view text, const std::string_view (&name
 constexpr std::string_view kExperimentStage[] = {"running", "finished", "failed", "cancelled"};
 constexpr std::string_view kGroundStage[] = {"waiting", "running", "finished", "failed", "cancelled"};
 
+// The workers of a step as encode_worker_list stores them: sorted, distinct.
+std::vector<std::string> sorted_workers(std::span<const std::string> workers) {
+  std::vector<std::string> out(workers.begin(), workers.end());
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 Status corrupt(std::string_view table, std::int64_t row, std::string_view message) {
   return Status::corruption(std::string(table) + " row " + std::to_string(row) + ": " + std::string(message));
 }
@@ -36,6 +46,37 @@ Status corrupt(std::string_view table, std::int64_t row, std::string_view messag
 
 std::string_view status_name(ExperimentStage s) { return kExperimentStage[static_cast<int>(s)]; }
 std::string_view status_name(GroundStage s) { return kGroundStage[static_cast<int>(s)]; }
+
+Result<std::string> encode_worker_list(std::span<const std::string> workers) {
+  if (workers.empty()) return Status::invalid_argument("rounds.worker: no workers");
+  std::string text;
+  const std::vector<std::string> sorted = sorted_workers(workers);
+  for (std::size_t i = 0; i < sorted.size(); ++i) {
+    MG_RETURN_IF_ERROR(proto::check_worker_id("rounds.worker[" + std::to_string(i) + "]", sorted[i]));
+    if (i > 0) text += ',';
+    text += sorted[i];
+  }
+  return text;
+}
+
+Result<std::vector<std::string>> decode_worker_list(std::string_view text) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  for (std::size_t i = 0; start <= text.size(); ++i) {
+    const std::size_t comma = std::min(text.find(',', start), text.size());
+    std::string item(text.substr(start, comma - start));
+    const std::string where = "rounds.worker[" + std::to_string(i) + "]";
+    const Status s = proto::check_worker_id(where, item);
+    if (!s.is_ok()) return Status::corruption(s.message());
+    if (!out.empty() && !(out.back() < item)) {
+      return Status::corruption(where + ": '" + item + "' is not after '" + out.back() +
+                                "' (the list is sorted, without repeats)");
+    }
+    out.push_back(std::move(item));
+    start = comma + 1;
+  }
+  return out;
+}
 
 std::string topology_text_hash(std::string_view text) {
   Digest d;
@@ -158,7 +199,7 @@ Status Store::transaction(std::string_view what, const std::function<Status()>& 
 Result<std::vector<ExperimentRow>> Store::experiments() const {
   const auto guard = lock();
   auto st = db_->prepare(
-      "SELECT id, name, seed, topology_file, topology, topology_hash, status, coalesce(error, '') "
+      "SELECT id, name, seed, topology_file, topology, topology_hash, status, coalesce(error, ''), evaluation "
       "FROM experiments ORDER BY id");
   MG_RETURN_IF_ERROR(st);
   sqlite::Stmt& s = **st;
@@ -178,6 +219,9 @@ Result<std::vector<ExperimentRow>> Store::experiments() const {
     if (!status) return corrupt("experiments", e.id, "status: unknown value \"" + s.col_text(6) + "\"");
     e.status = *status;
     e.error = s.col_text(7);
+    const auto evaluation = parse_evaluation_mode(s.col_text(8));
+    if (!evaluation) return corrupt("experiments", e.id, "evaluation: unknown value \"" + s.col_text(8) + "\"");
+    e.evaluation = *evaluation;
     out.push_back(std::move(e));
   }
   s.reset();
@@ -227,7 +271,9 @@ Result<std::vector<GroundRow>> Store::grounds(std::int64_t experiment) const {
     g.evaluations = s.col_int(12);
     g.name = s.col_text(13);
     g.task = s.col_text(14);
-    g.vision = s.col_text(15);
+    auto vision = parse_vision_list(s.col_text(15));
+    if (!vision.ok()) return corrupt("grounds", g.id, vision.status().message());
+    g.vision = std::move(vision).value();
     g.tournaments_total = s.col_int(16);
     if (!s.is_null(17)) g.source_pool_id = s.col_int(17);
     if (!s.is_null(18)) g.promotion_pool_id = s.col_int(18);

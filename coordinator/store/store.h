@@ -29,8 +29,10 @@
 #include <string_view>
 #include <vector>
 
+#include "coordinator/evolution/evaluator.h"
 #include "coordinator/evolution/ga_state.h"
 #include "coordinator/evolution/ground.h"
+#include "coordinator/evolution/vision_list.h"
 #include "coordinator/topology/topology.h"
 #include "proto/digest.h"
 #include "proto/eval_result.h"
@@ -50,6 +52,18 @@ std::string_view status_name(GroundStage s);      // "waiting", "running", ...
 // experiments.topology_hash of a topology text: Digest128 hex of the text.
 std::string topology_text_hash(std::string_view text);
 
+// rounds.worker, the workers that evaluated a step, is a list in one
+// column: their ids, distinct, in byte order, joined by ','. A worker id
+// never holds ',' (proto/worker_name.h), so the text is unambiguous.
+// encode: the workers in any order, repeats allowed. Errors: no workers,
+// or an id that proto::check_worker_id refuses (kInvalidArgument
+// "rounds.worker[i]: ...").
+Result<std::string> encode_worker_list(std::span<const std::string> workers);
+// decode: the inverse. Errors: a text that encode_worker_list cannot have
+// made (an empty item, an id that check_worker_id refuses, items out of
+// order or repeated): kCorruption naming the item.
+Result<std::vector<std::string>> decode_worker_list(std::string_view text);
+
 struct ExperimentRow {
   std::int64_t id = 0;
   std::string name;
@@ -59,6 +73,7 @@ struct ExperimentRow {
   std::string topology_hash;  // Digest128 hex of the text
   ExperimentStage status = ExperimentStage::kRunning;
   std::string error;
+  EvaluationMode evaluation = EvaluationMode::kPhysics;  // how its creatures were evaluated
 };
 
 // The stored experiment that a topology resumes: the same name and the same
@@ -83,7 +98,7 @@ struct GroundRow {
   std::int64_t evaluations = 0;
   std::string name;                      // ground name (label without "#replica")
   std::string task;                      // "walk", "jump", "light"
-  std::string vision;                    // e.g. "svd,svaz"; empty: none
+  VisionList vision;                     // canonical; grounds.vision holds format_vision_list()
   std::int64_t tournaments_total = 0;    // the ground's target
   std::optional<std::int64_t> source_pool_id;     // pools.id it draws its seed from
   std::optional<std::int64_t> promotion_pool_id;  // pools.id it promotes into
@@ -221,7 +236,7 @@ struct StepRecord {
   StepOutcome outcome;
   StateRow state;                          // after apply
   std::vector<NewIndividual> births;       // outcome.births, in order
-  std::string worker;                      // who evaluated (metadata: rounds, workers)
+  std::vector<std::string> workers;        // who evaluated: worker ids (metadata: rounds, workers); empty: none named
   bool finished = false;                   // the ground finished with this step
   std::vector<NewPromotion> promotions;    // when finished
 };
@@ -291,8 +306,10 @@ class Store {
   Result<Digest128> digest() const;
 
   // ---- writes (read-write only), one transaction each
-  // The experiment, its pools and its ground instances (all "waiting").
-  Result<std::int64_t> create_experiment(const Topology& topology);
+  // The experiment, its pools and its ground instances (all "waiting"),
+  // recorded as evaluated in `evaluation` mode.
+  Result<std::int64_t> create_experiment(const Topology& topology,
+                                         EvaluationMode evaluation = EvaluationMode::kPhysics);
   Status start_ground(const GroundStart& start);
   // Several grounds' starts in one transaction: all of them or none.
   Status start_grounds(std::span<const GroundStart> starts);

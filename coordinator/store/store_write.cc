@@ -75,15 +75,16 @@ void bind_stat(sqlite::Stmt& s, int i, const PopulationStats& stats, double v) {
 
 }  // namespace
 
-Result<std::int64_t> Store::create_experiment(const Topology& topology) {
+Result<std::int64_t> Store::create_experiment(const Topology& topology, EvaluationMode evaluation) {
   std::int64_t experiment_id = 0;
   const Status s = transaction("create_experiment", [&]() -> Status {
     auto ins = db_->prepare(with_now(
         "INSERT INTO experiments (name, seed, description, topology_file, topology, topology_hash, status, "
-        "created_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, 'running', ", ")"));
+        "evaluation, created_at) VALUES (?1, ?2, ?3, ?4, ?5, ?6, 'running', ?7, ", ")"));
     MG_RETURN_IF_ERROR(ins);
     (*ins)->bind(1, topology.name).bind(2, topology.seed).bind(3, topology.description);
     (*ins)->bind(4, topology.file).bind(5, topology.text).bind(6, topology_text_hash(topology.text));
+    (*ins)->bind(7, evaluation_mode_name(evaluation));
     MG_RETURN_IF_ERROR((*ins)->run());
     experiment_id = db_->last_insert_rowid();
 
@@ -116,7 +117,7 @@ Result<std::int64_t> Store::create_experiment(const Topology& topology) {
       st.bind(1, experiment_id).bind(2, inst.ground).bind(3, inst.replica).bind(4, g.name).bind(5, inst.label);
       st.bind(6, g.tier).bind(7, proto::task_name(g.spec.task.kind)).bind(8, inst.seed);
       st.bind(9, g.spec.population).bind(10, g.spec.tournaments).bind(11, g.spec.tournament_size);
-      st.bind(12, effective_round_size(g.spec)).bind(13, g.spec.task.eval_seconds).bind(14, g.spec.vision.to_string());
+      st.bind(12, effective_round_size(g.spec)).bind(13, g.spec.task.eval_seconds).bind(14, format_vision_list(g.spec.vision));
       const auto source = pool_id(g.source_pool);
       const auto promote = pool_id(g.promotion.pool);
       if (source) st.bind(15, *source); else st.bind_null(15);
@@ -256,6 +257,17 @@ Status Store::commit_steps(std::span<const StepRecord> records) {
 
 Status Store::write_step(const StepRecord& r, bool with_state) {
   MG_ASSERT(r.results.size() == r.plan.slots.size(), "commit_step: one result per plan item");
+  // rounds.worker, and the names of the workers rows it counts in.
+  std::optional<std::string> worker_text;
+  std::vector<std::string> workers;
+  if (!r.workers.empty()) {
+    auto text = encode_worker_list(r.workers);
+    if (!text.ok()) {
+      return text.status().with_context("ground " + std::to_string(r.ground_id) + " step " + std::to_string(r.step));
+    }
+    worker_text = std::move(text).value();
+    workers = std::move(decode_worker_list(*worker_text)).value();
+  }
   const RoundPlan& plan = r.plan;
   const StepOutcome& out = r.outcome;
   auto ground = db_->prepare(with_now(
@@ -281,7 +293,7 @@ Status Store::write_step(const StepRecord& r, bool with_state) {
   rs.bind(5, static_cast<std::int64_t>(r.results.size()));
   bind_stat(rs, 6, out.stats, out.stats.best);
   bind_stat(rs, 7, out.stats, out.stats.mean);
-  if (r.worker.empty()) rs.bind_null(8); else rs.bind(8, r.worker);
+  if (worker_text) rs.bind(8, *worker_text); else rs.bind_null(8);
   MG_RETURN_IF_ERROR(rs.run());
 
   // Each item's tournament (index and record), in item order.
@@ -384,28 +396,21 @@ Status Store::write_step(const StepRecord& r, bool with_state) {
       MG_RETURN_IF_ERROR((*promo)->run());
     }
   }
-  if (!r.worker.empty()) {
+  if (!workers.empty()) {
     auto w = db_->prepare(with_now(
         "INSERT INTO workers (name, first_seen, last_seen, batches, evaluations) VALUES (?1, " +
             std::string(kNow) + ", ",
         ", 1, ?2) ON CONFLICT (name) DO UPDATE SET last_seen = excluded.last_seen, "
         "batches = batches + 1, evaluations = evaluations + excluded.evaluations"));
     MG_RETURN_IF_ERROR(w);
-    // A step whose batches went to several workers names them all,
-    // comma-separated: each is counted, the evaluations shared equally
-    // (the remainder to the first named).
-    std::vector<std::string_view> names;
-    for (std::string_view rest = r.worker; !rest.empty();) {
-      const std::size_t comma = rest.find(',');
-      const std::string_view name = rest.substr(0, comma);
-      if (!name.empty() && std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
-      rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
-    }
+    // A step whose batches went to several workers names them all: each
+    // is counted, the evaluations shared equally (the remainder to the
+    // first in the list's order).
     const std::int64_t total = static_cast<std::int64_t>(r.results.size());
-    const std::int64_t n = static_cast<std::int64_t>(names.size());
-    for (std::size_t i = 0; i < names.size(); ++i) {
+    const std::int64_t n = static_cast<std::int64_t>(workers.size());
+    for (std::size_t i = 0; i < workers.size(); ++i) {
       const std::int64_t share = total / n + (i == 0 ? total % n : 0);
-      (*w)->bind(1, names[i]).bind(2, share);
+      (*w)->bind(1, workers[i]).bind(2, share);
       MG_RETURN_IF_ERROR((*w)->run());
     }
   }

@@ -4,6 +4,7 @@
 #include <limits>
 #include <sstream>
 
+#include "coordinator/evolution/vision_list.h"
 #include "coordinator/topology/toml_reader.h"
 #include "coordinator/topology/topology.h"
 #include "coordinator/topology/topology_internal.h"
@@ -34,7 +35,7 @@ Status read_pool(const TableReader& t, PoolDef& out) {
   return Status::ok();
 }
 
-Status read_vision(const TableReader& t, VisionSet& out) {
+Status read_vision(const TableReader& t, VisionList& out) {
   const toml::node* n = t.find("vision");
   if (n == nullptr) return Status::ok();
   const toml::array* a = n->as_array();
@@ -42,7 +43,7 @@ Status read_vision(const TableReader& t, VisionSet& out) {
     return t.error("vision", "must be an array of \"sva\", \"svd\", \"svaz\", got " +
                                  std::string(toml_reader::type_name(n->type())));
   }
-  VisionSet set;
+  VisionList list;
   for (std::size_t i = 0; i < a->size(); ++i) {
     const toml::node& item = *a->get(i);
     const std::string path = t.path_of("vision") + "[" + std::to_string(i) + "]";
@@ -50,15 +51,16 @@ Status read_vision(const TableReader& t, VisionSet& out) {
     const auto* s = item.as_string();
     if (s == nullptr) return toml_reader::error_at(t.file(), pos, path, "must be a string");
     const std::string& name = s->get();
-    bool* slot = name == "sva" ? &set.sva : name == "svd" ? &set.svd : name == "svaz" ? &set.svaz : nullptr;
-    if (slot == nullptr) {
+    const std::optional<VisionNeuron> v = vision_neuron_from_name(name);
+    if (!v) {
       return toml_reader::error_at(t.file(), pos, path,
                                    "unknown vision neuron \"" + name + "\" (sva, svd or svaz)");
     }
-    if (*slot) return toml_reader::error_at(t.file(), pos, path, "\"" + name + "\" given twice");
-    *slot = true;
+    if (!add_vision_neuron(list, *v).is_ok()) {
+      return toml_reader::error_at(t.file(), pos, path, "\"" + name + "\" given twice");
+    }
   }
-  out = set;
+  out = std::move(list);
   return Status::ok();
 }
 

@@ -19,6 +19,7 @@
 #include "proto/eval_result.h"
 #include "proto/genome/limits.h"
 #include "proto/task.h"
+#include "proto/worker_name.h"
 
 namespace mg::proto {
 

@@ -4,6 +4,8 @@
 #include <cstring>
 #include <string>
 
+#include "proto/worker_name.h"
+
 namespace mg::proto::wire {
 namespace {
 
@@ -263,8 +265,9 @@ Result<WorkerStatus> from_wire(const mg_idl_WorkerStatus& w) {
   if (!seq_ok(w.in_hand)) return corrupt("in_hand", "null buffer");
   WorkerStatus s;
   s.worker_id = str(w.worker_id);
-  if (s.worker_id.empty()) return corrupt("worker_id", "empty");
+  MG_RETURN_IF_ERROR(check_worker_id("worker_id", s.worker_id));
   s.name = str(w.name);
+  MG_RETURN_IF_ERROR(check_worker_name("name", s.name));
   s.host = str(w.host);
   s.pid = w.pid;
   s.version = str(w.version);
@@ -345,6 +348,7 @@ Result<BatchResult> from_wire(const mg_idl_BatchResult& w) {
   }
   BatchResult r;
   r.worker_id = str(w.worker_id);
+  MG_RETURN_IF_ERROR(check_worker_id("worker_id", r.worker_id));
   r.protocol = w.protocol;
   r.session = w.session;
   r.batch_id = w.batch_id;

@@ -85,7 +85,7 @@ TEST(EvolveCommand, TierTwoPopulationKeepsOneTopology) {
   spec.tournaments = 24;
   spec.task.kind = proto::TaskKind::kLight;
   spec.task.eval_seconds = 1.0;
-  spec.vision = coordinator::VisionSet{.sva = true, .svd = true, .svaz = true};
+  spec.vision = {coordinator::VisionNeuron::kSva, coordinator::VisionNeuron::kSvd, coordinator::VisionNeuron::kSvaz};
   FILE* f = std::fopen(walker_path().c_str(), "rb");
   ASSERT_NE(f, nullptr);
   std::string json;

@@ -4,7 +4,9 @@
 // `morphogrid run` (in process) on the same two-ground topology, whatever
 // the number of workers, a worker killed or stopped in the middle of a
 // batch, or workers that come before the coordinator or in the middle of
-// the run.
+// the run. A run in the benchmark stand-in mode is recorded as such and
+// every view of its database says so; worker names with separators are
+// refused on the command line and on the wire.
 //
 // Synchronisation is by polling the processes' log lines (worker
 // --log-batches, the coordinator's log), never by sleeping; every child is
@@ -12,6 +14,7 @@
 #include <signal.h>
 
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <string>
 #include <vector>
@@ -25,6 +28,7 @@
 #include "proto/rng.h"
 #include "tests/integration/runtime/child_process.h"
 #include "worker/eval/evaluate.h"
+#include "worker/transport/dds_worker_transport.h"
 
 namespace mg::testing {
 namespace {
@@ -357,6 +361,142 @@ TEST(Runtime, AMalformedBatchGetsAnErrorResultAndTheWorkerGoesOn) {
     const auto* lost = std::get_if<coordinator::WorkerLost>(&e);
     return lost != nullptr && lost->worker_id == id;
   }, 30.0));
+}
+
+// Runs `args` to its end; its exit status (nullopt: still running after 120 s).
+std::optional<int> run_cli(const std::vector<std::string>& args, const std::string& dir, const std::string& name,
+                           std::string* out = nullptr, std::string* err = nullptr) {
+  Child c(args, dir, name);
+  const auto status = c.wait(120.0);
+  if (out != nullptr) *out = c.out();
+  if (err != nullptr) *err = c.err();
+  return status;
+}
+
+// What `status`, `status --json`, `digest` and `plot` say about the
+// evaluation mode of a database's one experiment.
+struct ModeReport {
+  std::string text;
+  nlohmann::json json;
+  std::string digest_out;
+  std::string digest_err;
+  std::string svg;
+};
+
+ModeReport mode_report(const std::string& dir, const std::string& db) {
+  ModeReport r;
+  std::string err;
+  EXPECT_EQ(run_cli({"status", "--db", db}, dir, "status", &r.text, &err), std::optional<int>(0)) << err;
+  std::string json;
+  EXPECT_EQ(run_cli({"status", "--db", db, "--json"}, dir, "status-json", &json, &err), std::optional<int>(0)) << err;
+  r.json = nlohmann::json::parse(json, nullptr, false);
+  EXPECT_EQ(run_cli({"digest", "--db", db}, dir, "digest", &r.digest_out, &r.digest_err), std::optional<int>(0));
+  EXPECT_EQ(run_cli({"plot", "--db", db, "--out", dir + "/fig.svg"}, dir, "plot", nullptr, &err),
+            std::optional<int>(0))
+      << err;
+  std::ifstream in(dir + "/fig.svg");
+  r.svg.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  return r;
+}
+
+constexpr const char* kStandInNote =
+    "BENCHMARK STAND-IN run: fitness is a hash of genome and seed, not physics; the results mean nothing";
+
+TEST(Runtime, AStandInRunIsRecordedAndEveryViewSaysSoAndAPhysicsRunsDoesNot) {
+  const int domain = 157;
+  const Spec spec;
+  const TestDir tmp("stand-in");
+  const std::string& dir = tmp.path();
+  {
+    std::vector<std::string> w_args = worker_args(domain, "bench");
+    w_args.push_back("--bench-stand-in");
+    Child w(w_args, dir, "w");
+    std::vector<std::string> c_args = coordinator_args(domain, dir, spec, 1);
+    c_args.push_back("--bench-stand-in");
+    Child coordinator(c_args, dir, "coordinator");
+    const nlohmann::json j = finish(coordinator);
+    EXPECT_EQ(j["counters"].value("rounds_failed", 1), 0);
+    stop_worker(w);
+  }
+  const ModeReport stand_in = mode_report(dir, dir + "/run.db");
+  EXPECT_NE(stand_in.text.find("\"runtime-test\": finished, seed 5, evaluation stand_in\n  " +
+                               std::string(kStandInNote) + "\n"),
+            std::string::npos)
+      << stand_in.text;
+  ASSERT_FALSE(stand_in.json.is_discarded());
+  EXPECT_EQ(stand_in.json["experiments"][0]["evaluation"], "stand_in");
+  EXPECT_EQ(stand_in.digest_out.size(), 33u) << stand_in.digest_out;  // the hash alone
+  EXPECT_EQ(stand_in.digest_err, "digest: note: experiment 1 \"runtime-test\": " + std::string(kStandInNote) + "\n");
+  EXPECT_NE(stand_in.svg.find("<desc id=\"figure-note\">" + std::string(kStandInNote) + "</desc>"),
+            std::string::npos);
+
+  // A coordinator in the other mode refuses to continue it.
+  std::string err;
+  EXPECT_EQ(run_cli({"coordinator", "--db", dir + "/run.db", write_topology(dir, spec), "--domain",
+                     std::to_string(domain), "--timeout", "60", "--quiet"},
+                    dir, "physics-coordinator", nullptr, &err),
+            std::optional<int>(2));
+  EXPECT_NE(err.find("is evaluated in stand_in mode and this coordinator evaluates in physics mode"),
+            std::string::npos)
+      << err;
+
+  // The same topology evaluated with physics (in process) says nothing of the kind.
+  const TestDir ptmp("physics");
+  const std::string& pdir = ptmp.path();
+  EXPECT_EQ(run_cli({"run", write_topology(pdir, spec), "--db", pdir + "/ref.db", "--workers", "0", "--quiet"},
+                    pdir, "run", nullptr, &err),
+            std::optional<int>(0))
+      << err;
+  const ModeReport physics = mode_report(pdir, pdir + "/ref.db");
+  EXPECT_NE(physics.text.find(", evaluation physics\n"), std::string::npos) << physics.text;
+  EXPECT_EQ(physics.text.find("STAND-IN"), std::string::npos) << physics.text;
+  ASSERT_FALSE(physics.json.is_discarded());
+  EXPECT_EQ(physics.json["experiments"][0]["evaluation"], "physics");
+  EXPECT_EQ(physics.digest_out, reference_digest(spec) + "\n");
+  EXPECT_EQ(physics.digest_err, "");
+  EXPECT_EQ(physics.svg.find("figure-note"), std::string::npos);
+  EXPECT_NE(physics.digest_out, stand_in.digest_out);
+}
+
+TEST(Runtime, AWorkerNameWithASeparatorIsRefused) {
+  const TestDir tmp("bad-name");
+  const std::string& dir = tmp.path();
+  for (const std::string bad : {"a,b", "a;b", "a b", "tab\there", "*"}) {
+    std::string err;
+    EXPECT_EQ(run_cli({"worker", "--name", bad, "--domain", "159"}, dir, "w", nullptr, &err), std::optional<int>(2))
+        << bad;
+    EXPECT_NE(err.find("--name: '"), std::string::npos) << err;
+    EXPECT_NE(err.find("a worker name may not contain"), std::string::npos) << err;
+  }
+  std::string err;
+  run_cli({"worker", "--name", "a,b", "--domain", "159"}, dir, "w", nullptr, &err);
+  EXPECT_NE(err.find("--name: 'a,b': ',' at byte 1"), std::string::npos) << err;
+}
+
+TEST(Runtime, AWorkerStatusWhoseNameHoldsASeparatorIsRejectedNamingTheField) {
+  const int domain = 158;
+  Link link(domain);
+  ASSERT_TRUE(link.ok());
+  const std::string id = "a,b.host.1.0000000000000001";
+  auto w = worker::DdsWorkerTransport::create(id, static_cast<std::uint32_t>(domain));
+  ASSERT_TRUE(w.ok()) << w.status().to_string();
+  proto::WorkerStatus status;
+  status.worker_id = id;
+  status.name = "a,b";
+  status.host = "host";
+  status.capacity = 1;
+  status.free_capacity = 1;
+  ASSERT_TRUE((*w)->publish_status(status).is_ok());
+  std::string problem;
+  bool seen_worker = false;
+  ASSERT_TRUE(link.await([&](const coordinator::TransportEvent& e) {
+    if (std::holds_alternative<proto::WorkerStatus>(e)) seen_worker = true;
+    if (const auto* p = std::get_if<coordinator::TransportProblem>(&e)) problem = p->message;
+    return !problem.empty();
+  }, 60.0));
+  EXPECT_EQ(problem.rfind("worker status: worker_id: 'a,b.host.1.0000000000000001': ',' at byte 1", 0), 0u)
+      << problem;
+  EXPECT_FALSE(seen_worker);
 }
 
 }  // namespace

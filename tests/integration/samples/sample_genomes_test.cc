@@ -163,9 +163,7 @@ TEST_P(SampleGenomes, StayValidUnderLight) {
 TEST_P(SampleGenomes, StayValidAndMoveAfterVisionInfusion) {
   proto::Genome seed_genome;
   ASSERT_TRUE(load(GetParam().file, seed_genome));
-  coordinator::VisionSet vision;
-  vision.svd = true;
-  vision.svaz = true;
+  const coordinator::VisionList vision = {coordinator::VisionNeuron::kSvd, coordinator::VisionNeuron::kSvaz};
   for (std::uint64_t clone = 0; clone < 4; ++clone) {
     proto::Genome g = seed_genome;
     Rng topology(Rng::derive(0x5a3b1e, "infusion-topology"));

@@ -252,14 +252,15 @@ TEST(RunCli, RefusesADatabaseOfAnotherSchemaVersion) {
   TempDirectory dir;
   const std::string db = dir.file("v.db");
   ASSERT_EQ(run_to_end({"run", smoke_path(), "--db", db, "--quiet"}, dir.path(), "make"), 0);
-  exec_sql(db, "UPDATE meta SET value = '3' WHERE key = 'schema_version'");
+  // As a file of the previous version (which did not record the evaluation mode) says.
+  exec_sql(db, "UPDATE meta SET value = '2' WHERE key = 'schema_version'");
   std::string err;
   EXPECT_EQ(run_to_end({"run", smoke_path(), "--db", db}, dir.path(), "old", nullptr, &err), 2);
-  EXPECT_NE(err.find("database schema version 3; this build of morphogrid reads version 2"), std::string::npos) << err;
+  EXPECT_NE(err.find("database schema version 2; this build of morphogrid reads version 3"), std::string::npos) << err;
   EXPECT_EQ(run_to_end({"digest", "--db", db}, dir.path(), "digest-old", nullptr, &err), 2);
   EXPECT_EQ(run_to_end({"digest", "--db", dir.file("missing.db")}, dir.path(), "digest-missing", nullptr, &err), 2);
   EXPECT_FALSE(std::filesystem::exists(dir.file("missing.db")));
-  exec_sql(db, "UPDATE meta SET value = '2' WHERE key = 'schema_version'");
+  exec_sql(db, "UPDATE meta SET value = '3' WHERE key = 'schema_version'");
   EXPECT_EQ(run_to_end({"digest", "--db", db, "--experiment", "7"}, dir.path(), "digest-7", nullptr, &err), 2);
   EXPECT_NE(err.find("no experiment with id 7"), std::string::npos) << err;
 }

@@ -51,7 +51,7 @@ Genome walker(int limb_extra = 1) {
 }
 
 // Checks the infusion contract on `after` against `before` for `vision`.
-void expect_infusion_contract(const Genome& before, const Genome& after, const VisionSet& vision,
+void expect_infusion_contract(const Genome& before, const Genome& after, const VisionList& vision,
                               const proto::GenomeBudget& budget) {
   ASSERT_EQ(testing::budget_problem(after, budget), "");
   ASSERT_EQ(after.nodes.size(), before.nodes.size());
@@ -60,9 +60,9 @@ void expect_infusion_contract(const Genome& before, const Genome& after, const V
   const auto& ra = after.nodes[0].brain;
   // Exactly the chosen neurons, appended in the order sva, svd, svaz.
   std::vector<NeuronKind> want;
-  if (vision.sva) want.push_back(NeuronKind::kVisionAlpha);
-  if (vision.svd) want.push_back(NeuronKind::kVisionSignedDistance);
-  if (vision.svaz) want.push_back(NeuronKind::kVisionBeta);
+  if (has_vision_neuron(vision, VisionNeuron::kSva)) want.push_back(NeuronKind::kVisionAlpha);
+  if (has_vision_neuron(vision, VisionNeuron::kSvd)) want.push_back(NeuronKind::kVisionSignedDistance);
+  if (has_vision_neuron(vision, VisionNeuron::kSvaz)) want.push_back(NeuronKind::kVisionBeta);
   ASSERT_EQ(ra.neurons.size(), rb.neurons.size() + want.size());
   for (std::size_t i = 0; i < rb.neurons.size(); ++i) EXPECT_EQ(ra.neurons[i], rb.neurons[i]);
   for (std::size_t i = 0; i < want.size(); ++i) EXPECT_EQ(ra.neurons[rb.neurons.size() + i].kind, want[i]);
@@ -110,7 +110,7 @@ void expect_infusion_contract(const Genome& before, const Genome& after, const V
 TEST(VisionInfusion, AddsTheChosenNeuronsLinkedToEveryRootAndRootChildNeuron) {
   const Genome before = walker();
   Genome g = before;
-  const VisionSet vision{.sva = false, .svd = true, .svaz = true};
+  const VisionList vision{VisionNeuron::kSvd, VisionNeuron::kSvaz};
   Rng topo(1);
   Rng weights(2);
   auto report = infuse_vision(g, vision, topo, weights, {});
@@ -131,12 +131,12 @@ TEST(VisionInfusion, LeavesOutAChildWhoseOtherCopiesWouldAlsoBeReached) {
   Genome g = before;
   Rng topo(1);
   Rng weights(2);
-  auto report = infuse_vision(g, VisionSet{.sva = true, .svd = true, .svaz = false}, topo, weights, {});
+  auto report = infuse_vision(g, VisionList{VisionNeuron::kSva, VisionNeuron::kSvd}, topo, weights, {});
   ASSERT_TRUE(report.ok()) << report.status().to_string();
   EXPECT_EQ(report->skipped_children, (std::vector<int>{1}));
   EXPECT_TRUE(report->linked_children.empty());
   EXPECT_EQ(g.nodes[1].brain, before.nodes[1].brain);
-  expect_infusion_contract(before, g, VisionSet{.sva = true, .svd = true, .svaz = false}, {});
+  expect_infusion_contract(before, g, VisionList{VisionNeuron::kSva, VisionNeuron::kSvd}, {});
 }
 
 TEST(VisionInfusion, HoldsOnRandomGenomesForEverySubset) {
@@ -145,7 +145,10 @@ TEST(VisionInfusion, HoldsOnRandomGenomesForEverySubset) {
   int infused = 0;
   for (int i = 0; i < 2000; ++i) {
     const Genome before = proto::random_genome(rng, budget);
-    const VisionSet vision{.sva = (i & 1) != 0, .svd = (i & 2) != 0, .svaz = (i & 4) != 0 || (i & 7) == 0};
+    VisionList vision;
+    if ((i & 1) != 0) vision.push_back(VisionNeuron::kSva);
+    if ((i & 2) != 0) vision.push_back(VisionNeuron::kSvd);
+    if ((i & 4) != 0 || (i & 7) == 0) vision.push_back(VisionNeuron::kSvaz);
     Genome g = before;
     Rng topo = rng.child("topology", {static_cast<std::uint64_t>(i)});
     Rng weights = rng.child("weights", {static_cast<std::uint64_t>(i)});
@@ -164,7 +167,7 @@ TEST(VisionInfusion, HoldsOnRandomGenomesForEverySubset) {
 
 TEST(VisionInfusion, IsReproducibleAndClonesDifferOnlyInWeights) {
   const Genome seed = walker();
-  const VisionSet vision{.sva = true, .svd = true, .svaz = true};
+  const VisionList vision{VisionNeuron::kSva, VisionNeuron::kSvd, VisionNeuron::kSvaz};
   auto infuse = [&](std::uint64_t weight_key) {
     Genome g = seed;
     Rng topo(77);
@@ -183,16 +186,16 @@ TEST(VisionInfusion, RejectsAKindAlreadyPresentAndTheNeuronBudget) {
   Genome g = walker();
   Rng topo(1);
   Rng weights(2);
-  ASSERT_TRUE(infuse_vision(g, VisionSet{.sva = true}, topo, weights, {}).ok());
+  ASSERT_TRUE(infuse_vision(g, VisionList{VisionNeuron::kSva}, topo, weights, {}).ok());
   const Genome once = g;
-  auto again = infuse_vision(g, VisionSet{.sva = true, .svd = true}, topo, weights, {});
+  auto again = infuse_vision(g, VisionList{VisionNeuron::kSva, VisionNeuron::kSvd}, topo, weights, {});
   ASSERT_FALSE(again.ok());
   EXPECT_EQ(again.status().code(), Status::Code::kInvalidArgument);
   EXPECT_EQ(g, once);
   proto::GenomeBudget tight;
   tight.max_neurons_per_node = 4;
   Genome h = walker();
-  auto over = infuse_vision(h, VisionSet{.sva = true, .svd = true}, topo, weights, tight);
+  auto over = infuse_vision(h, VisionList{VisionNeuron::kSva, VisionNeuron::kSvd}, topo, weights, tight);
   ASSERT_FALSE(over.ok());
   EXPECT_EQ(over.status().code(), Status::Code::kOverBudget);
   EXPECT_EQ(h, walker());
@@ -206,7 +209,7 @@ TEST(VisionInfusion, DrawsATopologySubsetWhenTheLinkBudgetIsShort) {
     Genome g = seed;
     Rng topo(9);
     Rng weights(weight_key);
-    auto r = infuse_vision(g, VisionSet{.sva = true, .svd = true, .svaz = true}, topo, weights, budget);
+    auto r = infuse_vision(g, VisionList{VisionNeuron::kSva, VisionNeuron::kSvd, VisionNeuron::kSvaz}, topo, weights, budget);
     EXPECT_TRUE(r.ok()) << r.status().to_string();
     return g;
   };
@@ -215,18 +218,54 @@ TEST(VisionInfusion, DrawsATopologySubsetWhenTheLinkBudgetIsShort) {
   EXPECT_EQ(structure_digest(a), structure_digest(infuse(2)));
 }
 
-TEST(VisionSetParsing, AcceptsListsAndNamesBadItems) {
-  auto v = parse_vision_list("svd,svaz");
+TEST(VisionListParsing, AcceptsListsInAnyOrderAndNamesBadItems) {
+  auto v = parse_vision_list("svaz,svd");
   ASSERT_TRUE(v.ok());
-  EXPECT_EQ(*v, (VisionSet{.sva = false, .svd = true, .svaz = true}));
-  EXPECT_EQ(v->to_string(), "svd,svaz");
+  EXPECT_EQ(*v, (VisionList{VisionNeuron::kSvd, VisionNeuron::kSvaz}));  // canonical order
+  EXPECT_EQ(format_vision_list(*v), "svd,svaz");
   EXPECT_TRUE(parse_vision_list("")->empty());
   EXPECT_TRUE(parse_vision_list("none")->empty());
   auto bad = parse_vision_list("sva,eye");
   ASSERT_FALSE(bad.ok());
-  EXPECT_NE(bad.status().message().find("vision[1]"), std::string::npos);
-  EXPECT_FALSE(parse_vision_list("sva,sva").ok());
-  EXPECT_FALSE(parse_vision_list("sva,").ok());
+  EXPECT_EQ(bad.status().message(), "vision[1]: unknown vision neuron 'eye' (expected sva, svd or svaz)");
+  auto twice = parse_vision_list("sva,svd,sva");
+  ASSERT_FALSE(twice.ok());
+  EXPECT_EQ(twice.status().message(), "vision[2]: 'sva' given twice");
+  EXPECT_EQ(parse_vision_list("sva,").status().message(),
+            "vision[1]: unknown vision neuron '' (expected sva, svd or svaz)");
+}
+
+TEST(VisionListParsing, FormatAndParseRoundTripEverySubset) {
+  for (int mask = 0; mask < 8; ++mask) {
+    VisionList list;
+    for (VisionNeuron n : kVisionNeurons) {
+      if ((mask >> static_cast<int>(n) & 1) != 0) ASSERT_TRUE(add_vision_neuron(list, n).is_ok());
+    }
+    EXPECT_TRUE(is_canonical(list));
+    const std::string text = format_vision_list(list);
+    auto back = parse_vision_list(text);
+    ASSERT_TRUE(back.ok()) << text;
+    EXPECT_EQ(*back, list) << text;
+  }
+  // The stored text (grounds.vision, hashed by the digest) is the names in
+  // the order sva, svd, svaz, whatever order they were given in.
+  VisionList list;
+  for (VisionNeuron n : {VisionNeuron::kSvaz, VisionNeuron::kSva, VisionNeuron::kSvd}) {
+    ASSERT_TRUE(add_vision_neuron(list, n).is_ok());
+  }
+  EXPECT_EQ(format_vision_list(list), "sva,svd,svaz");
+  EXPECT_FALSE(add_vision_neuron(list, VisionNeuron::kSvd).is_ok());
+  EXPECT_EQ(list.size(), 3u);
+  EXPECT_FALSE(is_canonical(VisionList{VisionNeuron::kSvd, VisionNeuron::kSva}));
+  EXPECT_FALSE(is_canonical(VisionList{VisionNeuron::kSva, VisionNeuron::kSva}));
+}
+
+TEST(VisionListNames, NamesWordsAndKinds) {
+  EXPECT_EQ(vision_neuron_name(VisionNeuron::kSvd), "svd");
+  EXPECT_EQ(vision_neuron_word(VisionNeuron::kSvd), "signed distance");
+  EXPECT_EQ(vision_neuron_kind(VisionNeuron::kSvaz), NeuronKind::kVisionBeta);
+  EXPECT_EQ(vision_neuron_from_name("sva"), VisionNeuron::kSva);
+  EXPECT_FALSE(vision_neuron_from_name("SVA").has_value());
 }
 
 TEST(WeightMutation, ChangesNoStructureAndAboutTenPercentOfTheWeights) {
@@ -272,7 +311,7 @@ TEST(WeightMutation, IsReproducibleFromTheStream) {
 TEST(TierTwoGround, ClonesShareMorphologyAndTopologyAndDifferInWeights) {
   GroundSpec spec;
   spec.population = 12;
-  spec.vision = VisionSet{.sva = true, .svd = true, .svaz = false};
+  spec.vision = VisionList{VisionNeuron::kSva, VisionNeuron::kSvd};
   auto ground = Ground::create_from_seed(spec, walker());
   ASSERT_TRUE(ground.ok()) << ground.status().to_string();
   const std::vector<Individual> pop = ground->state().population;

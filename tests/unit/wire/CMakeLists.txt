@@ -1,3 +1,4 @@
 # Conversions between the plain runtime messages and the DDS samples
 # (proto/idl/wire.h): round trips and the checks from_wire() makes.
 mg_add_test(wire_promotion_test SOURCES promotion_wire_test.cc DEPS mg_wire LABELS unit)
+mg_add_test(wire_worker_name_test SOURCES worker_name_wire_test.cc DEPS mg_wire LABELS unit)

@@ -88,7 +88,7 @@ class ReversingBackend : public EvalBackend {
     while (!queue_.empty()) {
       BatchDone d;
       d.key = queue_.back().first;
-      d.worker = "reverse";
+      d.workers = {"reverse"};
       if (fail_every > 0 && ++count_ % fail_every == 0) {
         d.results = Status::io_error("worker lost");
       } else {

@@ -19,7 +19,9 @@ GroundRow ground(std::int64_t id, const std::string& name, int replica, int tier
   g.label = name + "#" + std::to_string(replica);
   g.tier = tier;
   g.task = task;
-  g.vision = vision;
+  auto list = parse_vision_list(vision);
+  EXPECT_TRUE(list.ok()) << list.status().message();
+  if (list.ok()) g.vision = *list;
   g.tournaments_total = total;
   return g;
 }
@@ -99,12 +101,12 @@ TEST(FitnessSeries, NothingToPlotIsAnInputError) {
 }
 
 TEST(FitnessSeries, VisionTitlesAndUnits) {
-  EXPECT_EQ(vision_title("svd,sva,svaz"), "signed distance + alpha + beta");
-  EXPECT_EQ(vision_title("svd,svaz"), "signed distance + beta");
-  EXPECT_EQ(vision_title(""), "no vision");
-  EXPECT_EQ(vision_title("xyz"), "xyz");
-  EXPECT_EQ(vision_title("sva,svd"), "signed distance + alpha");  // the study's order
-  EXPECT_EQ(vision_title("svaz,xyz,sva,svd"), "signed distance + alpha + beta + xyz");
+  using V = VisionNeuron;
+  EXPECT_EQ(vision_title({V::kSva, V::kSvd, V::kSvaz}), "signed distance + alpha + beta");
+  EXPECT_EQ(vision_title({V::kSvd, V::kSvaz}), "signed distance + beta");
+  EXPECT_EQ(vision_title({}), "no vision");
+  EXPECT_EQ(vision_title({V::kSva, V::kSvd}), "signed distance + alpha");  // the study's order
+  EXPECT_EQ(vision_title({V::kSvaz}), "beta");
   EXPECT_EQ(fitness_unit("walk"), "m");
   EXPECT_EQ(fitness_unit("jump"), "m");
   EXPECT_EQ(fitness_unit("light"), "m/s");

@@ -2,10 +2,14 @@
 // figures: SVG panel groups and PNG size for any panel count, panels with
 // no values or non-finite ones, size and extension errors. A study-sized
 // figure of synthetic curves (4 settings x 115 runs x 301 points) is kept
-// as a test artifact to show how the real one reads.
+// as a test artifact to show how the real one reads. A figure's note (a
+// stand-in run) is drawn in red in the header.
 #include "cli/plot_cairo.h"
 
+#include <cairo.h>
+
 #include <cmath>
+#include <cstring>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -14,6 +18,8 @@
 #include <sstream>
 
 #include <gtest/gtest.h>
+
+#include "cli/plot_panel.h"
 
 namespace mg::cli {
 namespace {
@@ -116,6 +122,51 @@ TEST(PlotDraw, PanelsWithoutValuesOrWithNonFiniteOnesStillDraw) {
   EXPECT_TRUE(png.is_ok()) << png.message();
 }
 
+// Pixels of the PNG's header band (above the panels) that are strong red.
+int red_header_pixels(const std::string& png_path) {
+  cairo_surface_t* img = cairo_image_surface_create_from_png(png_path.c_str());
+  EXPECT_EQ(cairo_surface_status(img), CAIRO_STATUS_SUCCESS);
+  cairo_surface_flush(img);
+  const int stride = cairo_image_surface_get_stride(img);
+  const unsigned char* data = cairo_image_surface_get_data(img);
+  const int width = cairo_image_surface_get_width(img);
+  int red = 0;
+  for (int y = 0; data != nullptr && y < static_cast<int>(kHeaderHeight); ++y) {
+    for (int x = 0; x < width; ++x) {
+      std::uint32_t px = 0;
+      std::memcpy(&px, data + y * stride + 4 * x, 4);  // native-endian ARGB32
+      const unsigned r = (px >> 16) & 0xFF, g = (px >> 8) & 0xFF, b = px & 0xFF;
+      if (r > 150 && g < 60 && b < 60) ++red;
+    }
+  }
+  cairo_surface_destroy(img);
+  return red;
+}
+
+TEST(PlotDraw, AFigureNoteIsDrawnInRedInTheHeaderAndKeptInTheSvg) {
+  const std::string dir = out_dir();
+  FitnessFigure fig = made_figure(2, 2, 10);
+  ASSERT_TRUE(draw_fitness_figure(fig, dir + "/plot_draw_no_note.png").is_ok());
+  ASSERT_TRUE(draw_fitness_figure(fig, dir + "/plot_draw_no_note.svg").is_ok());
+  EXPECT_EQ(red_header_pixels(dir + "/plot_draw_no_note.png"), 0);
+  EXPECT_EQ(slurp(dir + "/plot_draw_no_note.svg").find("figure-note"), std::string::npos);
+
+  fig.evaluation = coordinator::EvaluationMode::kStandIn;
+  fig.note = std::string(coordinator::kStandInNote);
+  ASSERT_TRUE(draw_fitness_figure(fig, dir + "/plot_draw_note.png").is_ok());
+  ASSERT_TRUE(draw_fitness_figure(fig, dir + "/plot_draw_note.svg").is_ok());
+  EXPECT_GT(red_header_pixels(dir + "/plot_draw_note.png"), 100);
+  EXPECT_NE(slurp(dir + "/plot_draw_note.svg")
+                .find("<desc id=\"figure-note\">" + std::string(coordinator::kStandInNote) + "</desc>"),
+            std::string::npos);
+  // Too narrow for the whole note: its first words still show.
+  FitnessFigure narrow = made_figure(1, 2, 10);
+  narrow.note = fig.note;
+  const Status drawn = draw_fitness_figure(narrow, dir + "/plot_draw_note_narrow.png", PlotSize{260, 300});
+  ASSERT_TRUE(drawn.is_ok()) << drawn.message();
+  EXPECT_GT(red_header_pixels(dir + "/plot_draw_note_narrow.png"), 50);
+}
+
 TEST(PlotDraw, BadNamesAndSizesAreInputErrors) {
   const FitnessFigure fig = made_figure(4, 2, 10);
   const std::string dir = out_dir();
@@ -147,7 +198,8 @@ TEST(PlotDraw, StudySizedSyntheticFigure) {
   const char* settings[] = {"svd,sva", "sva,svaz", "svd,svaz", "svd,sva,svaz"};
   std::int64_t id = 1;
   for (int s = 0; s < 4; ++s) {
-    FitnessPanel panel{settings[s], coordinator::vision_title(settings[s]), "light", 300, {}};
+    FitnessPanel panel{settings[s], coordinator::vision_title(*coordinator::parse_vision_list(settings[s])), "light",
+                       300, {}};
     for (int r = 0; r < 115; ++r) panel.runs.push_back(made_run(id++, 301, 0.0002 * (1 + s) * (1 + r % 7)));
     fig.panels.push_back(std::move(panel));
   }

@@ -79,7 +79,7 @@ TEST(RuntimeBackend, ReturnsEveryStepOnceWithResultsInPlanOrder) {
       const EvalItem& item = sent[k].batch.items[i];
       EXPECT_EQ((*d.results)[i].state_digest, fake_eval(item.genome, item.env_seed).state_digest);
     }
-    EXPECT_FALSE(d.worker.empty());
+    EXPECT_FALSE(d.workers.empty());
   }
   EXPECT_EQ(backend.in_flight(), 0u);
 }

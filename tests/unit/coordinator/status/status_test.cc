@@ -1,6 +1,7 @@
 // status_from_store() and status_json() on a finished two-tier experiment
 // run by the runner with a fake evaluator, checked against the database
-// with plain SQL; an unfinished experiment; unknown ids.
+// with plain SQL; an unfinished experiment; unknown ids; the evaluation
+// mode (a stand-in experiment says so in every view, a physics one never).
 #include <sqlite3.h>
 
 #include <cstdio>
@@ -13,7 +14,10 @@
 
 #include "coordinator/experiment/backend.h"
 #include "coordinator/experiment/runner.h"
+#include "coordinator/dashboard/dashboard_data.h"
+#include "coordinator/figures/fitness_series.h"
 #include "coordinator/status/status.h"
+#include "coordinator/status/status_text.h"
 #include "coordinator/store/store.h"
 #include "coordinator/topology/topology.h"
 #include "tests/unit/coordinator/store/temp_dir.h"
@@ -159,7 +163,7 @@ TEST(StatusModel, AFinishedTwoTierExperimentMatchesTheDatabase) {
   EXPECT_EQ(e.grounds[0].label, "walk#0");
   EXPECT_EQ(e.grounds[0].name, "walk");
   EXPECT_EQ(e.grounds[1].replica, 1);
-  EXPECT_EQ(e.grounds[2].vision, std::optional<std::string>("svd,svaz"));
+  EXPECT_EQ(e.grounds[2].vision, (std::optional<VisionList>({VisionNeuron::kSvd, VisionNeuron::kSvaz})));
 
   // Promotions: every row, with the individuals row id as the individual.
   const Rows promotions = env.query(
@@ -285,6 +289,97 @@ TEST(StatusModel, SecondsBetweenStoreTimestamps) {
   EXPECT_EQ(seconds_between("2026-12-31T23:59:59.000Z", "2027-01-01T00:00:01.000Z"), std::optional<double>(2.0));
   EXPECT_FALSE(seconds_between("yesterday", "2026-12-13T11:19:24.806Z").has_value());
   EXPECT_FALSE(seconds_between("2026-13-13T11:19:24.806Z", "2026-12-13T11:19:24.806Z").has_value());
+}
+
+// The fake evaluator as a backend that says it runs the benchmark
+// stand-in mode (as RuntimeBackend does under --bench-stand-in).
+class StandInBackend : public InProcessBackend {
+ public:
+  using InProcessBackend::InProcessBackend;
+  EvaluationMode evaluation() const override { return EvaluationMode::kStandIn; }
+};
+
+TEST(StatusModel, AStandInExperimentSaysSoInTheModelJsonTextDigestNotesFigureAndDashboard) {
+  Env env;
+  StandInBackend stand_in{env.eval, "bench"};
+  Runner runner(*env.store, stand_in);
+  const std::int64_t id = env.submit(runner);
+  ASSERT_TRUE(runner.run().is_ok());
+  EXPECT_EQ(env.query("SELECT evaluation FROM experiments"), (Rows{{"stand_in"}}));
+
+  auto report = status_from_store(*env.store);
+  ASSERT_TRUE(report.ok()) << report.status().message();
+  EXPECT_EQ(report->experiments.at(0).evaluation, EvaluationMode::kStandIn);
+  EXPECT_EQ(status_json(*report)["experiments"][0]["evaluation"], "stand_in");
+  const std::string text = status_text(*report);
+  EXPECT_NE(text.find("\": finished, seed 11, evaluation stand_in\n  " + std::string(kStandInNote) + "\n"),
+            std::string::npos)
+      << text;
+
+  auto notes = digest_notes(*env.store, std::nullopt);
+  ASSERT_TRUE(notes.ok()) << notes.status().message();
+  EXPECT_EQ(*notes, std::vector<std::string>{"experiment " + std::to_string(id) + " \"status-test\": " +
+                                             std::string(kStandInNote)});
+  auto one = digest_notes(*env.store, id);
+  ASSERT_TRUE(one.ok());
+  EXPECT_EQ(one->size(), 1u);
+  EXPECT_EQ(digest_notes(*env.store, id + 1).status().code(), Status::Code::kNotFound);
+
+  auto figure = load_fitness_figure(*env.store, std::nullopt, PlotGrouping::kAuto);
+  ASSERT_TRUE(figure.ok()) << figure.status().message();
+  EXPECT_EQ(figure->evaluation, EvaluationMode::kStandIn);
+  EXPECT_EQ(figure->note, kStandInNote);
+
+  auto dashboard = dashboard_status_json(*env.store, std::nullopt);
+  ASSERT_TRUE(dashboard.ok()) << dashboard.status().message();
+  EXPECT_EQ((*dashboard)["experiments"][0]["evaluation"], "stand_in");
+  EXPECT_EQ((*dashboard)["experiments"][0]["note"], std::string(kStandInNote));
+}
+
+TEST(StatusModel, APhysicsExperimentHasNoStandInNoteAnywhere) {
+  Env env;
+  Runner runner(*env.store, env.backend);
+  env.submit(runner);
+  ASSERT_TRUE(runner.run().is_ok());
+  EXPECT_EQ(env.query("SELECT evaluation FROM experiments"), (Rows{{"physics"}}));
+  auto report = status_from_store(*env.store);
+  ASSERT_TRUE(report.ok()) << report.status().message();
+  EXPECT_EQ(report->experiments.at(0).evaluation, EvaluationMode::kPhysics);
+  EXPECT_EQ(status_json(*report)["experiments"][0]["evaluation"], "physics");
+  const std::string text = status_text(*report);
+  EXPECT_NE(text.find(", evaluation physics\n"), std::string::npos) << text;
+  EXPECT_EQ(text.find("STAND-IN"), std::string::npos) << text;
+  auto notes = digest_notes(*env.store, std::nullopt);
+  ASSERT_TRUE(notes.ok());
+  EXPECT_TRUE(notes->empty());
+  auto figure = load_fitness_figure(*env.store, std::nullopt, PlotGrouping::kAuto);
+  ASSERT_TRUE(figure.ok()) << figure.status().message();
+  EXPECT_EQ(figure->evaluation, EvaluationMode::kPhysics);
+  EXPECT_TRUE(figure->note.empty());
+  auto dashboard = dashboard_status_json(*env.store, std::nullopt);
+  ASSERT_TRUE(dashboard.ok());
+  EXPECT_TRUE((*dashboard)["experiments"][0]["note"].is_null());
+}
+
+TEST(StatusModel, AnExperimentIsContinuedOnlyInItsOwnEvaluationMode) {
+  Env env;
+  std::int64_t id = 0;
+  {
+    Runner physics(*env.store, env.backend);
+    id = env.submit(physics);
+    ASSERT_TRUE(physics.poll().ok());  // a step or so: the experiment stays running
+  }
+  StandInBackend stand_in{env.eval, "bench"};
+  Runner other(*env.store, stand_in);
+  const Status s = other.attach(id);
+  ASSERT_FALSE(s.is_ok());
+  EXPECT_EQ(s.code(), Status::Code::kInvalidArgument);
+  EXPECT_EQ(s.message(), "experiment " + std::to_string(id) +
+                             " (status-test) is evaluated in physics mode and this coordinator evaluates in "
+                             "stand_in mode; an experiment is only continued in its own mode (--bench-stand-in)");
+  EXPECT_FALSE(other.has_work());
+  Runner same(*env.store, env.backend);
+  EXPECT_TRUE(same.attach(id).is_ok());
 }
 
 }  // namespace

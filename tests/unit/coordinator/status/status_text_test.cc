@@ -21,7 +21,7 @@ StatusReport report_with(const std::string& walk_state, std::int64_t done, bool 
   walk.label = "walk";
   walk.tier = 1;
   walk.task = "walk";
-  walk.vision = "";
+  walk.vision = VisionList{};
   walk.state = walk_state;
   walk.tournaments_done = done;
   walk.tournaments_total = 40;
@@ -35,7 +35,7 @@ StatusReport report_with(const std::string& walk_state, std::int64_t done, bool 
   follow.replica = 1;
   follow.tier = 2;
   follow.task = "light";
-  follow.vision = "svd,svaz";
+  follow.vision = VisionList{VisionNeuron::kSvd, VisionNeuron::kSvaz};
   follow.state = promoted ? "running" : "waiting";
   follow.tournaments_total = 30;
   if (promoted) follow.seed_individual = SeedIndividual{311, "walk", "walkers"};

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -83,10 +84,10 @@ struct Fixture {
     ASSERT_TRUE(g.ok());
     ground.emplace(std::move(g).value());
     ASSERT_TRUE(store->start_ground({ground_id, &ground->state(), std::nullopt, {}}).is_ok());
-    for (int i = 0; i < steps; ++i) ASSERT_TRUE(step(i + 1, "w1").is_ok());
+    for (int i = 0; i < steps; ++i) ASSERT_TRUE(step(i + 1, {"w1"}).is_ok());
   }
 
-  Status step(std::int64_t number, std::string_view worker) {
+  Status step(std::int64_t number, std::vector<std::string> workers) {
     testing::FakeEvaluator eval;
     const RoundPlan plan = ground->plan();
     auto results = eval.evaluate(plan.batch);
@@ -95,7 +96,7 @@ struct Fixture {
     auto made = step_record(ground_id, number, *ground, plan, *results, *out);
     MG_RETURN_IF_ERROR(made);
     StepRecord r = std::move(made).value();
-    r.worker = worker;
+    r.workers = std::move(workers);
     return store->commit_step(r);
   }
 
@@ -132,7 +133,7 @@ TEST(Store, RefusesAnotherSchemaVersion) {
     auto s = Store::open(path, mode);
     ASSERT_FALSE(s.ok());
     EXPECT_EQ(s.status().code(), Status::Code::kInvalidArgument);
-    EXPECT_NE(s.status().message().find("schema version 7; this build of morphogrid reads version 2"),
+    EXPECT_NE(s.status().message().find("schema version 7; this build of morphogrid reads version 3"),
               std::string::npos)
         << s.status().message();
   }
@@ -527,7 +528,7 @@ TEST(Store, ReadsGroundSettingsCurvesWorkersAndTheBestEvaluation) {
   const GroundRow& g = rows->front();
   EXPECT_EQ(g.name, "walk");
   EXPECT_EQ(g.task, "walk");
-  EXPECT_EQ(g.vision, "");
+  EXPECT_TRUE(g.vision.empty());
   EXPECT_EQ(g.tournaments_total, 6);
   auto pools = f.store->pools(f.experiment);
   ASSERT_TRUE(pools.ok());
@@ -579,10 +580,25 @@ TEST(Store, ReadsGroundSettingsCurvesWorkersAndTheBestEvaluation) {
   EXPECT_FALSE(none->has_value());
 }
 
+// The text of one column of one row, "" for NULL.
+std::string sql_text(const std::string& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  EXPECT_EQ(sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  EXPECT_EQ(sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr), SQLITE_OK);
+  EXPECT_EQ(sqlite3_step(st), SQLITE_ROW);
+  const unsigned char* t = sqlite3_column_text(st, 0);
+  std::string v = t != nullptr ? reinterpret_cast<const char*>(t) : "";
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  return v;
+}
+
 TEST(Store, AStepEvaluatedBySeveralWorkersCountsEachOfThem) {
   Fixture f;
   f.setup(0);
-  ASSERT_TRUE(f.step(1, "w1,w2,w1").is_ok());
+  ASSERT_TRUE(f.step(1, {"w2", "w1", "w2"}).is_ok());
+  EXPECT_EQ(sql_text(f.path, "SELECT worker FROM rounds WHERE step = 1"), "w1,w2");
   auto rows = f.store->grounds(f.experiment);
   ASSERT_TRUE(rows.ok());
   const std::int64_t evaluations = rows->front().evaluations;
@@ -598,4 +614,88 @@ TEST(Store, AStepEvaluatedBySeveralWorkersCountsEachOfThem) {
 }
 
 }  // namespace
+TEST(Store, RefusesAStepWhoseWorkerNameHoldsASeparator) {
+  Fixture f;
+  f.setup(0);
+  const Status s = f.step(1, {"w1", "a,b"});
+  ASSERT_FALSE(s.is_ok());
+  EXPECT_EQ(s.code(), Status::Code::kInvalidArgument);
+  EXPECT_NE(s.message().find("rounds.worker[0]: 'a,b': ',' at byte 1"), std::string::npos) << s.message();
+  EXPECT_EQ(f.rows("rounds"), 0);
+  EXPECT_EQ(f.rows("workers"), 0);
+  // Nothing of it was written: the same step commits with proper names.
+  EXPECT_TRUE(f.step(1, {"w1"}).is_ok());
+}
+
+TEST(Store, AStepWithoutWorkersStoresNone) {
+  Fixture f;
+  f.setup(0);
+  ASSERT_TRUE(f.step(1, {}).is_ok());
+  EXPECT_EQ(sql_text(f.path, "SELECT coalesce(worker, 'NULL') FROM rounds WHERE step = 1"), "NULL");
+  EXPECT_EQ(f.rows("workers"), 0);
+}
+
+TEST(Store, RecordsEachExperimentsEvaluationMode) {
+  testing::TempDir dir;
+  const std::string path = dir.file("m.db");
+  auto store = open_rw(path);
+  ASSERT_NE(store, nullptr);
+  const Topology topo = topology();
+  auto physics = store->create_experiment(topo);
+  auto stand_in = store->create_experiment(topo, EvaluationMode::kStandIn);
+  ASSERT_TRUE(physics.ok() && stand_in.ok());
+  EXPECT_EQ(sql_text(path, "SELECT group_concat(evaluation, ' ') FROM (SELECT evaluation FROM experiments ORDER BY id)"),
+            "physics stand_in");
+  auto rows = store->experiments();
+  ASSERT_TRUE(rows.ok());
+  ASSERT_EQ(rows->size(), 2u);
+  EXPECT_EQ((*rows)[0].evaluation, EvaluationMode::kPhysics);
+  EXPECT_EQ((*rows)[1].evaluation, EvaluationMode::kStandIn);
+  EXPECT_EQ(store->experiment(*stand_in)->evaluation, EvaluationMode::kStandIn);
+  // The column takes nothing else.
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  char* err = nullptr;
+  EXPECT_EQ(sqlite3_exec(db, "UPDATE experiments SET evaluation = 'magic'", nullptr, nullptr, &err), SQLITE_CONSTRAINT);
+  EXPECT_NE(std::string(err != nullptr ? err : "").find("CHECK constraint failed"), std::string::npos);
+  sqlite3_free(err);
+  sqlite3_close(db);
+  EXPECT_EQ(parse_evaluation_mode("physics"), EvaluationMode::kPhysics);
+  EXPECT_EQ(parse_evaluation_mode(evaluation_mode_name(EvaluationMode::kStandIn)), EvaluationMode::kStandIn);
+  EXPECT_FALSE(parse_evaluation_mode("stand-in").has_value());
+}
+
+TEST(WorkerList, EncodesSortedDistinctAndDecodesBack) {
+  const std::vector<std::string> workers = {"b.host.2.ff", "a.host.1.00", "b.host.2.ff"};
+  auto text = encode_worker_list(workers);
+  ASSERT_TRUE(text.ok()) << text.status().message();
+  EXPECT_EQ(*text, "a.host.1.00,b.host.2.ff");
+  auto back = decode_worker_list(*text);
+  ASSERT_TRUE(back.ok()) << back.status().message();
+  EXPECT_EQ(*back, (std::vector<std::string>{"a.host.1.00", "b.host.2.ff"}));
+  auto one = decode_worker_list("local");
+  ASSERT_TRUE(one.ok());
+  EXPECT_EQ(*one, std::vector<std::string>{"local"});
+}
+
+TEST(WorkerList, EncodeRefusesNoWorkersAndBadNames) {
+  EXPECT_EQ(encode_worker_list({}).status().code(), Status::Code::kInvalidArgument);
+  const std::vector<std::string> tab = {"ok", "t\tab"};
+  auto bad = encode_worker_list(tab);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.status().message().rfind("rounds.worker[1]: 't\\x09ab': control character \\x09 at byte 1", 0), 0u)
+      << bad.status().message();
+}
+
+TEST(WorkerList, DecodeNamesTheBadItem) {
+  for (const char* text : {"", "a,", "a,,b", "b,a", "a,a", "a,b c"}) {
+    auto r = decode_worker_list(text);
+    ASSERT_FALSE(r.ok()) << text;
+    EXPECT_EQ(r.status().code(), Status::Code::kCorruption) << text;
+    EXPECT_EQ(r.status().message().rfind("rounds.worker[", 0), 0u) << r.status().message();
+  }
+  EXPECT_NE(decode_worker_list("b,a").status().message().find("rounds.worker[1]: 'a' is not after 'b'"),
+            std::string::npos);
+}
+
 }  // namespace mg::coordinator

@@ -79,7 +79,7 @@ TEST(Topology, ParsesTheBaseExample) {
   EXPECT_EQ(follow.source_pool, "walkers");
   EXPECT_TRUE(follow.spec.operators.weights_only);
   EXPECT_EQ(follow.spec.task.kind, proto::TaskKind::kLight);
-  EXPECT_TRUE(follow.spec.vision.svd && follow.spec.vision.sva && !follow.spec.vision.svaz);
+  EXPECT_EQ(follow.spec.vision, (VisionList{VisionNeuron::kSva, VisionNeuron::kSvd}));  // canonical order
   EXPECT_DOUBLE_EQ(follow.spec.task.light.start_distance_m, 5.0);
   EXPECT_DOUBLE_EQ(follow.spec.task.eval_seconds, 1.0);  // integer accepted for a float
   EXPECT_EQ(t->text, kBase);
