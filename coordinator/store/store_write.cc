@@ -19,6 +19,25 @@ std::string with_now(std::string_view sql_before, std::string_view sql_after) {
   return std::string(sql_before) + std::string(kNow) + std::string(sql_after);
 }
 
+// The workers rows of a step evaluated by `workers` (rounds.worker's
+// order): each is counted one batch, the step's evaluations shared
+// equally (the remainder to the first).
+Status count_workers(sqlite::Db& db, const std::vector<std::string>& workers, std::int64_t evaluations) {
+  auto w = db.prepare(with_now(
+      "INSERT INTO workers (name, first_seen, last_seen, batches, evaluations) VALUES (?1, " + std::string(kNow) +
+          ", ",
+      ", 1, ?2) ON CONFLICT (name) DO UPDATE SET last_seen = excluded.last_seen, "
+      "batches = batches + 1, evaluations = evaluations + excluded.evaluations"));
+  MG_RETURN_IF_ERROR(w);
+  const auto n = static_cast<std::int64_t>(workers.size());
+  for (std::size_t i = 0; i < workers.size(); ++i) {
+    const std::int64_t share = evaluations / n + (i == 0 ? evaluations % n : 0);
+    (*w)->bind(1, workers[i]).bind(2, share);
+    MG_RETURN_IF_ERROR((*w)->run());
+  }
+  return Status::ok();
+}
+
 // Digest128::hex() into a caller's buffer: no heap string per row.
 using HexDigest = std::array<char, 32>;
 std::string_view hex_into(const Digest128& d, HexDigest& out) {
@@ -396,24 +415,7 @@ Status Store::write_step(const StepRecord& r, bool with_state) {
       MG_RETURN_IF_ERROR((*promo)->run());
     }
   }
-  if (!workers.empty()) {
-    auto w = db_->prepare(with_now(
-        "INSERT INTO workers (name, first_seen, last_seen, batches, evaluations) VALUES (?1, " +
-            std::string(kNow) + ", ",
-        ", 1, ?2) ON CONFLICT (name) DO UPDATE SET last_seen = excluded.last_seen, "
-        "batches = batches + 1, evaluations = evaluations + excluded.evaluations"));
-    MG_RETURN_IF_ERROR(w);
-    // A step whose batches went to several workers names them all: each
-    // is counted, the evaluations shared equally (the remainder to the
-    // first in the list's order).
-    const std::int64_t total = static_cast<std::int64_t>(r.results.size());
-    const std::int64_t n = static_cast<std::int64_t>(workers.size());
-    for (std::size_t i = 0; i < workers.size(); ++i) {
-      const std::int64_t share = total / n + (i == 0 ? total % n : 0);
-      (*w)->bind(1, workers[i]).bind(2, share);
-      MG_RETURN_IF_ERROR((*w)->run());
-    }
-  }
+  if (!workers.empty()) MG_RETURN_IF_ERROR(count_workers(*db_, workers, static_cast<std::int64_t>(r.results.size())));
   return Status::ok();
 }
 

@@ -239,7 +239,9 @@ TEST(VisionListParsing, FormatAndParseRoundTripEverySubset) {
   for (int mask = 0; mask < 8; ++mask) {
     VisionList list;
     for (VisionNeuron n : kVisionNeurons) {
-      if ((mask >> static_cast<int>(n) & 1) != 0) ASSERT_TRUE(add_vision_neuron(list, n).is_ok());
+      if (((mask >> static_cast<int>(n)) & 1) != 0) {
+        ASSERT_TRUE(add_vision_neuron(list, n).is_ok());
+      }
     }
     EXPECT_TRUE(is_canonical(list));
     const std::string text = format_vision_list(list);

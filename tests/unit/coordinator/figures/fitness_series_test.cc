@@ -53,7 +53,7 @@ TEST(FitnessSeries, ByVisionOnePanelPerTier2SettingAndTier1LeftOut) {
   ASSERT_TRUE(panels.ok()) << panels.status().message();
   ASSERT_EQ(panels->size(), 2u);
   const FitnessPanel& da = (*panels)[0];
-  EXPECT_EQ(da.key, "light|svd,sva");
+  EXPECT_EQ(da.key, "light|sva,svd");  // canonical order, as given "svd,sva"
   EXPECT_EQ(da.title, "signed distance + alpha");
   EXPECT_EQ(da.task, "light");
   EXPECT_EQ(da.tournaments_total, 30);  // the largest target of its grounds

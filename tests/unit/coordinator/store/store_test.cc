@@ -229,7 +229,7 @@ TEST(Store, StepSnapshotsHoldIdsNotGenomes) {
   EXPECT_EQ(sql_value(f.path, "SELECT state_digest" + where), "NULL");
   while (!f.ground->finished()) {
     const std::int64_t next = f.ground->state().census_passes + f.ground->state().rounds + 1;
-    ASSERT_TRUE(f.step(next, "w").is_ok());
+    ASSERT_TRUE(f.step(next, {"w"}).is_ok());
   }
   // The finishing step records the final population's digest.
   EXPECT_EQ(sql_value(f.path, "SELECT state_digest" + where), population_digest(f.ground->state()).hex());
@@ -342,7 +342,7 @@ TEST(Store, AFailedWriteLeavesTheDatabaseUnchanged) {
   ASSERT_TRUE(before.ok());
   const std::int64_t evaluations = f.rows("evaluations");
   // Step 5 does not follow step 1: refused, and nothing of it is written.
-  const Status s = f.step(5, "w1");
+  const Status s = f.step(5, {"w1"});
   EXPECT_FALSE(s.is_ok());
   EXPECT_EQ(f.rows("evaluations"), evaluations);
   EXPECT_EQ(f.rows("rounds"), 1);
@@ -359,7 +359,7 @@ TEST(Store, CallsTheCommitHookInsideTheTransaction) {
     ASSERT_TRUE(reader.ok());
     rounds_seen_by_a_reader = *(*reader)->count_rows("rounds");
   });
-  ASSERT_TRUE(f.step(1, "w").is_ok());
+  ASSERT_TRUE(f.step(1, {"w"}).is_ok());
   EXPECT_EQ(rounds_seen_by_a_reader, 0);  // not committed yet when the hook ran
   EXPECT_EQ(f.rows("rounds"), 1);
 }
