@@ -402,7 +402,7 @@ ModeReport mode_report(const std::string& dir, const std::string& db) {
 constexpr const char* kStandInNote =
     "BENCHMARK STAND-IN run: fitness is a hash of genome and seed, not physics; the results mean nothing";
 
-TEST(Runtime, AStandInRunIsRecordedAndEveryViewSaysSoAndAPhysicsRunsDoesNot) {
+TEST(Runtime, AStandInRunIsRecordedAndEveryViewSaysSoAndAPhysicsRunDoesNot) {
   const int domain = 157;
   const Spec spec;
   const TestDir tmp("stand-in");
