@@ -153,7 +153,7 @@ nlohmann::json summary_json(const EvolveOptions& o, const coordinator::Ground& g
       {"round_size", coordinator::effective_round_size(ground.spec())},
       {"seed", o.seed},
       {"eval_seconds", o.eval_seconds},
-      {"vision", ground.spec().vision.to_string()},
+      {"vision", coordinator::format_vision_list(ground.spec().vision)},
       {"from", o.from},
       {"initial_best", stat_or_null(r.initial, r.initial.best)},
       {"initial_mean", stat_or_null(r.initial, r.initial.mean)},

@@ -29,6 +29,7 @@
 #include "coordinator/service/log_line.h"
 #include "coordinator/service/stop_signals.h"
 #include "proto/version.h"
+#include "proto/worker_name.h"
 #include "worker/service/process_pool.h"
 #include "worker/service/service.h"
 #include "worker/transport/dds_worker_transport.h"
@@ -66,15 +67,20 @@ int run_worker(const WorkerOptions& o) {
     print_error("worker", "--drain-timeout: must be in [0, 86400] seconds");
     return kExitBadInput;
   }
+  const std::string host = host_name();
+  const std::string name = o.name.empty() ? host : o.name;
+  if (const Status s = proto::check_worker_name(o.name.empty() ? "host name" : "--name", name); !s.is_ok()) {
+    print_error("worker", s.message());
+    return kExitBadInput;
+  }
   coordinator::StopSignals signals;  // before the evaluators and DDS
   if (!signals.ok()) {
     print_error("worker", "cannot watch SIGTERM/SIGINT (signalfd failed)");
     return kExitFailure;
   }
 
-  const std::string host = host_name();
   worker::WorkerSettings settings;
-  settings.name = o.name.empty() ? host : o.name;
+  settings.name = name;
   settings.host = host;
   settings.version = proto::kVersion;
   settings.worker_id = worker::make_worker_id(settings.name, host);

@@ -87,6 +87,7 @@ Status write_svg(const FitnessFigure& figure, const std::string& path, const Plo
   std::string doc = svg_document_head(size.width, size.height,
                                       figure.experiment_name + " (experiment " +
                                           std::to_string(figure.experiment_id) + "): fitness against tournaments");
+  if (!figure.note.empty()) doc += "<desc id=\"figure-note\">" + web::xml_escape(figure.note) + "</desc>\n";
   auto header = render_svg_part(w, h, [&](cairo_t* cr) { draw_figure_header(cr, figure, w, h); });
   MG_RETURN_IF_ERROR(header);
   auto header_body = svg_body(*header, "header-");

@@ -25,6 +25,7 @@ CREATE TABLE experiments (
   topology_hash TEXT NOT NULL,
   status        TEXT NOT NULL CHECK (status IN ('running', 'finished', 'failed', 'cancelled')),
   error         TEXT,
+  evaluation    TEXT NOT NULL CHECK (evaluation IN ('physics', 'stand_in')),
   created_at    TEXT NOT NULL,
   finished_at   TEXT
 );

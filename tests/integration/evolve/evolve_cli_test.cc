@@ -92,7 +92,7 @@ TEST(EvolveCommand, TierTwoPopulationKeepsOneTopology) {
   spec.tournaments = 24;
   spec.task.kind = proto::TaskKind::kLight;
   spec.task.eval_seconds = 1.0;
-  spec.vision = coordinator::VisionSet{.sva = true, .svd = true, .svaz = true};
+  spec.vision = {coordinator::VisionNeuron::kSva, coordinator::VisionNeuron::kSvd, coordinator::VisionNeuron::kSvaz};
   const std::string json = testing::read_file(walker_path());
   ASSERT_FALSE(json.empty()) << walker_path();
   auto seed = proto::parse_genome_json(json);

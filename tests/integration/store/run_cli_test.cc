@@ -233,7 +233,8 @@ TEST(RunCli, RefusesADatabaseOfAnotherSchemaVersion) {
   const std::string db = dir.file("v.db");
   ASSERT_EQ(run_to_end({"run", smoke_path(), "--db", db, "--quiet"}), 0);
   const std::string current = std::to_string(coordinator::kSchemaVersion);
-  const std::string other = std::to_string(coordinator::kSchemaVersion + 1);
+  // As a file of the previous version (which did not record the evaluation mode) says.
+  const std::string other = std::to_string(coordinator::kSchemaVersion - 1);
   exec_sql(db, "UPDATE meta SET value = '" + other + "' WHERE key = 'schema_version'");
   std::string err;
   EXPECT_EQ(run_to_end({"run", smoke_path(), "--db", db}, nullptr, &err), 2);
