@@ -5,6 +5,7 @@
 // as a test artifact to show how the real one reads. A figure's note (a
 // stand-in run) is drawn in red in the header.
 #include "plot/fitness_figure.h"
+#include "plot/fitness_panel.h"
 
 #include <cairo.h>
 

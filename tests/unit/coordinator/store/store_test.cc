@@ -666,7 +666,7 @@ TEST(Store, AStepWithoutWorkersStoresNone) {
 }
 
 TEST(Store, RecordsEachExperimentsEvaluationMode) {
-  testing::TempDir dir;
+  mg::testing::TestDir dir;
   const std::string path = dir.file("m.db");
   auto store = open_rw(path);
   ASSERT_NE(store, nullptr);
