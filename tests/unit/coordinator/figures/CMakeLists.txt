@@ -2,6 +2,3 @@
 # envelopes and axis ticks on hand-made grounds and curves; no drawing.
 mg_add_test(figures_fitness_series_test SOURCES fitness_series_test.cc axis_ticks_test.cc
             DEPS mg_coordinator LABELS unit)
-# Its cairo drawing (plot/fitness_figure.cc, plot/fitness_panel.cc in mg_plot) on
-# hand-made figures.
-mg_add_test(figures_plot_draw_test SOURCES plot_draw_test.cc DEPS mg_plot mg_coordinator LABELS unit)

@@ -1,0 +1,3 @@
+# plot/: the fitness figure's cairo drawing (fitness_figure.cc,
+# fitness_panel.cc) on hand-made figures.
+mg_add_test(plot_draw_test SOURCES plot_draw_test.cc DEPS mg_plot mg_coordinator LABELS unit)
