@@ -106,19 +106,6 @@ coordinator::DdsSettings dds_settings(const CoordinatorOptions& o, int stop_fd) 
   return dds;
 }
 
-// The runner's events as log lines.
-void log_event(const coordinator::RunnerEvent& ev) {
-  using Kind = coordinator::RunnerEvent::Kind;
-  const std::string who = "[" + ev.experiment_name + "] " + ev.ground;
-  switch (ev.kind) {
-    case Kind::kGroundStarted: log_line(who + ": started, " + ev.message); break;
-    case Kind::kGroundFinished: log_line(who + ": finished, " + ev.message); break;
-    case Kind::kGroundFailed: log_line(who + ": FAILED: " + ev.message); break;
-    case Kind::kExperimentFinished: log_line("[" + ev.experiment_name + "] experiment " + ev.message); break;
-    case Kind::kStepCommitted: break;
-  }
-}
-
 Result<std::vector<std::int64_t>> attach_work(coordinator::CoordinatorService& service,
                                               const std::vector<coordinator::Topology>& topologies, bool quiet) {
   auto on_attached = [quiet](const coordinator::AttachedExperiment& a) {
@@ -129,7 +116,9 @@ Result<std::vector<std::int64_t>> attach_work(coordinator::CoordinatorService& s
   coordinator::CoordinatorService::EventObserver observer;
   coordinator::CoordinatorService::PublishFailure on_failure;
   if (!quiet) {
-    observer = log_event;
+    observer = [](const coordinator::RunnerEvent& ev) {
+      if (std::string line = coordinator::runner_event_line(ev); !line.empty()) log_line(line);
+    };
     on_failure = [](const coordinator::RunnerEvent& ev, const Status& s) {
       log_line("[" + ev.experiment_name + "] " + ev.ground + ": not published: " + s.message());
     };

@@ -18,4 +18,17 @@ void log_line(std::string_view who, std::string_view line) {
   std::cerr << stamp << " " << who << ": " << line << std::endl;
 }
 
+std::string runner_event_line(const RunnerEvent& ev) {
+  using Kind = RunnerEvent::Kind;
+  const std::string who = "[" + ev.experiment_name + "] " + ev.ground;
+  switch (ev.kind) {
+    case Kind::kGroundStarted: return who + ": started, " + ev.message;
+    case Kind::kGroundFinished: return who + ": finished, " + ev.message;
+    case Kind::kGroundFailed: return who + ": FAILED: " + ev.message;
+    case Kind::kExperimentFinished: return "[" + ev.experiment_name + "] experiment " + ev.message;
+    case Kind::kStepCommitted: break;
+  }
+  return {};
+}
+
 }  // namespace mg::coordinator

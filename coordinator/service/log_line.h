@@ -7,10 +7,17 @@
 // the C++ streams are synchronised with stdio (the default).
 #pragma once
 
+#include <string>
 #include <string_view>
+
+#include "coordinator/experiment/runner.h"
 
 namespace mg::coordinator {
 
 void log_line(std::string_view who, std::string_view line);
+
+// A runner event as a log line ("[experiment] ground: started, ..."); empty
+// for the events a log leaves out (a committed step).
+std::string runner_event_line(const RunnerEvent& ev);
 
 }  // namespace mg::coordinator
