@@ -52,7 +52,6 @@
 #include <signal.h>
 #include <spawn.h>
 #include <sys/resource.h>
-#include <sys/signalfd.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -74,6 +73,7 @@
 #include "coordinator/experiment/runner.h"
 #include "coordinator/scheduler/runtime.h"
 #include "coordinator/scheduler/runtime_backend.h"
+#include "coordinator/service/stop_signals.h"
 #include "coordinator/store/store.h"
 #include "coordinator/topology/topology.h"
 #include "coordinator/transport/dds_coordinator_transport.h"
@@ -152,11 +152,8 @@ class Spawned {
 
 // A worker process: like `morphogrid worker`, quiet.
 int worker_main(std::uint32_t domain, const std::string& procs) {
-  sigset_t mask;
-  sigemptyset(&mask);
-  sigaddset(&mask, SIGTERM);
-  sigprocmask(SIG_BLOCK, &mask, nullptr);
-  const int stop_fd = signalfd(-1, &mask, SFD_CLOEXEC);
+  coordinator::StopSignals signals;  // before the evaluators and DDS
+  if (!signals.ok()) return 1;
   worker::WorkerSettings settings;
   settings.stand_in = procs == "stand-in";
   settings.name = "bench";
@@ -175,7 +172,7 @@ int worker_main(std::uint32_t domain, const std::string& procs) {
     return 1;
   }
   worker::WorkerService service(**transport, pool.get(), settings);
-  return service.run(stop_fd).is_ok() ? 0 : 1;
+  return service.run(signals.fd()).is_ok() ? 0 : 1;
 }
 
 // Standalone evaluation of every COUNT-th job of FILE from INDEX: prints

@@ -11,7 +11,7 @@ mg_add_test(dashboard_http_test SOURCES dashboard_http_test.cc
 add_dependencies(dashboard_http_test morphogrid)
 
 mg_add_test(dashboard_browser_test SOURCES dashboard_browser_test.cc
-            DEPS mg_coordinator mg_test_child mg_test_chromium PkgConfig::MG_TEST_HTTPLIB nlohmann_json::nlohmann_json
+            DEPS mg_coordinator mg_test_child mg_test_support mg_test_chromium PkgConfig::MG_TEST_HTTPLIB nlohmann_json::nlohmann_json
             LABELS integration TIMEOUT 600)
 add_dependencies(dashboard_browser_test morphogrid)
 # One headless Chromium at a time (on 2 cores, two at once only slow each

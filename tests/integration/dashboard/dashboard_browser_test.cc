@@ -21,6 +21,7 @@
 
 #include "tests/integration/runtime/child_process.h"
 #include "tests/support/chromium.h"
+#include "tests/support/test_data.h"
 
 namespace mg::testing {
 namespace {
@@ -29,39 +30,19 @@ using nlohmann::json;
 
 constexpr int kDomain = 171;
 
-// Two Tier-1 walking replicas promote into a pool; a Tier-2 light ground
-// starts from it.
-constexpr const char* kTopology = R"([experiment]
-name = "dashboard-test"
-seed = 77
-
-[[pools]]
-name = "walkers"
-
-[[grounds]]
-name = "walk"
-tier = 1
-task = "walk"
-replicas = 2
-population = 12
-tournaments = 24
-round_size = 2
-eval_seconds = 2.0
-source = "random"
-promotion = { pool = "walkers", best = 2 }
-
-[[grounds]]
-name = "follow"
-tier = 2
-task = "light"
-source = { pool = "walkers" }
-vision = ["svd", "sva"]
-population = 12
-tournaments = 24
-round_size = 2
-eval_seconds = 2.0
-light = { start_distance = 5.0, sensing_radius = 10.0 }
-)";
+// tests/data/two_tier.toml: two Tier-1 walking replicas promote into a
+// pool; a Tier-2 light ground starts from it.
+std::string topology_text() {
+  return fill_test_data("two_tier.toml",
+                        {{"name", "dashboard-test"},
+                         {"seed", "77"},
+                         {"walk", "replicas = 2\npopulation = 12\ntournaments = 24\nround_size = 2\neval_seconds = 2.0\n"
+                                  "source = \"random\""},
+                         {"more_grounds", ""},
+                         {"vision", "\"svd\", \"sva\""},
+                         {"follow", "population = 12\ntournaments = 24\nround_size = 2\neval_seconds = 2.0"},
+                         {"light", "start_distance = 5.0, sensing_radius = 10.0"}});
+}
 
 // The URL the coordinator printed ("dashboard: http://127.0.0.1:PORT/").
 std::string dashboard_url(Child& coordinator) {
@@ -146,7 +127,7 @@ TEST(DashboardBrowser, GraphCurvesAndReplayOfAFinishedExperiment) {
   const TestDir tmp("dashboard");
   const std::string& dir = tmp.path();
   const std::string topology = dir + "/dashboard.toml";
-  std::ofstream(topology) << kTopology;
+  std::ofstream(topology) << topology_text();
 
   Child worker({"worker", "--domain", std::to_string(kDomain), "--name", "w1", "--procs", "1"}, dir, "worker");
   Child coordinator({"coordinator", "--db", dir + "/run.db", topology, "--domain", std::to_string(kDomain),
