@@ -467,7 +467,11 @@ TEST(Runner, TwoExperimentsShareTheBackendFairlyAndMatchTheirSoloDigests) {
   std::int64_t worst_gap = 0;
   bool both_running = true;
   Runner* rp = nullptr;
+  // Each step committed in the poll() that applied it: how far a step's
+  // commit lags behind (the writer thread, the machine's load) then plays
+  // no part, and the interleaving is the scheduler's alone.
   RunnerOptions options;
+  options.commit_queue = 0;
   options.on_event = [&](const RunnerEvent& e) {
     if (e.kind == RunnerEvent::Kind::kExperimentFinished) both_running = false;
     if (e.kind == RunnerEvent::Kind::kStepCommitted && both_running && rp != nullptr && a > 0 && b > 0) {
