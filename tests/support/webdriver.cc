@@ -5,9 +5,7 @@
 // chromedriver's log), chromedriver's process group and the HTTP client;
 // members end in reverse order, so Chromium is dead before its profile is
 // removed, also when the constructor throws half-way.
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <httplib.h>
@@ -18,10 +16,11 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
-#include <sstream>
 #include <thread>
 
 #include "tests/support/chromium.h"
+#include "tests/support/process.h"
+#include "tests/support/test_dir.h"
 
 namespace mg::testing {
 namespace {
@@ -37,74 +36,22 @@ constexpr std::chrono::seconds kExitDeadline{30};
 constexpr int kWidth = 1280;
 constexpr int kHeight = 800;
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::string tail(const std::string& text, std::size_t n = 4000) {
   return text.size() <= n ? text : "..." + text.substr(text.size() - n);
 }
 
-// A temporary directory, removed with everything in it.
-class WorkDir {
- public:
-  WorkDir() {
-    std::string tmpl = (std::filesystem::temp_directory_path() / "mg-browser-XXXXXX").string();
-    if (mkdtemp(tmpl.data()) == nullptr) throw BrowserError("mkdtemp " + tmpl + ": " + std::strerror(errno));
-    path_ = tmpl;
-  }
-  ~WorkDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  WorkDir(const WorkDir&) = delete;
-  WorkDir& operator=(const WorkDir&) = delete;
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
-
-// chromedriver in a process group of its own, stdout and stderr in `log`.
+// chromedriver in a process group of its own (Process), its output
+// captured; ending it ends the whole group, Chromium included.
 class DriverProcess {
  public:
-  DriverProcess(const std::string& exe, const std::string& log) : log_(log) {
-    std::vector<std::string> args = {exe, "--port=0"};
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    pid_ = fork();
-    if (pid_ < 0) throw BrowserError(std::string("fork: ") + std::strerror(errno));
-    if (pid_ == 0) {
-      setpgid(0, 0);
-      const int out = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int in = open("/dev/null", O_RDONLY);
-      if (out < 0 || in < 0) _exit(126);
-      dup2(in, 0);
-      dup2(out, 1);
-      dup2(out, 2);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
-    setpgid(pid_, pid_);  // also here: the group exists before either side goes on
+  explicit DriverProcess(const std::string& exe) : process_(options(exe)) {
+    if (!process_.started()) throw BrowserError(process_.start_error());
   }
-  ~DriverProcess() { end(); }
-  DriverProcess(const DriverProcess&) = delete;
-  DriverProcess& operator=(const DriverProcess&) = delete;
 
-  pid_t pid() const { return pid_; }
-  std::string log() const { return read_text(log_); }
-
+  pid_t pid() const { return process_.pid(); }
+  std::string log() const { return process_.out() + process_.err(); }
   // Whether chromedriver has exited (it is reaped then).
-  bool exited() {
-    if (reaped_) return true;
-    int status = 0;
-    reaped_ = waitpid(pid_, &status, WNOHANG) == pid_;
-    return reaped_;
-  }
+  bool exited() { return !process_.running(); }
 
   // The port chromedriver listens on, from its "started successfully on
   // port N" line (it was started with --port=0, so the kernel chose it).
@@ -121,21 +68,15 @@ class DriverProcess {
     }
   }
 
-  // Kills the whole group and waits until no process of it is alive.
-  void end() {
-    if (pid_ <= 0) return;
-    kill(-pid_, SIGKILL);
-    if (!reaped_) waitpid(pid_, nullptr, 0);
-    reaped_ = true;
-    const auto end = Clock::now() + kExitDeadline;
-    while (process_group_alive(pid_) && Clock::now() < end) std::this_thread::sleep_for(kPollInterval);
-    pid_ = -1;
+ private:
+  static ProcessOptions options(const std::string& exe) {
+    ProcessOptions o;
+    o.argv = {exe, "--port=0"};
+    o.stop_grace_s = 0.0;  // the session was deleted before; what is left is killed at once
+    return o;
   }
 
- private:
-  std::string log_;
-  pid_t pid_ = -1;
-  bool reaped_ = false;
+  Process process_;
 };
 
 // In JavaScript's sense: null, false, 0 and "" are not.
@@ -197,13 +138,13 @@ json chromium_options(const std::string& chromium, const std::string& profile) {
 }  // namespace
 
 struct Browser::Impl {
-  WorkDir dir;
+  TestDir dir{"browser"};
   DriverProcess driver;
   httplib::Client http;
   std::string session;  // empty: none yet, or deleted
 
   explicit Impl(const std::string& chromedriver)
-      : driver(chromedriver, dir.path() + "/chromedriver.log"), http("127.0.0.1", driver.wait_for_port()) {
+      : driver(chromedriver), http("127.0.0.1", driver.wait_for_port()) {
     http.set_connection_timeout(10);
     // chromedriver answers within its own timeouts (kBrowserDeadline); this only catches a hung chromedriver.
     http.set_read_timeout(std::chrono::seconds(kBrowserDeadline) + std::chrono::seconds(60));
@@ -283,23 +224,7 @@ struct Browser::Impl {
   }
 };
 
-bool process_group_alive(pid_t pgid) {
-  std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator("/proc", ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
-    // /proc/PID/stat: "pid (comm) state ppid pgrp ..."; comm may hold spaces and parentheses.
-    const std::string stat = read_text(entry.path().string() + "/stat");
-    const std::size_t close = stat.rfind(')');
-    if (close == std::string::npos) continue;
-    std::istringstream fields(stat.substr(close + 1));
-    char state = 0;
-    long ppid = 0, pgrp = 0;
-    if (!(fields >> state >> ppid >> pgrp)) continue;
-    if (pgrp == pgid && state != 'Z' && state != 'X') return true;
-  }
-  return false;
-}
+bool process_group_alive(pid_t pgid) { return !live_group_members(pgid).empty(); }
 
 Browser::Browser() {
   const std::optional<std::string> chromium = find_chromium();
