@@ -56,7 +56,8 @@ std::vector<std::string> lines_with(const std::string& text, const std::string& 
   std::vector<std::string> out;
   std::istringstream in(text);
   std::string line;
-  while (std::getline(in, line)) {
+  // A last line without its newline is still being written: left out.
+  while (std::getline(in, line) && !in.eof()) {
     if (line.find(needle) != std::string::npos) out.push_back(line);
   }
   return out;

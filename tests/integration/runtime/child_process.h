@@ -32,7 +32,8 @@ class Child : public Process {
         const EnvAdditions& env = {});
 };
 
-// Lines of `text` containing `needle`.
+// Lines of `text` containing `needle`; a last line without its newline
+// (a child still writing it) is left out.
 std::vector<std::string> lines_with(const std::string& text, const std::string& needle);
 
 }  // namespace mg::testing
