@@ -65,6 +65,7 @@ add_subdirectory(web)
 add_subdirectory(replay)
 add_subdirectory(plot)
 add_subdirectory(cli)
+include(MgInstall)
 
 if(MG_BUILD_TESTS)
   enable_testing()

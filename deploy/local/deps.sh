@@ -23,6 +23,8 @@ PACKAGES=(
   fonts-dejavu-core          # text in PNG figures
   chromium                   # browser tests (headless)
   chromium-driver            # browser tests: chromedriver (WebDriver)
+  systemd                    # deploy tests: systemd-analyze verify of deploy/systemd/
+  python3-venv               # deploy/local/tools.sh: the venv of the tests' Python tools
 )
 
 missing=()

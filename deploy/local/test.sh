@@ -5,6 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/../.."
 ./deploy/local/deps.sh
 ./deploy/local/build.sh ci
+./deploy/local/tools.sh
 PRESET=ci
 [[ "${1:-}" == "--all" ]] && PRESET=all
 ctest --preset "$PRESET"
