@@ -163,6 +163,40 @@ TEST(RunCli, SigintStopsAfterACommitAndTheRunResumes) {
   EXPECT_EQ(digest_of(db), undisturbed_digest());
 }
 
+// docs/deploy.md "Backing up while it runs": sqlite3's online backup of the
+// database, taken while the coordinator is inside a commit's transaction,
+// holds exactly the commits before it, passes the integrity check, and a
+// run resumed from it ends with the undisturbed digest, as does the
+// original.
+TEST(RunCli, AnOnlineBackupTakenMidCommitResumesToTheUndisturbedDigest) {
+  const TestDir dir;
+  const std::string db = dir.file("live.db");
+  const std::string backup = dir.file("backup.db");
+  const std::vector<std::string> run = {"run", smoke_path(), "--db", db, "--quiet"};
+  {
+    Child p(run, dir.path(), "paused", {{"MG_TEST_PAUSE_IN_COMMIT", "5"}});
+    ASSERT_TRUE(p.started());
+    ASSERT_TRUE(wait_for([&] { return p.err().find("paused inside commit") != std::string::npos || p.wait(0.0).has_value(); },
+                         60.0));
+    ASSERT_FALSE(p.wait(0.0).has_value()) << "the run ended before its 5th commit\n" << p.err();
+    ProcessOptions backup_command;
+    backup_command.argv = {"/usr/bin/sqlite3", db, ".backup '" + backup + "'"};
+    Process sqlite(backup_command);
+    ASSERT_TRUE(sqlite.started()) << sqlite.start_error();
+    ASSERT_EQ(sqlite.wait(30.0), 0) << sqlite.err();
+    p.signal(SIGKILL);
+    ASSERT_EQ(p.wait(10.0), 128 + SIGKILL);
+  }
+  EXPECT_EQ(integrity_check(backup), "ok");
+  EXPECT_EQ(rounds(backup), 4) << "the commit in progress is not in the backup; the four before it are";
+  for (const std::string& file : {backup, db}) {
+    std::string out, err;
+    ASSERT_EQ(run_to_end({"run", smoke_path(), "--db", file}, &out, &err), 0) << err;
+    EXPECT_NE(out.find("resuming experiment 1"), std::string::npos) << out;
+    EXPECT_EQ(digest_of(file), undisturbed_digest()) << file;
+  }
+}
+
 TEST(RunCli, ABadTopologyIsReportedWithItsPositionAndChangesNothing) {
   const TestDir dir;
   const std::string db = dir.file("keep.db");
