@@ -136,14 +136,14 @@ TEST(DdsConfig, CycloneAcceptsTheConfiguration) {
   ClusterDdsOptions o = unicast({"127.0.0.1"});
   o.interface = "lo";
   const std::string xml = render_ok(o);
-  const dds_entity_t domain = dds_create_domain(201, xml.c_str());
+  const dds_entity_t domain = dds_create_domain(230, xml.c_str());
   EXPECT_GT(domain, 0) << dds_strretcode(domain);
   if (domain > 0) dds_delete(domain);
 
   std::string broken = xml;
   broken.replace(broken.find("<FragmentSize>"), 14, "<FragmentSise>");
   broken.replace(broken.find("</FragmentSize>"), 15, "</FragmentSise>");
-  const dds_entity_t refused = dds_create_domain(202, broken.c_str());
+  const dds_entity_t refused = dds_create_domain(231, broken.c_str());
   EXPECT_LT(refused, 0) << "Cyclone took an unknown element: this test could not fail";
   if (refused > 0) dds_delete(refused);
 }
