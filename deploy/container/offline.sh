@@ -5,7 +5,7 @@
 # them, so the build itself runs with --network none.
 #
 #   deploy/container/offline.sh setup          # tools, podman settings, base images
-#   deploy/container/offline.sh build TAG      # the image, e.g. morphogrid:0.1.0
+#   deploy/container/offline.sh build TAG [OPTIONS]  # the image, e.g. morphogrid:0.1.0
 #   deploy/container/offline.sh podman ARGS... # podman with the same settings
 #
 # Podman keeps its images in $MG_PODMAN_DIR (default
@@ -18,14 +18,21 @@ HERE="$(cd "$(dirname "$0")" && pwd)"
 SRC="$(cd "$HERE/../.." && pwd)"
 STATE="${MG_PODMAN_DIR:-${XDG_CACHE_HOME:-$HOME/.cache}/morphogrid-podman}"
 
-# Measured on Debian 12: podman's default crun is not installed, the
-# default ulimits cannot be raised in a container without them named
-# here, and no network is used by any build step.
+# Measured on Debian 12 in a sandbox without CAP_SYS_RESOURCE: podman's
+# default crun is not installed (runc is), and runc cannot start a
+# container unless its nofile and nproc limits are named here and are low
+# enough not to need raising (podman's defaults are higher; nproc 32768
+# started where 65536 and the shell's hard limit did not). No build step
+# uses a network.
 write_conf() {
   mkdir -p "$STATE"
+  local nofile nproc
+  nofile="$(ulimit -Hn)"; nproc="$(ulimit -Hu)"
+  [[ "$nofile" == unlimited || "$nofile" -gt 65536 ]] && nofile=65536
+  [[ "$nproc" == unlimited || "$nproc" -gt 32768 ]] && nproc=32768
   cat > "$STATE/containers.conf" <<CONF
 [containers]
-default_ulimits = ["nofile=65536:65536", "nproc=65536:65536"]
+default_ulimits = ["nofile=$nofile:$nofile", "nproc=$nproc:$nproc"]
 netns = "none"
 [engine]
 runtime = "runc"
@@ -82,17 +89,17 @@ setup() {
 }
 
 build() {
-  local tag="$1"
+  local tag="$1"; shift
   [[ -s "$STATE/build-base" && -s "$STATE/runtime-base" ]] || { echo "offline: run '$0 setup' first" >&2; exit 2; }
   podman_ build --network none --pull=never \
     --build-arg BUILD_BASE="$(cat "$STATE/build-base")" \
     --build-arg RUNTIME_BASE="$(cat "$STATE/runtime-base")" \
-    -f "$SRC/deploy/container/Containerfile" -t "$tag" "$SRC"
+    -f "$SRC/deploy/container/Containerfile" -t "$tag" "$@" "$SRC"
 }
 
 case "${1:-}" in
   setup) setup ;;
-  build) [[ $# -eq 2 ]] || { echo "usage: $0 build TAG" >&2; exit 2; }; build "$2" ;;
+  build) [[ $# -ge 2 ]] || { echo "usage: $0 build TAG [podman build options]" >&2; exit 2; }; shift; build "$@" ;;
   podman) shift; write_conf; podman_ "$@" ;;
   *) echo "usage: $0 setup | build TAG | podman ARGS..." >&2; exit 2 ;;
 esac

@@ -1,17 +1,18 @@
 # The Cyclone DDS configuration of every morphogrid pod, mounted at
 # /etc/morphogrid/dds.xml and named by CYCLONEDDS_URI.
 #
+# Made by (write it anew the same way rather than edit it):
+#   $ morphogrid dds-config --peers morphogrid-coordinator-0.morphogrid-coordinator
+#
 # Discovery is unicast: every pod sends its announcements (SPDP) to the
-# one peer below, the coordinator pod's stable DNS name (StatefulSet pod
+# one peer, the coordinator pod's stable DNS name (StatefulSet pod
 # morphogrid-coordinator-0 behind the headless Service
 # morphogrid-coordinator, resolved through the pod's DNS search path). The
 # coordinator needs no list of workers: it learns each worker from the
 # worker's own announcement, which carries the worker pod's address, and
-# answers it there. So workers can be added and removed at will.
-#
-# Written to match `morphogrid dds-config --peers
-# morphogrid-coordinator-0.morphogrid-coordinator` (10 participants per
-# pod, 2 s lease). The domain id is given on each command line (--domain).
+# answers it there. So workers can be added and removed at will. No
+# interface is named: a pod has one network interface besides loopback.
+# The domain id is given on each command line (--domain).
 apiVersion: v1
 kind: ConfigMap
 metadata:
@@ -21,11 +22,31 @@ metadata:
 data:
   dds.xml: |
     <?xml version="1.0" encoding="UTF-8"?>
+    <!--
+      Cyclone DDS configuration for morphogrid on a network without multicast (unicast peers only).
+      Written by `morphogrid dds-config` (docs/deploy.md); write a new one rather than edit it.
+      Every morphogrid process reads it: CYCLONEDDS_URI=file:///path/to/this.xml
+
+      Discovery: unicast to the 1 peers below, on the port of every participant index. List every host
+      that runs a morphogrid process (a host learns of another when either lists the other).
+      Interface: chosen by Cyclone (the first one up that is not loopback).
+      Participant indices: 0-9 on each host: one per `morphogrid worker`,
+      two for the coordinator, one per running status, watch or submit. One more process on a
+      host fails to start, with Cyclone's "Failed to find a free participant index".
+      Ports to open (UDP, domain 0): 7410-7429.
+      Datagrams: at most 1452 bytes (MTU 1500), so a batch of about 1 MiB travels as some 800
+      fragments and a lost packet costs one fragment, not a whole IP-fragmented datagram.
+      Receive buffer: up to 8MiB per socket where net.core.rmem_max allows it
+      (sysctl net.core.rmem_max=8388608), room for several batches in flight.
+      Lease: a participant silent for 2s is gone; its batches are re-issued to others.
+    -->
     <CycloneDDS xmlns="https://cdds.io/config">
       <Domain Id="any">
         <General>
           <AllowMulticast>false</AllowMulticast>
-          <MaxMessageSize>65500B</MaxMessageSize>
+          <MaxMessageSize>1452B</MaxMessageSize>
+          <MaxRexmitMessageSize>1452B</MaxRexmitMessageSize>
+          <FragmentSize>1336B</FragmentSize>
         </General>
         <Discovery>
           <ParticipantIndex>auto</ParticipantIndex>
@@ -36,6 +57,9 @@ data:
           <LeaseDuration>2s</LeaseDuration>
           <SPDPInterval>0.5s</SPDPInterval>
         </Discovery>
+        <Internal>
+          <SocketReceiveBufferSize min="default" max="8MiB"/>
+        </Internal>
         <Tracing>
           <Verbosity>warning</Verbosity>
           <OutputFile>stderr</OutputFile>

@@ -15,3 +15,8 @@ mg_add_test(deploy_k8s_test SOURCES k8s_test.cc DEPS mg_test_deploy nlohmann_jso
             LABELS integration TIMEOUT 180)
 target_compile_definitions(deploy_k8s_test PRIVATE MG_TOOLS_VENV="${MG_TOOLS_VENV}")
 add_dependencies(deploy_k8s_test morphogrid)
+
+# Builds the container image (minutes: base images from Debian's mirror,
+# then a full compile in the build stage); root, podman, mmdebstrap.
+mg_add_test(deploy_container_test SOURCES container_test.cc DEPS mg_test_support LABELS slow TIMEOUT 5400)
+add_dependencies(deploy_container_test morphogrid)

@@ -2,8 +2,10 @@
 // schemas (kubernetes-validate, pinned in deploy/local/tools-requirements.txt
 // and installed by deploy/local/tools.sh into $MG_TOOLS_VENV), the
 // validator does reject a broken manifest, and every morphogrid command
-// line of the manifests names a real subcommand and real options.
+// line of the manifests names a real subcommand and real options, and the
+// DDS ConfigMap is what `morphogrid dds-config` writes.
 #include <algorithm>
+#include <regex>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -15,6 +17,7 @@
 
 #include "tests/integration/deploy/cli_options.h"
 #include "tests/support/process.h"
+#include "tests/support/run_cli.h"
 #include "tests/support/test_data.h"
 #include "tests/support/test_dir.h"
 
@@ -69,18 +72,27 @@ TEST(Kubernetes, TheValidatorRejectsAnUnknownField) {
   EXPECT_NE(output.find("replica"), std::string::npos) << output;
 }
 
-TEST(Kubernetes, ManifestsNameOnlyRealSubcommandsAndOptions) {
+// What manifest_commands.py prints about the manifests, one object each.
+std::vector<nlohmann::json> manifest_contents() {
   std::vector<std::string> args = {source_dir() + "/tests/integration/deploy/manifest_commands.py"};
   const auto files = manifests();
   args.insert(args.end(), files.begin(), files.end());
   const auto [status, output] = run_tool("python3", args);
-  ASSERT_EQ(status, 0) << output;
-  std::set<std::string> subcommands;
+  EXPECT_EQ(status, 0) << output;
+  std::vector<nlohmann::json> objects;
   std::istringstream in(output);
   for (std::string line; std::getline(in, line);) {
-    const auto j = nlohmann::json::parse(line, nullptr, false);
-    ASSERT_FALSE(j.is_discarded()) << line;
-    if (j["args"].is_null()) continue;  // another program (waiting for DNS, a probe)
+    auto j = nlohmann::json::parse(line, nullptr, false);
+    EXPECT_FALSE(j.is_discarded()) << line;
+    if (!j.is_discarded()) objects.push_back(std::move(j));
+  }
+  return objects;
+}
+
+TEST(Kubernetes, ManifestsNameOnlyRealSubcommandsAndOptions) {
+  std::set<std::string> subcommands;
+  for (const nlohmann::json& j : manifest_contents()) {
+    if (j.contains("configmap") || j["args"].is_null()) continue;  // data; another program (DNS wait, a probe)
     const auto argv = j["args"].get<std::vector<std::string>>();
     const std::string where = j["where"];
     EXPECT_EQ(check_command_line(argv, where), "");
@@ -92,6 +104,25 @@ TEST(Kubernetes, ManifestsNameOnlyRealSubcommandsAndOptions) {
     }
   }
   EXPECT_EQ(subcommands, (std::set<std::string>{"coordinator", "worker"}));
+}
+
+TEST(Kubernetes, TheDdsConfigMapIsWhatTheCommandInItsCommentWrites) {
+  const std::string text = read_file(source_dir() + "/deploy/k8s/dds-config.yaml");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(text, m, std::regex("#\\s+\\$ morphogrid (dds-config[^\\n]*)")))
+      << "dds-config.yaml names the command that made it";
+  std::vector<std::string> args;
+  std::istringstream words(m[1].str());
+  for (std::string w; words >> w;) args.push_back(w);
+  const CliResult made = run_cli(args);
+  ASSERT_EQ(made.status, 0) << made.err;
+  std::size_t maps = 0;
+  for (const nlohmann::json& j : manifest_contents()) {
+    if (!j.contains("configmap")) continue;
+    ++maps;
+    EXPECT_EQ(j["configmap"].value("dds.xml", ""), made.out) << j["where"];
+  }
+  EXPECT_EQ(maps, 1u);
 }
 
 }  // namespace

@@ -1,10 +1,11 @@
-"""Prints every container command line of the given Kubernetes manifests,
-one JSON object a line: where it is, the morphogrid arguments (for a
-container that runs the image's entrypoint, morphogrid, or names
-morphogrid as its command) and the pod's terminationGracePeriodSeconds.
-Containers that run another program are listed with "args": null,
-unless their command mentions morphogrid (then the script fails: a
-command line it cannot check). Exit 2 on a file it cannot read."""
+"""Prints every container command line and every ConfigMap of the given
+Kubernetes manifests, one JSON object a line. A container: where it is,
+the morphogrid arguments (for a container that runs the image's
+entrypoint, morphogrid, or names morphogrid as its command) and the pod's
+terminationGracePeriodSeconds; a container that runs another program has
+"args": null, unless its command mentions morphogrid (then the script
+fails: a command line it cannot check). A ConfigMap: where it is and its
+data. Exit 2 on a file it cannot read."""
 import json
 import os
 import sys
@@ -41,6 +42,10 @@ def main(paths):
             print(f"{path}: {e}", file=sys.stderr)
             return 2
         for doc in filter(None, docs):
+            if doc.get("kind") == "ConfigMap":
+                where = f"{os.path.basename(path)}: ConfigMap/{doc['metadata']['name']}"
+                print(json.dumps({"where": where, "configmap": doc.get("data", {})}))
+                continue
             for c, grace in containers(doc):
                 where = f"{os.path.basename(path)}: {doc['kind']}/{doc['metadata']['name']} container {c['name']}"
                 print(json.dumps({"where": where, "args": morphogrid_args(where, c), "grace": grace}))
