@@ -85,19 +85,17 @@ TEST(Systemd, UnitsPassSystemdAnalyzeVerifyAgainstAnInstalledTree) {
            fs::copy_options::recursive | fs::copy_options::copy_symlinks);
   // The units as an administrator installs them by hand, and as `cmake --install` does.
   fs::create_directories(root.path() + "/etc/systemd/system");
-  std::vector<std::string> args = {"systemd-analyze", "verify", "--root=" + root.path()};
+  ProcessOptions o;
+  o.argv = {"/usr/bin/systemd-analyze", "verify", "--root=" + root.path()};
   for (const char* name : {kCoordinatorUnit, kWorkerUnit}) {
     fs::copy_file(unit_source(name), root.path() + "/etc/systemd/system/" + name);
     EXPECT_EQ(read_file(root.path() + "/usr/local/lib/systemd/system/" + name), read_file(unit_source(name)))
         << name << ": installed under /usr/local, it is the unit of the source tree";
   }
   for (const char* dir : {"/etc/systemd/system/", "/usr/local/lib/systemd/system/"}) {
-    args.push_back(std::string(dir) + kCoordinatorUnit);
-    args.push_back(std::string(dir) + "morphogrid-worker@4.service");
+    o.argv.push_back(std::string(dir) + kCoordinatorUnit);
+    o.argv.push_back(std::string(dir) + "morphogrid-worker@4.service");
   }
-  ProcessOptions o;
-  o.argv = {"/usr/bin/systemd-analyze"};
-  o.argv.insert(o.argv.end(), args.begin() + 1, args.end());
   Process verify(o);
   ASSERT_TRUE(verify.started()) << verify.start_error();
   EXPECT_EQ(verify.wait(60.0), std::optional<int>(0)) << verify.out() << verify.err();
