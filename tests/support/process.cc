@@ -353,8 +353,12 @@ std::vector<pid_t> live_group_members(pid_t pgid) {
     char* end = nullptr;
     const long pid = std::strtol(e->d_name, &end, 10);
     if (pid <= 0 || *end != '\0') continue;
-    std::ifstream in(std::string("/proc/") + e->d_name + "/stat");
-    const std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    // read(2), not a stream: a process that exits while its file is read
+    // makes the read fail with ESRCH, which std::filebuf throws.
+    const int fd = ::open((std::string("/proc/") + e->d_name + "/stat").c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) continue;
+    const std::string stat = read_fd(fd);
+    ::close(fd);
     // "pid (comm) state ppid pgrp ...": comm may hold any character.
     const std::size_t close = stat.rfind(')');
     if (close == std::string::npos) continue;
