@@ -7,6 +7,7 @@
 #   deploy/container/offline.sh setup          # tools, podman settings, base images
 #   deploy/container/offline.sh build TAG [OPTIONS]  # the image, e.g. morphogrid:0.1.0
 #   deploy/container/offline.sh podman ARGS... # podman with the same settings
+#   deploy/container/offline.sh systemd-base   # prints a runtime image with systemd as init
 #
 # Podman keeps its images in $MG_PODMAN_DIR (default
 # ${XDG_CACHE_HOME:-$HOME/.cache}/morphogrid-podman), apart from the
@@ -99,7 +100,8 @@ build() {
 
 case "${1:-}" in
   setup) setup ;;
+  systemd-base) install_tools; write_conf; base_image morphogrid-systemd-base "$HERE/runtime-packages.txt" "$HERE/systemd-packages.txt" ;;
   build) [[ $# -ge 2 ]] || { echo "usage: $0 build TAG [podman build options]" >&2; exit 2; }; shift; build "$@" ;;
   podman) shift; write_conf; podman_ "$@" ;;
-  *) echo "usage: $0 setup | build TAG | podman ARGS..." >&2; exit 2 ;;
+  *) echo "usage: $0 setup | build TAG [OPTIONS] | podman ARGS... | systemd-base" >&2; exit 2 ;;
 esac

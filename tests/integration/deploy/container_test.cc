@@ -4,9 +4,21 @@
 // experiments/smoke.toml (`morphogrid run`, its entrypoint) to the digest
 // of this build's `morphogrid run`. The runtime image holds no build
 // tools or -dev packages. Each step's time is printed.
+//
+// And deploy/systemd/'s units under a real systemd, as the init of a
+// container (offline.sh systemd-base) with this build's installed tree
+// mounted at /usr/local: every hardening option in force, the coordinator
+// and a worker take a topology to the digest of `morphogrid run`, a
+// SIGKILLed coordinator is started again, and both units stop cleanly.
+//
+// DDS runs only inside the containers, each with a network namespace of
+// its own (--network none): the host's `morphogrid run` evaluates in
+// process (--workers 0). So the test may run from the host's namespace,
+// as podman needs (its cgroups are not visible from `ip netns exec`).
 #include <unistd.h>
 
 #include <chrono>
+#include <filesystem>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -14,10 +26,12 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/integration/deploy/install_tree.h"
 #include "tests/support/process.h"
 #include "tests/support/run_cli.h"
 #include "tests/support/test_data.h"
 #include "tests/support/test_dir.h"
+#include "tests/support/wait.h"
 
 namespace mg::testing {
 namespace {
@@ -66,7 +80,7 @@ std::string tail(const std::string& s) { return s.size() > 4000 ? s.substr(s.siz
 TEST(Container, ImageBuiltWithoutARegistryRunsTheSmokeTopologyToTheHostDigest) {
   const TestDir dir("container");
   const std::string smoke = source_dir() + "/experiments/smoke.toml";
-  const CliResult host = run_cli({"run", smoke, "--db", dir.file("host.db"), "--quiet", "--no-figures"});
+  const CliResult host = run_cli({"run", smoke, "--db", dir.file("host.db"), "--workers", "0", "--quiet", "--no-figures"});
   ASSERT_EQ(host.status, 0) << host.err;
   const std::string expected = summary_digest(host.out);
   ASSERT_EQ(expected.size(), 32u) << host.out;
@@ -98,8 +112,114 @@ TEST(Container, ImageBuiltWithoutARegistryRunsTheSmokeTopologyToTheHostDigest) {
   std::printf("smoke run in the container: %.1f s, digest %s\n", run.seconds, summary_digest(run.out).c_str());
   EXPECT_EQ(summary_digest(run.out), expected) << run.out;
 
+  // The image and its build stage go; the base images stay for the next build.
   const Ran removed = offline({"podman", "rmi", image}, 300.0, dir.path());
   EXPECT_EQ(removed.status, 0) << removed.err;
+  offline({"podman", "image", "prune", "-f"}, 300.0, dir.path());
+}
+
+// A container with systemd as its init, removed with the object.
+class SystemdContainer {
+ public:
+  SystemdContainer(const std::string& image, const std::string& tree, const std::string& etc, const std::string& dir)
+      : name_("mg-systemd-" + std::to_string(getpid())), dir_(dir) {
+    const Ran r = offline({"podman", "run", "-d", "--name", name_, "--systemd=always", "--network", "none", "-v",
+                           tree + "/usr/local:/usr/local:ro", "-v", etc + ":/etc/morphogrid:ro", image, "/sbin/init"},
+                          120.0, dir_);
+    started_ = r.status == 0;
+    start_error_ = r.err;
+  }
+  ~SystemdContainer() { offline({"podman", "rm", "-f", "-t", "0", name_}, 120.0, dir_); }
+  bool started() const { return started_; }
+  const std::string& start_error() const { return start_error_; }
+  // A command in the container; its standard output without the last newline.
+  std::string exec(const std::vector<std::string>& command, int* status = nullptr) const {
+    std::vector<std::string> args = {"podman", "exec", name_};
+    args.insert(args.end(), command.begin(), command.end());
+    const Ran r = offline(args, 120.0, dir_);
+    if (status != nullptr) *status = r.status;
+    std::string out = r.out;
+    while (!out.empty() && out.back() == '\n') out.pop_back();
+    return out;
+  }
+  std::string property(const std::string& unit, const std::string& name) const {
+    return exec({"systemctl", "show", "-p", name, "--value", unit});
+  }
+
+ private:
+  std::string name_, dir_, start_error_;
+  bool started_ = false;
+};
+
+std::string one_ground_topology() {
+  return "[experiment]\nname = \"systemd-init\"\nseed = 11\n\n[[grounds]]\nname = \"walk\"\ntier = 1\n"
+         "task = \"walk\"\nsource = \"random\"\npopulation = 8\ntournaments = 12\neval_seconds = 1.5\n";
+}
+
+// /etc/morphogrid of the container: loopback DDS, the topology, env files.
+void write_etc(const std::string& etc) {
+  std::filesystem::create_directories(etc);
+  write_file(etc + "/loopback.xml", read_file(source_dir() + "/deploy/dds/loopback.xml"));
+  write_file(etc + "/topology.toml", one_ground_topology());
+  write_file(etc + "/dds.env", "CYCLONEDDS_URI=file:///etc/morphogrid/loopback.xml\nMORPHOGRID_DOMAIN=192\n");
+  write_file(etc + "/coordinator.env",
+             "MORPHOGRID_DB=/var/lib/morphogrid/study.db\n"
+             "MORPHOGRID_COORDINATOR_ARGS=\"--json --min-workers 1 --timeout 120 /etc/morphogrid/topology.toml\"\n");
+  write_file(etc + "/serve.env", "MORPHOGRID_DB=/var/lib/morphogrid/serve.db\nMORPHOGRID_COORDINATOR_ARGS=--serve\n");
+}
+
+bool wait_property(const SystemdContainer& c, const std::string& unit, const std::string& name,
+                   const std::string& value, double timeout_s) {
+  return wait_for([&] { return c.property(unit, name) == value; }, timeout_s);
+}
+
+TEST(Container, SystemdRunsTheUnitsWithTheirHardening) {
+  const TestDir dir("systemd");
+  const std::string topology = dir.file("topology.toml");
+  write_file(topology, one_ground_topology());
+  const CliResult ref = run_cli({"run", topology, "--db", dir.file("ref.db"), "--workers", "0", "--quiet", "--no-figures"});
+  ASSERT_EQ(ref.status, 0) << ref.err;
+  const std::string expected = summary_digest(ref.out);
+
+  const Ran base = offline({"systemd-base"}, 1800.0, dir.path());
+  ASSERT_EQ(base.status, 0) << tail(base.out) << tail(base.err);
+  ASSERT_EQ(install_into(dir.file("tree")), "");
+  write_etc(dir.file("etc"));
+  std::string image = base.out;  // its last line
+  while (!image.empty() && image.back() == '\n') image.pop_back();
+  image = image.substr(image.rfind('\n') + 1);
+  const SystemdContainer c(image, dir.file("tree"), dir.file("etc"), dir.path());
+  ASSERT_TRUE(c.started()) << c.start_error();
+  ASSERT_TRUE(wait_for([&] { const std::string s = c.exec({"systemctl", "is-system-running"});
+                             return s == "running" || s == "degraded"; }, 120.0));
+  c.exec({"systemd-sysusers"});
+  c.exec({"systemctl", "daemon-reload"});
+  const std::string coordinator = "morphogrid-coordinator.service", worker = "morphogrid-worker@1.service";
+  int status = -1;
+  c.exec({"systemctl", "start", worker, coordinator}, &status);
+  ASSERT_EQ(status, 0) << c.exec({"journalctl", "--no-pager", "-n", "50"});
+
+  // Without --serve the coordinator ends when the topology is done.
+  ASSERT_TRUE(wait_property(c, coordinator, "ActiveState", "inactive", 180.0)) << c.exec({"journalctl", "-u", coordinator});
+  EXPECT_EQ(c.property(coordinator, "Result"), "success");
+  const std::string journal = c.exec({"journalctl", "-u", coordinator, "-o", "cat", "--no-pager"});
+  EXPECT_NE(journal.find("\"digest\":\"" + expected + "\""), std::string::npos) << journal;
+  const std::string exposure = c.exec({"systemd-analyze", "security", "--no-pager", coordinator});
+  std::printf("%s\n", exposure.substr(exposure.rfind("Overall")).c_str());
+
+  // With --serve: SIGKILL is a failure, restarted after RestartSec=; stop is clean.
+  c.exec({"sh", "-c", "mkdir -p /run/systemd/system/" + coordinator + ".d && printf '[Service]\\nEnvironmentFile=/etc/morphogrid/serve.env\\n' > /run/systemd/system/" + coordinator + ".d/serve.conf && systemctl daemon-reload"});
+  c.exec({"systemctl", "start", coordinator});
+  ASSERT_TRUE(wait_property(c, coordinator, "ActiveState", "active", 60.0));
+  c.exec({"sh", "-c", "kill -KILL $(systemctl show -p MainPID --value " + coordinator + ")"});
+  ASSERT_TRUE(wait_property(c, coordinator, "NRestarts", "1", 60.0)) << c.exec({"journalctl", "-u", coordinator});
+  ASSERT_TRUE(wait_property(c, coordinator, "ActiveState", "active", 60.0));
+  for (const std::string& unit : {coordinator, worker}) {
+    c.exec({"systemctl", "stop", unit}, &status);
+    EXPECT_EQ(status, 0) << unit;
+    EXPECT_EQ(c.property(unit, "Result"), "success") << unit << c.exec({"journalctl", "-u", unit});
+  }
+  EXPECT_NE(c.exec({"journalctl", "-u", worker, "-o", "cat"}).find("done: "), std::string::npos);
 }
 
 }  // namespace

@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/integration/deploy/cli_options.h"
+#include "tests/integration/deploy/install_tree.h"
 #include "tests/integration/deploy/unit_file.h"
 #include "tests/integration/runtime/child_process.h"
 #include "tests/support/test_data.h"
@@ -33,17 +34,6 @@ const char* const kCoordinatorUnit = "morphogrid-coordinator.service";
 const char* const kWorkerUnit = "morphogrid-worker@.service";
 
 std::string unit_source(const std::string& name) { return source_dir() + "/deploy/systemd/" + name; }
-
-// This build installed under `root` as `cmake --install --prefix /usr/local` with DESTDIR.
-void install_into(const std::string& root) {
-  ProcessOptions o;
-  o.argv = {MG_CMAKE_COMMAND, "--install", MG_BINARY_DIR, "--prefix", "/usr/local"};
-  o.env = {{"DESTDIR", root}};
-  Process install(o);
-  ASSERT_TRUE(install.started()) << install.start_error();
-  ASSERT_EQ(install.wait(120.0), std::optional<int>(0)) << install.out() << install.err();
-  ASSERT_TRUE(fs::is_regular_file(root + "/usr/local/bin/morphogrid"));
-}
 
 UnitFile unit(const std::string& path) {
   UnitFile u;
@@ -78,7 +68,7 @@ std::vector<std::string> without_program(const Command& c) { return {c.argv.begi
 
 TEST(Systemd, UnitsPassSystemdAnalyzeVerifyAgainstAnInstalledTree) {
   const TestDir root("root");
-  install_into(root.path());
+  ASSERT_EQ(install_into(root.path()), "");
   // systemd's own units (sysinit.target, ...) for the dependencies every service has.
   fs::create_directories(root.path() + "/usr/lib/systemd");
   fs::copy("/usr/lib/systemd/system", root.path() + "/usr/lib/systemd/system",
@@ -169,7 +159,7 @@ TEST(Systemd, CoordinatorAndWorkerUnitsRunATopologyToTheDigestOfMorphogridRun) {
   const std::string reference = reference_digest(topology, r);
   ASSERT_EQ(reference.size(), 32u) << reference;
 
-  install_into(r);
+  ASSERT_EQ(install_into(r), "");
   fs::create_directories(r + "/etc/morphogrid");
   fs::create_directories(r + "/var/lib/morphogrid");  // the coordinator's StateDirectory=
   write_file(r + "/etc/morphogrid/dds.env", "# loopback only, this test's discovery tag\nCYCLONEDDS_URI=" +
