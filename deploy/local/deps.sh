@@ -23,6 +23,8 @@ PACKAGES=(
   fonts-dejavu-core          # text in PNG figures
   chromium                   # browser tests (headless)
   chromium-driver            # browser tests: chromedriver (WebDriver)
+  slurm-wlm                  # deploy/slurm test: slurmctld, slurmd, sbatch/srun on a private test cluster
+  munge                      # deploy/slurm test: Slurm's authentication daemon
 )
 
 missing=()
