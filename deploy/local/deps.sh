@@ -25,6 +25,7 @@ PACKAGES=(
   chromium-driver            # browser tests: chromedriver (WebDriver)
   slurm-wlm                  # deploy/slurm test: slurmctld, slurmd, sbatch/srun on a private test cluster
   munge                      # deploy/slurm test: Slurm's authentication daemon
+  iproute2                   # deploy/slurm test: network namespaces and the bridge between its nodes
 )
 
 missing=()

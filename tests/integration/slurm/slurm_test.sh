@@ -316,6 +316,7 @@ main() {
   say "cluster up: slurmctld on ctl, slurmd on ${NODES[*]} (namespaces $NS-*)"
   job_runs_topology_to_the_one_host_digest
   cancelled_job_resumes_to_same_digest
+  say "all checks passed in ${SECONDS}s"
 }
 
 [[ "${BASH_SOURCE[0]}" != "$0" ]] || main "$@"
