@@ -26,7 +26,10 @@
 #     for results and commits, beside that node's worker);
 #   - when the coordinator exits, the worker steps get SIGTERM (they finish
 #     the batches in hand and withdraw) and the job exits with the
-#     coordinator's status: 0 done, 1 failed, 2 bad input, 130 stopped.
+#     coordinator's status: 0 done, 1 failed, 2 bad input, 130 stopped;
+#   - should every worker step exit while the coordinator runs (no
+#     binary on the nodes, evaluators that keep dying), the coordinator is
+#     stopped after its commit and the job exits 1;
 #   - scancel sends SIGTERM to this script, the coordinator and every step:
 #     the coordinator commits the step in progress and exits 130, the
 #     database stays consistent, and a resubmission resumes. (srun answers
@@ -98,6 +101,7 @@ read_settings() {
     *) die "MG_MODE: must be 'experiment' or 'workers', got '$MG_MODE'" ;;
   esac
   [[ "$MG_JOIN_POLL" =~ ^[0-9]+$ && "$MG_JOIN_POLL" -ge 1 ]] || die "MG_JOIN_POLL: seconds >= 1, got '$MG_JOIN_POLL'"
+  [[ -z "${MG_PROCS:-}" || "$MG_PROCS" =~ ^[1-9][0-9]*$ ]] || die "MG_PROCS: a positive number, got '$MG_PROCS'"
   [[ "$MG_STOP_WAIT" =~ ^[0-9]+$ ]] || die "MG_STOP_WAIT: whole seconds, got '$MG_STOP_WAIT'"
   DOMAIN_ARGS=()
   if [[ -n "${MG_DDS_DOMAIN:-}" ]]; then
@@ -233,29 +237,50 @@ wait_for() {
   done
 }
 
-# SIGTERM to the worker steps (they drain and exit 0), then waits; after
-# MG_STOP_WAIT seconds the steps are killed. Signals go through Slurm, to
-# the tasks themselves.
+# SIGTERM to the worker steps (they drain and exit 0), then waits. `scancel
+# --signal` without --full reaches the job's steps, not this batch step
+# (where the coordinator runs), and goes to the tasks themselves. After
+# MG_STOP_WAIT seconds the steps are ended through srun.
 stop_workers() {
-  local pid step_ids
-  step_ids=$(squeue -h -s -j "$SLURM_JOB_ID" -o '%i %j' 2>/dev/null | awk '$2 == "mg-worker" {print $1}')
-  [[ -n "$step_ids" ]] && log "stopping the workers" && scancel --signal=TERM $step_ids 2>/dev/null
-  local deadline=$((SECONDS + MG_STOP_WAIT))
-  for pid in "${WORKER_PIDS[@]}"; do
-    while kill -0 "$pid" 2>/dev/null && ((SECONDS < deadline)); do sleep 1; done
-  done
-  for pid in "${WORKER_PIDS[@]}"; do
-    if kill -0 "$pid" 2>/dev/null; then
-      log "a worker step did not stop within ${MG_STOP_WAIT}s: killing it"
-      [[ -n "$step_ids" ]] && scancel --signal=KILL $step_ids 2>/dev/null
-      break
+  if any_alive "${WORKER_PIDS[@]}"; then
+    log "stopping the workers"
+    scancel --signal=TERM "$SLURM_JOB_ID" || log "scancel --signal=TERM $SLURM_JOB_ID failed"
+    local deadline=$((SECONDS + MG_STOP_WAIT))
+    while any_alive "${WORKER_PIDS[@]}" && ((SECONDS < deadline)); do sleep 1; done
+    if any_alive "${WORKER_PIDS[@]}"; then
+      log "worker steps still running after ${MG_STOP_WAIT}s: ending them"
+      kill -TERM "${WORKER_PIDS[@]}" 2>/dev/null
+      deadline=$((SECONDS + 10))
+      while any_alive "${WORKER_PIDS[@]}" && ((SECONDS < deadline)); do sleep 1; done
+      kill -KILL "${WORKER_PIDS[@]}" 2>/dev/null
     fi
-  done
+  fi
+  local pid
   for pid in "${WORKER_PIDS[@]}"; do wait_for "$pid"; done
 }
 
-# scancel: Slurm has signalled every step itself; the script waits for the
-# coordinator's last commit and the workers' drain.
+# Waits for the coordinator. Should every worker step exit first (a node
+# without MG_BIN, evaluators that keep dying), no work could be done: the
+# coordinator is stopped after its last commit and the job fails.
+supervise() {
+  WORKERS_GONE=0
+  while kill -0 "$COORDINATOR_PID" 2>/dev/null; do
+    if ((!WORKERS_GONE)) && ! any_alive "${WORKER_PIDS[@]}"; then
+      WORKERS_GONE=1
+      log "every worker step has exited (see the worker logs): stopping the coordinator"
+      kill -TERM "$COORDINATOR_PID" 2>/dev/null
+    fi
+    wait -n 2>/dev/null
+  done
+  wait_for "$COORDINATOR_PID"
+}
+
+any_alive() {
+  local pid
+  for pid in "$@"; do kill -0 "$pid" 2>/dev/null && return 0; done
+  return 1
+}
+
 # scancel signals every process of the job, the coordinator included; a
 # SIGTERM to this script alone (scancel --batch, sbatch --signal=B:TERM@S)
 # is passed on to it. Either way the script then waits for its last commit.
@@ -276,11 +301,12 @@ run_experiment() {
   log "watch: CYCLONEDDS_URI=file://$DDS_FILE $MG_BIN watch ${DOMAIN_ARGS[*]}"
   start_workers
   start_coordinator
-  wait_for "$COORDINATOR_PID"
+  supervise
   local status=$WAITED
   log "coordinator exited with status $status"
   stop_workers
-  log "done: status $status, digest $("$MG_BIN" digest --db "$MG_DB" 2>/dev/null)"
+  ((WORKERS_GONE && status == 130)) && status=1
+  log "done: status $status; $(grep -h '^database .*: digest' "$MG_RUN_DIR/coordinator.log" | tail -n 1)"
   exit "$status"
 }
 
@@ -302,12 +328,6 @@ run_workers() {
   done
   stop_workers
   exit 0
-}
-
-any_alive() {
-  local pid
-  for pid in "$@"; do kill -0 "$pid" 2>/dev/null && return 0; done
-  return 1
 }
 
 main() {
