@@ -66,9 +66,10 @@
 #   MG_STOP_WAIT      seconds to wait for the worker steps to exit after
 #                     SIGTERM before they are killed. Default: 90 (the
 #                     worker's --drain-timeout is 60).
-#   MG_COORDINATOR_ARGS, MG_WORKER_ARGS
-#                     extra options, split on white space (e.g.
-#                     MG_COORDINATOR_ARGS="--http 0.0.0.0:8080").
+#   MG_COORDINATOR_ARGS, MG_WORKER_ARGS, MG_DDS_ARGS
+#                     extra options of `coordinator`, `worker` and
+#                     `dds-config`, split on white space (e.g.
+#                     MG_COORDINATOR_ARGS="--http 0.0.0.0:8080", MG_DDS_ARGS="--mtu 9000").
 set -uo pipefail
 
 log() { printf '%s morphogrid.sbatch: %s\n' "$(date -u +%H:%M:%S)" "$*"; }
@@ -110,6 +111,7 @@ read_settings() {
   fi
   read -ra COORDINATOR_ARGS <<<"${MG_COORDINATOR_ARGS:-}"
   read -ra WORKER_ARGS <<<"${MG_WORKER_ARGS:-}"
+  read -ra DDS_ARGS <<<"${MG_DDS_ARGS:-}"
 }
 
 # The allocation's nodes, and per node its CPUs (SLURM_JOB_CPUS_PER_NODE
@@ -139,51 +141,8 @@ write_dds_config() {
   local args=(dds-config --peers "${peers[*]}" --out "$DDS_FILE")
   [[ -n "${MG_DDS_INTERFACE:-}" ]] && args+=(--interface "$MG_DDS_INTERFACE")
   [[ -n "${MG_DDS_DOMAIN:-}" ]] && args+=(--domain "$MG_DDS_DOMAIN")
-  if "$MG_BIN" --help 2>/dev/null | grep -q '^ *dds-config'; then
-    "$MG_BIN" "${args[@]}" || die "morphogrid ${args[*]} failed"
-  else
-    write_dds_xml "${peers[@]}" >"$DDS_FILE" || die "cannot write $DDS_FILE"
-  fi
+  "$MG_BIN" "${args[@]}" "${DDS_ARGS[@]}" || die "morphogrid ${args[*]} ${DDS_ARGS[*]} failed"
   export CYCLONEDDS_URI="file://$DDS_FILE"
-}
-
-# The same configuration written here, for a morphogrid without dds-config.
-write_dds_xml() {
-  local peer iface=""
-  if [[ -n "${MG_DDS_INTERFACE:-}" ]]; then
-    if [[ "$MG_DDS_INTERFACE" =~ ^[0-9.]+$|: ]]; then
-      iface="<Interfaces><NetworkInterface address=\"$MG_DDS_INTERFACE\"/></Interfaces>"
-    else
-      iface="<Interfaces><NetworkInterface name=\"$MG_DDS_INTERFACE\"/></Interfaces>"
-    fi
-  fi
-  cat <<XML
-<?xml version="1.0" encoding="UTF-8"?>
-<CycloneDDS xmlns="https://cdds.io/config">
-  <Domain Id="any">
-    <General>
-      $iface
-      <AllowMulticast>false</AllowMulticast>
-      <MaxMessageSize>65500B</MaxMessageSize>
-    </General>
-    <Discovery>
-      <ParticipantIndex>auto</ParticipantIndex>
-      <MaxAutoParticipantIndex>10</MaxAutoParticipantIndex>
-      <Peers>
-XML
-  for peer in "$@"; do printf '        <Peer Address="%s"/>\n' "$peer"; done
-  cat <<XML
-      </Peers>
-      <LeaseDuration>2s</LeaseDuration>
-      <SPDPInterval>0.5s</SPDPInterval>
-    </Discovery>
-    <Tracing>
-      <Verbosity>warning</Verbosity>
-      <OutputFile>stderr</OutputFile>
-    </Tracing>
-  </Domain>
-</CycloneDDS>
-XML
 }
 
 # The nodes of job $1 (empty when it is not known any more).
