@@ -73,14 +73,22 @@ NS=mg-slurm-$$
 NODES=(n1 n2)
 declare -A ADDR=([ctl]=10.77.0.1 [n1]=10.77.0.11 [n2]=10.77.0.12)
 DAEMON_PIDS=()
+REFERENCE_PID=""
 
-# in_host HOST COMMAND...: COMMAND as if on HOST: its network namespace, a
-# UTS namespace named HOST and the test's /etc/hosts.
+# host_cmd HOST: sets HOST_CMD to the prefix that runs a command as if on
+# HOST: its network namespace, a UTS namespace named HOST and the test's
+# /etc/hosts. Every link of the chain execs the next, so a daemon started
+# as `"${HOST_CMD[@]}" daemon &` has the pid $!.
+host_cmd() {
+  HOST_CMD=(unshare --uts --mount -- bash -c 'hostname "$1" && mount --bind "$2" /etc/hosts && shift 2 && exec "$@"'
+            in_host "$1" "$T/hosts" nsenter --net="/var/run/netns/$NS-$1" --)
+}
+
+# in_host HOST COMMAND...: COMMAND on HOST, in the foreground.
 in_host() {
-  local host=$1
+  host_cmd "$1"
   shift
-  unshare --uts --mount -- bash -c 'hostname "$1" && mount --bind "$2" /etc/hosts && shift 2 && exec "$@"' \
-    in_host "$host" "$T/hosts" nsenter --net="/var/run/netns/$NS-$host" -- "$@"
+  "${HOST_CMD[@]}" "$@"
 }
 
 # The test's Slurm commands, from the login namespace.
@@ -151,28 +159,57 @@ node_idle() { ctl scontrol show node "$1" 2>/dev/null | grep -q 'State=IDLE'; }
 
 start_slurm() {
   mkdir -p "$T/ctld" "$T/spool/n1" "$T/spool/n2"
-  in_host ctl env SLURM_CONF="$T/slurm.conf" slurmctld -D >"$T/slurmctld.out" 2>&1 &
+  host_cmd ctl
+  "${HOST_CMD[@]}" env SLURM_CONF="$T/slurm.conf" slurmctld -D >"$T/slurmctld.out" 2>&1 &
   DAEMON_PIDS+=($!)
   local node
   for node in "${NODES[@]}"; do
-    in_host "$node" env SLURM_CONF="$T/slurm.conf" slurmd -D -N "$node" >"$T/slurmd-$node.out" 2>&1 &
+    host_cmd "$node"
+    "${HOST_CMD[@]}" env SLURM_CONF="$T/slurm.conf" slurmd -D -N "$node" >"$T/slurmd-$node.out" 2>&1 &
     DAEMON_PIDS+=($!)
   done
   for node in "${NODES[@]}"; do wait_until 30 "node $node idle" node_idle "$node"; done
 }
 
+# Process $1 exists and is not a zombie (inside a signal trap bash may
+# reap its children only at `wait`).
+running() {
+  local stat
+  stat=$(cat "/proc/$1/stat" 2>/dev/null) || return 1
+  [[ "${stat##*) }" != Z* ]]
+}
+
 # Cancels what is left, stops the daemons, kills whatever still runs in the
 # test's namespaces, removes them and the temporary directory.
 cleanup() {
-  local status=$?
+  local status=$? started=$SECONDS
   set +e
   trap - EXIT
+  ((status == 0)) || say "cleaning up after a failure"
   if [[ -n "$T" && -f "$T/slurm.conf" ]] && ((${#DAEMON_PIDS[@]})); then
-    ctl scancel --full --signal=KILL --partition=test >/dev/null 2>&1
+    # Bounded: with munged gone, scancel retries for a long time.
+    host_cmd ctl
+    timeout 10 "${HOST_CMD[@]}" env SLURM_CONF="$T/slurm.conf" scancel --full --signal=KILL --partition=test >/dev/null 2>&1
+    local until=$((SECONDS + 10))
+    while [[ -n "$(timeout 5 "${HOST_CMD[@]}" env SLURM_CONF="$T/slurm.conf" squeue -h -o %i 2>/dev/null)" ]] &&
+      ((SECONDS < until)); do sleep 0.2; done
   fi
-  local pid host
-  for pid in "${DAEMON_PIDS[@]}"; do kill -TERM "$pid" 2>/dev/null; done
-  for pid in "${DAEMON_PIDS[@]}"; do wait "$pid" 2>/dev/null; done
+  if [[ -n "$REFERENCE_PID" ]]; then
+    kill -TERM "$REFERENCE_PID" 2>/dev/null
+    wait "$REFERENCE_PID" 2>/dev/null
+  fi
+  # In the reverse order of their start: the slurmd, then slurmctld, then
+  # munged, so that none waits on one already gone.
+  local i pid host deadline
+  for ((i = ${#DAEMON_PIDS[@]} - 1; i >= 0; i--)); do
+    pid=${DAEMON_PIDS[$i]}
+    kill -TERM "$pid" 2>/dev/null
+    deadline=$((SECONDS + 10))
+    while running "$pid" && ((SECONDS < deadline)); do sleep 0.1; done
+    kill -KILL "$pid" 2>/dev/null
+    wait "$pid" 2>/dev/null
+  done
+  ((status == 0)) || say "daemons stopped in $((SECONDS - started))s"
   for host in ctl "${NODES[@]}" br; do
     for pid in $(ip netns pids "$NS-$host" 2>/dev/null); do kill -KILL "$pid" 2>/dev/null; done
     ip netns del "$NS-$host" 2>/dev/null
@@ -254,6 +291,7 @@ job_runs_topology_to_the_one_host_digest() {
       fail "no round evaluated by the worker on $node"
   done
   wait "$REFERENCE_PID" || fail "the one-host morphogrid run failed"
+  REFERENCE_PID=""
   [[ "$(digest "$T/full.db")" == "$(digest "$T/reference.db")" ]] ||
     fail "digest of the Slurm job differs from the one-host run"
   say "PASS Slurm.JobRunsTopologyToTheOneHostDigest"
