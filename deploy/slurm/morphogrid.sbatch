@@ -84,7 +84,7 @@ read_settings() {
   MG_TOPOLOGY=${MG_TOPOLOGY:-${1:-}}
   MG_JOIN_POLL=${MG_JOIN_POLL:-10}
   MG_STOP_WAIT=${MG_STOP_WAIT:-90}
-  MG_RUN_DIR=${MG_RUN_DIR:-${SLURM_SUBMIT_DIR:-$PWD}/morphogrid-$SLURM_JOB_ID}
+  MG_RUN_DIR=$(realpath -m "${MG_RUN_DIR:-${SLURM_SUBMIT_DIR:-$PWD}/morphogrid-$SLURM_JOB_ID}")
   command -v "$MG_BIN" >/dev/null || die "MG_BIN: no executable '$MG_BIN'"
   MG_BIN=$(command -v "$MG_BIN")
   case "$MG_MODE" in
@@ -94,7 +94,7 @@ read_settings() {
       MG_TOPOLOGY=$(realpath "$MG_TOPOLOGY")
       local stem
       stem=$(basename "$MG_TOPOLOGY")
-      MG_DB=${MG_DB:-${SLURM_SUBMIT_DIR:-$PWD}/${stem%.*}.db}
+      MG_DB=$(realpath -m "${MG_DB:-${SLURM_SUBMIT_DIR:-$PWD}/${stem%.*}.db}")
       ;;
     workers)
       [[ "${MG_JOIN:-}" =~ ^[0-9]+$ ]] || die "MG_JOIN: the experiment job's id is needed in workers mode, got '${MG_JOIN:-}'"
@@ -168,7 +168,7 @@ start_workers() {
     node=${NODES[$i]}
     procs=${MG_PROCS:-${NODE_CPUS[$i]}}
     srun --exact --nodes=1 --ntasks=1 --cpus-per-task="${NODE_CPUS[$i]}" --nodelist="$node" \
-      --job-name=mg-worker --output="$MG_RUN_DIR/worker-$node.log" --error="$MG_RUN_DIR/worker-$node.log" \
+      --job-name=mg-worker --output="$MG_RUN_DIR/worker-$node.log" \
       "$MG_BIN" worker --procs "$procs" "${DOMAIN_ARGS[@]}" "${WORKER_ARGS[@]}" &
     WORKER_PIDS+=($!)
     log "worker on $node: $procs evaluator processes, log $MG_RUN_DIR/worker-$node.log"
