@@ -69,7 +69,7 @@
 #   MG_COORDINATOR_ARGS, MG_WORKER_ARGS, MG_DDS_ARGS
 #                     extra options of `coordinator`, `worker` and
 #                     `dds-config`, split on white space (e.g.
-#                     MG_COORDINATOR_ARGS="--http 0.0.0.0:8080", MG_DDS_ARGS="--mtu 9000").
+#                     MG_COORDINATOR_ARGS="--http 127.0.0.1:8080", MG_DDS_ARGS="--mtu 9000").
 set -uo pipefail
 
 log() { printf '%s morphogrid.sbatch: %s\n' "$(date -u +%H:%M:%S)" "$*"; }
