@@ -25,6 +25,9 @@ PACKAGES=(
   chromium-driver            # browser tests: chromedriver (WebDriver)
   systemd                    # deploy tests: systemd-analyze verify of deploy/systemd/
   python3-venv               # deploy/local/tools.sh: the venv of the tests' Python tools
+  slurm-wlm                  # deploy/slurm test: slurmctld, slurmd, sbatch/srun on a private test cluster
+  munge                      # deploy/slurm test: Slurm's authentication daemon
+  iproute2                   # deploy/slurm test: network namespaces and the bridge between its nodes
 )
 
 missing=()
