@@ -23,6 +23,8 @@ PACKAGES=(
   fonts-dejavu-core          # text in PNG figures
   chromium                   # browser tests (headless)
   chromium-driver            # browser tests: chromedriver (WebDriver)
+  iproute2                   # multi-host test: network namespaces, veth pairs, a bridge (ip)
+  nftables                   # multi-host test: packet loss on the namespaces' links (nft)
 )
 
 missing=()
