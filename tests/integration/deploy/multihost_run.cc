@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/integration/runtime/child_process.h"
 #include "tests/support/run_cli.h"
 #include "tests/support/test_data.h"
 #include "tests/support/test_dir.h"
@@ -35,21 +36,6 @@ std::string write_topology(const std::string& dir, int tournaments) {
   const std::string path = dir + "/multihost.toml";
   write_file(path, topology_text(tournaments));
   return path;
-}
-
-// Lines of `text` that contain `needle`; a last line without its newline
-// (still being written) is left out.
-std::vector<std::string> lines_with(const std::string& text, const std::string& needle) {
-  std::vector<std::string> out;
-  std::size_t at = 0;
-  while (at < text.size()) {
-    const std::size_t end = text.find('\n', at);
-    if (end == std::string::npos) break;
-    const std::string line = text.substr(at, end - at);
-    if (line.find(needle) != std::string::npos) out.push_back(line);
-    at = end + 1;
-  }
-  return out;
 }
 
 std::size_t count(const std::string& text, const std::string& needle) { return lines_with(text, needle).size(); }
