@@ -96,7 +96,9 @@ TEST(Netns, TheDestructorKillsEveryProcessInsideAndRemovesTheNamespaces) {
   MG_REQUIRE_NETNS();
   std::vector<std::string> names;
   pid_t detached = 0;
-  std::unique_ptr<Process> starter;  // outlives the network on purpose
+  // Both outlive the network on purpose: nothing but the network ends them.
+  std::unique_ptr<Process> starter;
+  std::unique_ptr<Process> sleeper;
   {
     NamespaceNetwork net;
     const NetHost& a = net.add_host("a", "10.231.9.1/24");
@@ -104,21 +106,28 @@ TEST(Netns, TheDestructorKillsEveryProcessInsideAndRemovesTheNamespaces) {
     names = net.namespaces();
     ASSERT_EQ(names.size(), 3u);
     for (const auto& n : names) EXPECT_TRUE(has_netns(n)) << n;
-    // A process that left its starter's process group: only the
-    // namespace still knows it.
-    const std::string out = net.run_in(a, {"/bin/sh", "-c", "setsid sleep 600 >/dev/null 2>&1 & echo $!"});
-    detached = static_cast<pid_t>(std::atoi(out.c_str()));
-    ASSERT_GT(detached, 0) << out;
-    ASSERT_TRUE(wait_for([&] { return netns_pids(a.netns).size() == 1; }, 30.0));
-    std::vector<std::string> argv = net.exec_prefix(solo);
-    argv.insert(argv.end(), {"/bin/sleep", "600"});
+    // The starter leaves a process behind in a session of its own, out of
+    // the starter's process group: only the namespace still knows it.
     ProcessOptions o;
-    o.argv = argv;
+    o.argv = net.exec_prefix(a);
+    o.argv.insert(o.argv.end(), {"/bin/sh", "-c", "setsid sleep 600 >/dev/null 2>&1 & echo $!; exec sleep 600"});
     starter = std::make_unique<Process>(std::move(o));
-    ASSERT_TRUE(wait_for([&] { return netns_pids(solo.netns).size() == 1; }, 30.0));
+    ASSERT_TRUE(wait_for([&] { return starter->out().find('\n') != std::string::npos; }, 30.0)) << starter->err();
+    detached = static_cast<pid_t>(std::atoi(starter->out().c_str()));
+    ASSERT_GT(detached, 0) << starter->out();
+    ASSERT_TRUE(wait_for([&] {
+      const pid_t group = getpgid(detached);
+      return group > 0 && group != starter->pid();
+    }, 30.0));
+    ProcessOptions s;
+    s.argv = net.exec_prefix(solo);
+    s.argv.insert(s.argv.end(), {"/bin/sleep", "600"});
+    sleeper = std::make_unique<Process>(std::move(s));
+    ASSERT_TRUE(wait_for([&] { return netns_pids(solo.netns).size() == 1 && netns_pids(a.netns).size() == 2; }, 30.0));
   }
   for (const auto& n : names) EXPECT_FALSE(has_netns(n)) << n;
   EXPECT_EQ(starter->wait(30.0), std::optional<int>(128 + SIGKILL));
+  EXPECT_EQ(sleeper->wait(30.0), std::optional<int>(128 + SIGKILL));
   EXPECT_TRUE(wait_for([&] { return !alive(detached); }, 30.0)) << "pid " << detached << " still alive";
 }
 
