@@ -23,7 +23,9 @@ PACKAGES=(
   fonts-dejavu-core          # text in PNG figures
   chromium                   # browser tests (headless)
   chromium-driver            # browser tests: chromedriver (WebDriver)
-  iproute2                   # multi-host test: network namespaces, veth pairs, a bridge (ip)
+  slurm-wlm                  # deploy/slurm test: slurmctld, slurmd, sbatch/srun on a private test cluster
+  munge                      # deploy/slurm test: Slurm's authentication daemon
+  iproute2                   # network namespaces, veth pairs, bridges (ip): the deploy/slurm and multi-host tests
   nftables                   # multi-host test: packet loss on the namespaces' links (nft)
 )
 
