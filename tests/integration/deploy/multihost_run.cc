@@ -61,7 +61,6 @@ double stamp_gap(const std::string& from, const std::string& to) {
   return *b >= *a ? *b - *a : *b + 86400.0 - *a;
 }
 
-
 // Writes the DDS configuration of `host` with `morphogrid dds-config`, run
 // in the host's namespace as it would be on that host; its path, or ""
 // (the test has failed). The loopback run uses deploy/dds/loopback.xml.
@@ -281,21 +280,18 @@ void Deployment::await_joins(const std::vector<std::chrono::steady_clock::time_p
   }
 }
 
-// one_host_run() once per test process and topology: every test compares
-// with it, and the first test measures the namespace runs right after it.
+// Once per test process and topology: every test compares with it, and
+// the first test measures the namespace runs right after it.
 const RunResult& reference_run(int tournaments) {
   static std::map<int, RunResult> references;
   if (!references.contains(tournaments)) references[tournaments] = one_host_run(tournaments);
   return references.at(tournaments);
 }
 
-// A run across the three hosts, each with its own DDS configuration;
-// `during` acts on the running deployment (a link cut) before it is
-// waited for.
 RunResult three_host_run(ThreeHosts& hosts, Discovery d, const std::string& dir,
                          const std::function<void(Deployment&)>& during, int tournaments) {
   std::map<std::string, std::string> configs;
-  for (const NetHost* h : {&hosts.coordinator, &hosts.w1, &hosts.w2}) {
+  for (const NetHost* h : hosts.all()) {
     configs[h->name] = dds_config(hosts.net, *h, d, hosts.peers(), dir);
     if (configs[h->name].empty()) return {};
   }
@@ -303,6 +299,7 @@ RunResult three_host_run(ThreeHosts& hosts, Discovery d, const std::string& dir,
   run.start();
   if (::testing::Test::HasFatalFailure()) return {};
   if (during) during(run);
+  if (::testing::Test::HasFatalFailure()) return {};  // the processes are ended, not waited for
   RunResult r = run.finish();
   EXPECT_EQ(db_digest(r.db), r.digest());
   return r;
@@ -320,8 +317,6 @@ void expect_same_work(const RunResult& r, const RunResult& reference) {
   }
 }
 
-// One figure line on standard output (ctest shows it with -V and keeps it
-// in its log) and as a test property.
 void figure(const std::string& key, const std::string& text) {
   std::printf("multihost: %s\n", text.c_str());
   std::fflush(stdout);
