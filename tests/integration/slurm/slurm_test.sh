@@ -50,6 +50,11 @@ check_prerequisites() {
   for c in munged slurmctld slurmd slurmstepd sbatch scontrol squeue scancel srun unshare nsenter ip sqlite3; do
     command -v "$c" >/dev/null || skip_or_fail "'$c' is not installed (deploy/local/deps.sh installs it)"
   done
+  # slurmd 22.05 starts its cgroup plugin even with proctrack/linuxproc and
+  # gives up without a cgroup filesystem (as under `ip netns exec`, which
+  # mounts a sysfs of its own).
+  [[ -n "$(ls -A /sys/fs/cgroup 2>/dev/null)" ]] ||
+    skip_or_fail "no cgroup filesystem on /sys/fs/cgroup, which slurmd needs (run outside 'ip netns exec', which remounts /sys)"
 }
 
 # ---- waiting ----------------------------------------------------------------
