@@ -27,7 +27,8 @@ PACKAGES=(
   python3-venv               # deploy/local/tools.sh: the venv of the tests' Python tools
   slurm-wlm                  # deploy/slurm test: slurmctld, slurmd, sbatch/srun on a private test cluster
   munge                      # deploy/slurm test: Slurm's authentication daemon
-  iproute2                   # deploy/slurm test: network namespaces and the bridge between its nodes
+  iproute2                   # network namespaces, veth pairs, bridges (ip): the deploy/slurm and multi-host tests
+  nftables                   # multi-host test: packet loss on the namespaces' links (nft)
 )
 
 missing=()
