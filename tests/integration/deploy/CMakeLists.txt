@@ -15,7 +15,7 @@ add_dependencies(deploy_multihost_slow_test morphogrid)
 
 # deploy/: the systemd units (systemd-analyze verify on an installed tree;
 # their ExecStart= lines run to the digest of `morphogrid run` on loopback
-# DDS, domain id 191 is this folder's), the Kubernetes manifests (schemas,
+# DDS, domain id 191; 192 inside a container), the Kubernetes manifests (schemas,
 # command lines), and the container image built without a registry (slow).
 mg_library(mg_test_deploy SOURCES unit_file.cc cli_options.cc install_tree.cc DEPS mg_test_support)
 target_compile_definitions(mg_test_deploy PRIVATE MG_CMAKE_COMMAND="${CMAKE_COMMAND}" MG_BINARY_DIR="${PROJECT_BINARY_DIR}")
