@@ -165,9 +165,9 @@ TEST(RunCli, SigintStopsAfterACommitAndTheRunResumes) {
 
 // docs/deploy.md "Backing up while it runs": sqlite3's online backup of the
 // database, taken while the coordinator is inside a commit's transaction,
-// holds exactly the commits before it, passes the integrity check, and a
-// run resumed from it ends with the undisturbed digest, as does the
-// original.
+// holds exactly what was committed before it (what the run, killed there,
+// leaves), passes the integrity check, and a run resumed from it ends with
+// the undisturbed digest, as does the original.
 TEST(RunCli, AnOnlineBackupTakenMidCommitResumesToTheUndisturbedDigest) {
   const TestDir dir;
   const std::string db = dir.file("live.db");
@@ -188,7 +188,13 @@ TEST(RunCli, AnOnlineBackupTakenMidCommitResumesToTheUndisturbedDigest) {
     ASSERT_EQ(p.wait(10.0), 128 + SIGKILL);
   }
   EXPECT_EQ(integrity_check(backup), "ok");
-  EXPECT_EQ(rounds(backup), 4) << "the commit in progress is not in the backup; the four before it are";
+  EXPECT_EQ(integrity_check(db), "ok");  // also recovers the killed writer's WAL
+  // The backup holds what was committed when it was taken, which is what
+  // the killed run left: at least 4 rounds (the writer may put several in
+  // one transaction), not the commit in progress.
+  EXPECT_GE(rounds(backup), 4);
+  EXPECT_EQ(rounds(backup), rounds(db));
+  EXPECT_EQ(digest_of(backup), digest_of(db));
   for (const std::string& file : {backup, db}) {
     std::string out, err;
     ASSERT_EQ(run_to_end({"run", smoke_path(), "--db", file}, &out, &err), 0) << err;
