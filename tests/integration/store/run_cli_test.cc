@@ -119,13 +119,18 @@ TEST(RunCli, SigkillAtManyMomentsThenRestartGivesTheUndisturbedDigest) {
     ASSERT_TRUE(p.started());
     ASSERT_TRUE(wait_for([&] { return m.reached(p) || p.wait(0.0).has_value(); }, 60.0)) << m.what;
     ASSERT_FALSE(p.wait(0.0).has_value()) << m.what << ": the run ended before the kill\n" << p.err();
+    // While a commit is paused, a reader sees what was committed before it.
+    const std::int64_t committed = m.paused_commit > 0 ? rounds(db) : 0;
     p.signal(SIGKILL);
     ASSERT_EQ(p.wait(10.0), 128 + SIGKILL) << m.what;
     const std::int64_t after = rounds(db);
     std::printf("killed %s: %lld round commits in the database\n", m.what.c_str(), static_cast<long long>(after));
     EXPECT_GE(after, before) << m.what;
     if (m.paused_commit > 0) {
-      EXPECT_EQ(after, before + m.paused_commit - 1) << m.what;
+      // The commits before the paused one survive (each holds a round at
+      // least; the writer may put several in one), the paused one does not.
+      EXPECT_GE(after, before + m.paused_commit - 1) << m.what;
+      EXPECT_EQ(after, committed) << m.what;
     }
     before = after;
     if (std::filesystem::exists(db)) {
