@@ -6,8 +6,6 @@
 // CYCLONEDDS_URI=file://FILE.
 //
 // Exit: 0 written; 1 FILE could not be written; 2 bad command line.
-#include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -26,20 +24,6 @@ struct DdsConfigCommand {
   std::string out;
 };
 
-// Writes next to FILE and renames, so a process reading FILE never sees half of it.
-Status write_file(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f || !(f << text) || !f.flush()) return Status::io_error("dds-config: cannot write " + tmp);
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    return Status::io_error("dds-config: cannot rename " + tmp + " to " + path);
-  }
-  return Status::ok();
-}
-
 int run_dds_config(DdsConfigCommand& c) {
   c.options.peers = split_host_list(c.peers);
   auto xml = render_cluster_dds(c.options);
@@ -51,8 +35,8 @@ int run_dds_config(DdsConfigCommand& c) {
     std::cout << *xml;
     return kExitOk;
   }
-  if (Status s = write_file(c.out, *xml); !s.is_ok()) {
-    std::cerr << "morphogrid " << s.message() << "\n";
+  if (Status s = replace_text_file(c.out, *xml); !s.is_ok()) {
+    print_error("dds-config", s.message());
     return kExitFailure;
   }
   return kExitOk;

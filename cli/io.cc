@@ -1,6 +1,7 @@
 #include "cli/io.h"
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <iostream>
@@ -22,6 +23,19 @@ Result<std::string> read_text_file(const std::string& path) {
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) return Status::io_error(path + ": read failed");
   return text;
+}
+
+Status replace_text_file(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f || !(f << text) || !f.flush()) return Status::io_error("cannot write " + tmp);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    return Status::io_error("cannot rename " + tmp + " to " + path + ": " + std::strerror(errno));
+  }
+  return Status::ok();
 }
 
 int exit_for(const Status& s) {
