@@ -1,6 +1,13 @@
 // `morphogrid dds-config`'s configurations (cli/dds_config.h): what each
 // kind of network gets, what is refused, that Cyclone DDS accepts the file,
 // and that the examples in deploy/dds/ are what the command writes.
+//
+// Loopback only: configurations for multicast or another interface are
+// rendered and compared as text, never given to Cyclone. The one Cyclone
+// parses (CycloneAcceptsTheConfiguration) names `lo`, the peer 127.0.0.1
+// and no multicast, checked before it is used, and gets no participant,
+// so nothing is sent at all. The multi-host tests run the other kinds,
+// inside network namespaces of their own (tests/integration/deploy/).
 #include "cli/dds_config.h"
 
 #include <dds/dds.h>
@@ -136,6 +143,10 @@ TEST(DdsConfig, CycloneAcceptsTheConfiguration) {
   ClusterDdsOptions o = unicast({"127.0.0.1"});
   o.interface = "lo";
   const std::string xml = render_ok(o);
+  ASSERT_TRUE(contains(xml, "<NetworkInterface name=\"lo\"/>") &&
+              contains(xml, "<AllowMulticast>false</AllowMulticast>") &&
+              contains(xml, "<Peer Address=\"127.0.0.1\"/>") && !contains(xml, "<Peer Address=\"node"))
+      << "only a loopback configuration may reach Cyclone here:\n" << xml;
   const dds_entity_t domain = dds_create_domain(230, xml.c_str());
   EXPECT_GT(domain, 0) << dds_strretcode(domain);
   if (domain > 0) dds_delete(domain);
