@@ -52,16 +52,22 @@ std::string ip_path() {
   return *ip;
 }
 
-// Runs `ip args...`; throws naming the command and its output on failure.
-std::string ip(const std::vector<std::string>& args) {
-  std::vector<std::string> argv{ip_path()};
-  argv.insert(argv.end(), args.begin(), args.end());
+// Runs `argv`; its standard output, or throws naming the command and its
+// output when it fails.
+std::string run_or_throw(const std::vector<std::string>& argv) {
   const CommandResult r = run_command(argv);
   if (r.status != 0) {
     throw std::runtime_error("`" + joined(argv) + "` failed (status " + std::to_string(r.status) + "): " + r.err +
                              r.out);
   }
   return r.out;
+}
+
+// Runs `ip args...` (run_or_throw).
+std::string ip(const std::vector<std::string>& args) {
+  std::vector<std::string> argv{ip_path()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return run_or_throw(argv);
 }
 
 bool pid_alive(int pid) { return kill(pid, 0) == 0 || errno == EPERM; }
@@ -190,12 +196,7 @@ std::vector<std::string> NamespaceNetwork::exec_prefix(const NetHost& host) cons
 std::string NamespaceNetwork::run_in(const NetHost& host, const std::vector<std::string>& argv) const {
   std::vector<std::string> full = exec_prefix(host);
   full.insert(full.end(), argv.begin(), argv.end());
-  const CommandResult r = run_command(full);
-  if (r.status != 0) {
-    throw std::runtime_error("`" + joined(full) + "` failed (status " + std::to_string(r.status) + "): " + r.err +
-                             r.out);
-  }
-  return r.out;
+  return run_or_throw(full);
 }
 
 void NamespaceNetwork::set_link(const NetHost& host, bool up) const {
