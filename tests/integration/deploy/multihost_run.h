@@ -20,6 +20,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -145,6 +146,16 @@ Cut cut_until_lost(const NamespaceNetwork& net, const NetHost& host, Deployment&
 // nftables rules on every host of `hosts` dropping 1 % of the packets it
 // sends on its link and 1 % of those it receives (`nft`: the program).
 void drop_one_percent(const ThreeHosts& hosts, const std::string& nft, const std::string& dir);
+
+// In a test body: declares `const std::string var`, the path of `nft`, or
+// skips the test without nftables (fails it when MG_REQUIRE_NETNS=1).
+#define MG_REQUIRE_NFT(var)                                                                     \
+  const std::optional<std::string> var##_found = ::mg::testing::find_program("nft");           \
+  if (!var##_found) {                                                                           \
+    if (::mg::testing::netns_required()) FAIL() << "no `nft` program (nftables) (MG_REQUIRE_NETNS=1)"; \
+    GTEST_SKIP() << "no `nft` program (nftables; deploy/local/deps.sh installs it)";            \
+  }                                                                                             \
+  const std::string var = *var##_found
 // The packets those rules dropped, on all three hosts.
 long dropped_packets(const ThreeHosts& hosts, const std::string& nft);
 

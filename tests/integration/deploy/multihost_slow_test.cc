@@ -35,16 +35,12 @@ bool both_published(Deployment& run, std::size_t n) {
 
 TEST(MultiHostSlow, CutsOfBothWorkersAndACoordinatorRestartUnderLossReachTheSameDigest) {
   MG_REQUIRE_NETNS();
-  const std::optional<std::string> nft = find_program("nft");
-  if (!nft) {
-    if (netns_required()) FAIL() << "no `nft` program (nftables) (MG_REQUIRE_NETNS=1)";
-    GTEST_SKIP() << "no `nft` program (nftables; deploy/local/deps.sh installs it)";
-  }
+  MG_REQUIRE_NFT(nft);
   const RunResult& reference = reference_run(kSlowTournaments);
   ASSERT_EQ(reference.digest().size(), 32u) << reference.coordinator_log;
   ThreeHosts hosts;
   const TestDir dir("slow");
-  drop_one_percent(hosts, *nft, dir.path());
+  drop_one_percent(hosts, nft, dir.path());
   std::vector<Cut> cuts;
   const auto during = [&](Deployment& run) {
     cuts.push_back(cut_until_lost(hosts.net, hosts.w1, run, 0));
@@ -65,7 +61,7 @@ TEST(MultiHostSlow, CutsOfBothWorkersAndACoordinatorRestartUnderLossReachTheSame
     text += " [lost after " + fixed(c.lost_after_s, 2) + " s, " + std::to_string(c.requeued) + " re-queued, rejoined " +
             (c.rejoined ? "yes" : "no") + "]";
   }
-  figure("slow_cuts", text + "; dropped " + std::to_string(dropped_packets(hosts, *nft)) + " packets");
+  figure("slow_cuts", text + "; dropped " + std::to_string(dropped_packets(hosts, nft)) + " packets");
   print_run("slow_run", Discovery::kUnicast, r);
   print_run("slow_one_host", Discovery::kLoopback, reference);
 }

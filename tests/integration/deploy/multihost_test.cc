@@ -68,19 +68,15 @@ TEST(MultiHost, AWorkerCutOffUntilLostAndBackReachesTheSameDigest) {
 
 TEST(MultiHost, OnePercentPacketLossOnEveryLinkReachesTheSameDigest) {
   MG_REQUIRE_NETNS();
-  const std::optional<std::string> nft = find_program("nft");
-  if (!nft) {
-    if (netns_required()) FAIL() << "no `nft` program (nftables) (MG_REQUIRE_NETNS=1)";
-    GTEST_SKIP() << "no `nft` program (nftables; deploy/local/deps.sh installs it)";
-  }
+  MG_REQUIRE_NFT(nft);
   const RunResult& reference = reference_run();
   ASSERT_EQ(reference.digest().size(), 32u) << reference.coordinator_log;
   ThreeHosts hosts;
   const TestDir dir("loss");
-  drop_one_percent(hosts, *nft, dir.path());
+  drop_one_percent(hosts, nft, dir.path());
   const RunResult r = three_host_run(hosts, Discovery::kUnicast, dir.path());
   expect_same_work(r, reference);
-  const long dropped = dropped_packets(hosts, *nft);
+  const long dropped = dropped_packets(hosts, nft);
   EXPECT_GT(dropped, 0) << "the rules dropped nothing";
   figure("packet_loss", "unicast, 1 % loss each way on every link: " + std::to_string(dropped) +
                             " packets dropped, batches_reissued " + std::to_string(r.counter("batches_reissued")) +
