@@ -43,6 +43,7 @@
 
 #include "cli/commands.h"
 #include "cli/io.h"
+#include "cli/security_option.h"
 #include "coordinator/service/coordinator_service.h"
 #include "coordinator/service/log_line.h"
 #include "coordinator/service/session_id.h"
@@ -66,6 +67,7 @@ struct CoordinatorOptions {
   bool quiet = false;
   bool serve = false;
   std::string http;  // --http ADDR:PORT: serve the dashboard (docs/cli.md "Dashboard")
+  std::string security;  // --security DIR; in run_coordinator: the checked absolute path or ""
 };
 
 void log_line(const std::string& line) { coordinator::log_line("coordinator", line); }
@@ -182,6 +184,7 @@ Result<std::unique_ptr<coordinator::CoordinatorService>> start_service(
   settings.db_path = o.db;
   settings.sync = o.sync == "full" ? coordinator::Store::Sync::kFull : coordinator::Store::Sync::kNormal;
   settings.http = o.http;
+  settings.security = o.security;
   settings.replay = [](const coordinator::Store& store, std::int64_t id) {
     return replay::replay_trajectory_json(store, id, replay::ReplayOptions{});
   };
@@ -203,11 +206,17 @@ Result<std::unique_ptr<coordinator::CoordinatorService>> start_service(
   return service;
 }
 
-int run_coordinator(const CoordinatorOptions& o) {
+int run_coordinator(CoordinatorOptions o) {
   if (const std::string bad = check_options(o); !bad.empty()) {
     print_error("coordinator", bad);
     return kExitBadInput;
   }
+  auto security = security_dir(o.security);
+  if (!security.ok()) {
+    print_error("coordinator", security.status().message());
+    return kExitBadInput;
+  }
+  o.security = *security;
   auto topologies = coordinator::load_topologies(o.topologies);
   if (!topologies.ok()) {
     std::cerr << topologies.status().message() << "\n";
@@ -251,6 +260,7 @@ void add_coordinator_command(CLI::App& app, CommandList& commands) {
   sub->add_option("--db", opts->db, "Database file (created if new)")->required();
   sub->add_option("topology", opts->topologies, "Topology files to submit (or resume) first");
   sub->add_option("--domain", opts->domain, "DDS domain id (default: the configuration's)");
+  add_security_option(sub, opts->security);
   sub->add_option("--batch-creatures", opts->batch_creatures, "Most creatures in one batch")->capture_default_str();
   sub->add_option("--lease-base", opts->lease_base_s, "Batch lease: seconds on top of 1 ms per simulated step")
       ->capture_default_str();

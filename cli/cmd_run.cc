@@ -55,6 +55,7 @@
 #include "cli/local_evaluator.h"
 #include "cli/progress.h"
 #include "cli/run_summary.h"
+#include "cli/security_option.h"
 #include "coordinator/service/coordinator_service.h"
 #include "coordinator/service/stop_signals.h"
 #include "plot/run_figures.h"
@@ -72,6 +73,7 @@ struct RunOptions {
   std::string http;
   bool quiet = false;
   bool no_figures = false;
+  std::string security;  // --security DIR; in run_run: the checked absolute path or ""
 };
 
 std::string default_db(const std::string& topology) {
@@ -93,6 +95,7 @@ Result<std::unique_ptr<coordinator::CoordinatorService>> start_service(const Run
   settings.db_path = db_path;
   settings.http = o.http;
   settings.dashboard_live_workers = workers > 0;
+  settings.security = o.security;
   settings.replay = [](const coordinator::Store& store, std::int64_t id) {
     return replay::replay_trajectory_json(store, id, replay::ReplayOptions{});
   };
@@ -152,12 +155,18 @@ int print_results(coordinator::Store& store, const std::vector<std::int64_t>& id
   return any_failed ? kExitFailure : kExitOk;
 }
 
-int run_run(const RunOptions& o) {
+int run_run(RunOptions o) {
   if (o.workers < -1 || o.workers > kMaxWorkers) {
     print_error("run", "--workers: must be in [0, " + std::to_string(kMaxWorkers) + "], got " +
                            std::to_string(o.workers));
     return kExitBadInput;
   }
+  auto security = security_dir(o.security);
+  if (!security.ok()) {
+    print_error("run", security.status().message());
+    return kExitBadInput;
+  }
+  o.security = *security;
   auto topologies = coordinator::load_topologies(o.topologies);
   if (!topologies.ok()) {
     std::cerr << topologies.status().message() << "\n";
@@ -220,6 +229,7 @@ void add_run_command(CLI::App& app, CommandList& commands) {
                   "Local worker processes on loopback DDS (default: one per core; 0: evaluate in this process)");
   sub->add_option("--http", opts->http, "Serve the dashboard on ADDR:PORT (loopback only, e.g. 127.0.0.1:8080)");
   sub->add_flag("--quiet", opts->quiet, "No progress; print only the summary");
+  add_security_option(sub, opts->security);
   sub->add_flag("--no-figures", opts->no_figures,
                 "Do not draw the figures (<db stem>-fitness.svg and <db stem>-best-tier<N>.svg next to the database)");
   commands.push_back({sub, [opts]() { return run_run(*opts); }});

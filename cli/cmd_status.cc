@@ -18,6 +18,7 @@
 
 #include "cli/commands.h"
 #include "cli/io.h"
+#include "cli/security_option.h"
 #include "coordinator/status/status_source.h"
 #include "coordinator/status/status_text.h"
 #include "coordinator/transport/dds_coordinator_transport.h"
@@ -32,6 +33,7 @@ struct StatusOptions {
   bool json = false;
   std::int64_t domain = -1;
   double wait_s = 2.0;
+  std::string security;
 };
 
 int run_status(const StatusOptions& o) {
@@ -43,9 +45,14 @@ int run_status(const StatusOptions& o) {
     print_error("status", "--wait: must be in [0, 3600] seconds, got " + std::to_string(o.wait_s));
     return kExitBadInput;
   }
+  auto security = security_dir(o.security);
+  if (!security.ok()) {
+    print_error("status", security.status().message());
+    return kExitBadInput;
+  }
   const std::optional<std::int64_t> experiment = o.experiment > 0 ? std::optional(o.experiment) : std::nullopt;
   const std::uint32_t domain = o.domain < 0 ? coordinator::kDefaultDomain : static_cast<std::uint32_t>(o.domain);
-  auto source = o.db.empty() ? coordinator::open_cluster_status(domain, experiment)
+  auto source = o.db.empty() ? coordinator::open_cluster_status(domain, experiment, *security)
                              : coordinator::StatusSource::open_database(o.db, experiment);
   if (!source.ok()) {
     print_error("status", source.status().message());
@@ -73,6 +80,7 @@ void add_status_command(CLI::App& app, CommandList& commands) {
   sub->add_option("--experiment", opts->experiment, "Only this experiment id")->check(CLI::PositiveNumber);
   sub->add_flag("--json", opts->json, "Print one JSON object (docs/cli.md \"status --json\")");
   sub->add_option("--domain", opts->domain, "DDS domain id (default: the configuration's)");
+  add_security_option(sub, opts->security);
   sub->add_option("--wait", opts->wait_s, "Seconds to listen to the cluster")->capture_default_str();
   commands.push_back({sub, [opts]() { return run_status(*opts); }});
 }

@@ -17,6 +17,7 @@
 
 #include "cli/commands.h"
 #include "cli/io.h"
+#include "cli/security_option.h"
 #include "coordinator/service/session_id.h"
 #include "coordinator/topology/topology.h"
 #include "coordinator/transport/dds_submission.h"
@@ -29,6 +30,7 @@ struct RequestOptions {
   std::int64_t experiment = 0;
   std::int64_t domain = -1;
   double timeout_s = 10.0;
+  std::string security;  // --security; after check_common(): the absolute directory or ""
 };
 
 std::string submitter() {
@@ -43,7 +45,10 @@ std::string request_id() {
   return submitter() + ":" + std::to_string(getpid()) + ":" + std::to_string(coordinator::random_session_id());
 }
 
-Status check_common(const RequestOptions& o) {
+Status check_common(RequestOptions& o) {
+  auto security = security_dir(o.security);
+  MG_RETURN_IF_ERROR(security);
+  o.security = *security;
   if (o.domain < -1 || o.domain > 230) {
     return Status::invalid_argument("--domain: must be in [0, 230], got " + std::to_string(o.domain));
   }
@@ -57,7 +62,7 @@ std::uint32_t domain_of(const RequestOptions& o) {
   return o.domain < 0 ? 0xFFFFFFFFu : static_cast<std::uint32_t>(o.domain);
 }
 
-int run_submit(const RequestOptions& o) {
+int run_submit(RequestOptions o) {
   if (const Status s = check_common(o); !s.is_ok()) {
     print_error("submit", s.message());
     return kExitBadInput;
@@ -72,7 +77,7 @@ int run_submit(const RequestOptions& o) {
     return kExitBadInput;
   }
   const coordinator::SubmitRequest request{request_id(), submitter(), o.topology, *text};
-  auto reply = coordinator::request_submit(request, domain_of(o), o.timeout_s);
+  auto reply = coordinator::request_submit(request, domain_of(o), o.security, o.timeout_s);
   if (!reply.ok()) {
     print_error("submit", reply.status().message());
     return kExitFailure;
@@ -85,13 +90,13 @@ int run_submit(const RequestOptions& o) {
   return kExitOk;
 }
 
-int run_cancel(const RequestOptions& o) {
+int run_cancel(RequestOptions o) {
   if (const Status s = check_common(o); !s.is_ok()) {
     print_error("cancel", s.message());
     return kExitBadInput;
   }
   const coordinator::CancelRequest request{request_id(), submitter(), static_cast<std::uint64_t>(o.experiment)};
-  auto reply = coordinator::request_cancel(request, domain_of(o), o.timeout_s);
+  auto reply = coordinator::request_cancel(request, domain_of(o), o.security, o.timeout_s);
   if (!reply.ok()) {
     print_error("cancel", reply.status().message());
     return kExitFailure;
@@ -107,6 +112,7 @@ int run_cancel(const RequestOptions& o) {
 void add_common(CLI::App* sub, RequestOptions& o) {
   sub->add_option("--domain", o.domain, "DDS domain id (default: the configuration's)");
   sub->add_option("--timeout", o.timeout_s, "Seconds to wait for a coordinator and its reply")->capture_default_str();
+  add_security_option(sub, o.security);
 }
 
 }  // namespace

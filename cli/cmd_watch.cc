@@ -28,6 +28,7 @@
 
 #include "cli/commands.h"
 #include "cli/io.h"
+#include "cli/security_option.h"
 #include "coordinator/service/stop_signals.h"
 #include "coordinator/status/status_source.h"
 #include "coordinator/status/status_text.h"
@@ -46,6 +47,7 @@ struct WatchOptions {
   std::int64_t domain = -1;
   double interval_s = 1.0;
   bool once = false;
+  std::string security;
 };
 
 int terminal_width() {
@@ -157,6 +159,11 @@ int run_watch(const WatchOptions& o) {
     print_error("watch", "--db and --domain: give one (a database or the cluster)");
     return kExitBadInput;
   }
+  auto security = security_dir(o.security);
+  if (!security.ok()) {
+    print_error("watch", security.status().message());
+    return kExitBadInput;
+  }
   coordinator::StopSignals stop;
   if (!stop.ok()) {
     print_error("watch", "signalfd: cannot create");
@@ -164,7 +171,7 @@ int run_watch(const WatchOptions& o) {
   }
   const std::optional<std::int64_t> experiment = o.experiment > 0 ? std::optional(o.experiment) : std::nullopt;
   const std::uint32_t domain = o.domain < 0 ? coordinator::kDefaultDomain : static_cast<std::uint32_t>(o.domain);
-  auto source = o.db.empty() ? coordinator::open_cluster_status(domain, experiment)
+  auto source = o.db.empty() ? coordinator::open_cluster_status(domain, experiment, *security)
                              : coordinator::StatusSource::open_database(o.db, experiment);
   if (!source.ok()) {
     print_error("watch", source.status().message());
@@ -181,6 +188,7 @@ void add_watch_command(CLI::App& app, CommandList& commands) {
   CLI::App* sub = app.add_subcommand("watch", "Live view of grounds and promotion events (database or cluster)");
   sub->add_option("--db", opts->db, "Database file (read-only); without it, listen to the cluster over DDS");
   sub->add_option("--domain", opts->domain, "DDS domain id (default: the configuration's)");
+  add_security_option(sub, opts->security);
   sub->add_option("--experiment", opts->experiment, "Only this experiment id")->check(CLI::PositiveNumber);
   sub->add_option("--interval", opts->interval_s, "Seconds between updates")->capture_default_str();
   sub->add_flag("--once", opts->once, "Show one view and exit");

@@ -26,6 +26,7 @@
 
 #include "cli/commands.h"
 #include "cli/io.h"
+#include "cli/security_option.h"
 #include "coordinator/service/log_line.h"
 #include "coordinator/service/stop_signals.h"
 #include "proto/version.h"
@@ -46,6 +47,7 @@ struct WorkerOptions {
   bool stand_in = false;
   bool quiet = false;
   bool log_batches = false;
+  std::string security;
 };
 
 std::string host_name() {
@@ -67,8 +69,23 @@ int run_worker(const WorkerOptions& o) {
     print_error("worker", "--drain-timeout: must be in [0, 86400] seconds");
     return kExitBadInput;
   }
+  auto security = security_dir(o.security);
+  if (!security.ok()) {
+    print_error("worker", security.status().message());
+    return kExitBadInput;
+  }
+  // A worker identity's permissions grant the partitions of its own name
+  // only: that name is the default, and another one is refused here, not
+  // by every batch the coordinator could not deliver.
+  const bool worker_identity = !security->empty() && identity_role(*security) == "worker";
+  const std::string identity = worker_identity ? identity_name(*security) : std::string();
   const std::string host = host_name();
-  const std::string name = o.name.empty() ? host : o.name;
+  const std::string name = !o.name.empty() ? o.name : !identity.empty() ? identity : host;
+  if (!identity.empty() && name != identity) {
+    print_error("worker", "--name " + name + ": the worker identity in " + *security + " is '" + identity +
+                              "'; its permissions grant only the batch partitions mg.worker." + identity + ".*");
+    return kExitBadInput;
+  }
   if (const Status s = proto::check_worker_name(o.name.empty() ? "host name" : "--name", name); !s.is_ok()) {
     print_error("worker", s.message());
     return kExitBadInput;
@@ -102,7 +119,7 @@ int run_worker(const WorkerOptions& o) {
     pool = std::move(started).value();
   }
   const std::uint32_t domain = o.domain < 0 ? worker::kDefaultDomain : static_cast<std::uint32_t>(o.domain);
-  auto transport = worker::DdsWorkerTransport::create(settings.worker_id, domain);
+  auto transport = worker::DdsWorkerTransport::create(settings.worker_id, domain, *security);
   if (!transport.ok()) {
     print_error("worker", transport.status().message());
     return kExitFailure;
@@ -137,6 +154,7 @@ void add_worker_command(CLI::App& app, CommandList& commands) {
   sub->add_option("--name", opts->name, "Name shown by the coordinator (default: the host name)");
   sub->add_option("--capacity", opts->capacity, "Batches held at once (default: procs + 1)");
   sub->add_option("--domain", opts->domain, "DDS domain id (default: the configuration's)");
+  add_security_option(sub, opts->security);
   sub->add_option("--drain-timeout", opts->drain_timeout_s, "Seconds to finish the batches in hand after SIGTERM")
       ->capture_default_str();
   sub->add_flag("--bench-stand-in", opts->stand_in,

@@ -30,6 +30,7 @@ void install_commit_pause_hook(Store& store) {
 
 Result<std::unique_ptr<CoordinatorService>> CoordinatorService::open(ServiceSettings settings) {
   std::unique_ptr<CoordinatorService> service(new CoordinatorService());
+  service->security_ = settings.security;
   if (!settings.http.empty()) {
     std::function<nlohmann::json()> live;
     if (settings.dashboard_live_workers) live = service->live_.getter();
@@ -48,7 +49,7 @@ CoordinatorService::~CoordinatorService() { shut_down(); }
 
 Status CoordinatorService::start_dds(DdsSettings settings) {
   MG_ASSERT(backend_ == nullptr, "CoordinatorService: one evaluation side");
-  auto transport = DdsCoordinatorTransport::create(settings.domain, settings.config);
+  auto transport = DdsCoordinatorTransport::create(settings.domain, settings.config, security_);
   MG_RETURN_IF_ERROR(transport);
   transport_ = std::move(transport).value();
   runtime_ = std::make_unique<Runtime>(*transport_, std::move(settings.scheduler));
@@ -63,6 +64,7 @@ Status CoordinatorService::start_local_workers(int count, int stop_fd) {
   session_ = make_local_session(random_session_id());
   LocalWorkerOptions options;
   options.count = count;
+  options.security = security_;
   auto started = LocalWorkers::start(*session_, options);
   MG_RETURN_IF_ERROR(started);
   workers_ = std::move(started).value();
@@ -102,7 +104,7 @@ Result<std::vector<std::int64_t>> CoordinatorService::attach(
 
 Status CoordinatorService::open_submissions(std::uint32_t domain, SubmissionService::Log log) {
   MG_ASSERT(runner_ != nullptr, "CoordinatorService::open_submissions: after attach");
-  auto submissions = SubmissionService::create(domain, *runner_, std::move(log));
+  auto submissions = SubmissionService::create(domain, security_, *runner_, std::move(log));
   MG_RETURN_IF_ERROR(submissions);
   submissions_ = std::move(submissions).value();
   return Status::ok();

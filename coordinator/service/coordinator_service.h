@@ -49,6 +49,9 @@ struct ServiceSettings {
   std::string http;                         // "ADDR:PORT": serve the dashboard; empty: none
   bool dashboard_live_workers = true;       // false: the dashboard shows the store's workers rows
   ReplayJsonFunction replay;                // the dashboard's replay panel; may be empty
+  // DDS Security: an identity directory (proto/security_identity.h) for
+  // every participant of this process and of its local workers; empty: none.
+  std::string security;
   // Test hook of `run`: MG_TEST_PAUSE_IN_COMMIT=N makes the Nth step
   // commit print "paused inside commit N" on stderr and sleep inside its
   // transaction for MG_TEST_PAUSE_SECONDS (default 60).
@@ -142,6 +145,7 @@ class CoordinatorService {
   LiveWorkers live_;  // before the dashboard, which reads it
   std::unique_ptr<Dashboard> dashboard_;
   std::unique_ptr<Store> store_;
+  std::string security_;  // ServiceSettings::security
   std::optional<LocalSession> session_;
   std::unique_ptr<LocalWorkers> workers_;
   std::unique_ptr<DdsCoordinatorTransport> transport_;

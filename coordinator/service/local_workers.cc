@@ -99,6 +99,10 @@ Status LocalWorkers::spawn(Worker& w) {
   std::vector<std::string> args = {"morphogrid", "worker",           "--procs", "1",      "--name",
                                    w.name,       "--domain",         domain,    "--quiet", "--drain-timeout",
                                    "0"};
+  if (!options_.security.empty()) {
+    args.emplace_back("--security");
+    args.push_back(options_.security);
+  }
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

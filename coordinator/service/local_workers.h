@@ -56,6 +56,7 @@ struct LocalWorkerOptions {
   int max_restarts = 3;               // per worker, for workers that exit by themselves
   double grace_s = 3.0;               // stop(): SIGTERM, then SIGKILL after this long
   std::string exe = "/proc/self/exe";  // the morphogrid binary
+  std::string security;               // passed on as --security; empty: none
 };
 
 class LocalWorkers {

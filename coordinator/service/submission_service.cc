@@ -4,8 +4,10 @@
 
 namespace mg::coordinator {
 
-Result<std::unique_ptr<SubmissionService>> SubmissionService::create(std::uint32_t domain, Runner& runner, Log log) {
-  auto server = DdsSubmissionServer::create(domain);
+Result<std::unique_ptr<SubmissionService>> SubmissionService::create(std::uint32_t domain,
+                                                                     const std::string& security, Runner& runner,
+                                                                     Log log) {
+  auto server = DdsSubmissionServer::create(domain, security);
   MG_RETURN_IF_ERROR(server);
   return std::unique_ptr<SubmissionService>(new SubmissionService(std::move(server).value(), runner, std::move(log)));
 }

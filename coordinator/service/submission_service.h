@@ -27,7 +27,9 @@ class SubmissionService {
   // Serves requests on `domain` for `runner`; `log` (may be empty) gets
   // one line per request. REQUIRES: `runner` outlives the service.
   // Errors: the DDS entities could not be made.
-  static Result<std::unique_ptr<SubmissionService>> create(std::uint32_t domain, Runner& runner, Log log);
+  // `security`: empty, or the coordinator's identity directory.
+  static Result<std::unique_ptr<SubmissionService>> create(std::uint32_t domain, const std::string& security,
+                                                           Runner& runner, Log log);
 
   // Answers every pending request. The experiment of an accepted
   // submission is appended to `experiments` unless already there.

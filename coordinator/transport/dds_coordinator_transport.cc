@@ -6,6 +6,7 @@
 
 #include "proto/assert.h"
 #include "proto/idl/dds_handle.h"
+#include "proto/idl/dds_security.h"
 #include "proto/idl/wire.h"
 
 namespace mg::coordinator {
@@ -40,13 +41,14 @@ struct DdsCoordinatorTransport::Impl {
   std::map<std::string, WorkerLink, std::less<>> workers;
   std::map<dds_instance_handle_t, std::string> instances;  // status instance -> worker id
 
-  Status start(std::uint32_t domain, const std::string& config);
+  Status start(std::uint32_t domain, const std::string& config, const std::string& security);
   Status open_link(const std::string& worker_id);
   void status_sample(const mg_idl_WorkerStatus& sample, const dds_sample_info_t& info,
                      std::vector<TransportEvent>& out);
 };
 
-Status DdsCoordinatorTransport::Impl::start(std::uint32_t domain, const std::string& config) {
+Status DdsCoordinatorTransport::Impl::start(std::uint32_t domain, const std::string& config,
+                                             const std::string& security) {
   if (!notify.ok()) return Status::internal("eventfd: cannot create");
   if (!config.empty()) {
     MG_ASSERT(domain != kDefaultDomain, "an explicit configuration needs an explicit domain id");
@@ -54,7 +56,7 @@ Status DdsCoordinatorTransport::Impl::start(std::uint32_t domain, const std::str
     if (!d.ok()) return d.status();
     domain_entity = std::move(d).value();
   }
-  auto p = dds::make_entity(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant");
+  auto p = dds::create_participant(domain, security);
   if (!p.ok()) return p.status();
   participant = std::move(p).value();
   const dds_entity_t pp = participant.get();
@@ -153,9 +155,10 @@ DdsCoordinatorTransport::DdsCoordinatorTransport(std::unique_ptr<Impl> impl) : i
 DdsCoordinatorTransport::~DdsCoordinatorTransport() = default;
 
 Result<std::unique_ptr<DdsCoordinatorTransport>> DdsCoordinatorTransport::create(std::uint32_t domain,
-                                                                                const std::string& config) {
+                                                                                const std::string& config,
+                                                                                const std::string& security) {
   auto impl = std::make_unique<Impl>();
-  MG_RETURN_IF_ERROR(impl->start(domain, config));
+  MG_RETURN_IF_ERROR(impl->start(domain, config, security));
   return std::unique_ptr<DdsCoordinatorTransport>(new DdsCoordinatorTransport(std::move(impl)));
 }
 

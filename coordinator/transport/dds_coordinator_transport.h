@@ -32,10 +32,13 @@ class DdsCoordinatorTransport : public CoordinatorTransport {
   // CYCLONEDDS_URI; the transport creates that domain and owns it.
   // REQUIRES: a non-empty config comes with an explicit domain id, and no
   // other entity of this process uses that domain id.
+  // `security`: empty, or an identity directory (proto/security_identity.h)
+  // for DDS Security.
   // Errors: a DDS entity could not be made (the message names it and gives
   // dds_strretcode), e.g. a configuration that does not parse.
   static Result<std::unique_ptr<DdsCoordinatorTransport>> create(std::uint32_t domain = kDefaultDomain,
-                                                                 const std::string& config = {});
+                                                                 const std::string& config = {},
+                                                                 const std::string& security = {});
   ~DdsCoordinatorTransport() override;
 
   int notify_fd() const override;

@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "proto/idl/dds_handle.h"
+#include "proto/idl/dds_security.h"
 #include "proto/idl/wire.h"
 
 namespace mg::coordinator {
@@ -110,15 +111,15 @@ struct DdsStatusReader::Impl {
   std::uint64_t rejected = 0;
   std::uint64_t dropped = 0;
 
-  Status start(std::uint32_t domain);
+  Status start(std::uint32_t domain, const std::string& security);
   Status take();
   void worker_sample(const mg_idl_WorkerStatus& sample, const dds_sample_info_t& info);
   void promotion(proto::PromotionEvent event);
 };
 
-Status DdsStatusReader::Impl::start(std::uint32_t domain) {
+Status DdsStatusReader::Impl::start(std::uint32_t domain, const std::string& security) {
   if (!notify.ok()) return Status::internal("eventfd: cannot create");
-  auto p = dds::make_entity(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant");
+  auto p = dds::create_participant(domain, security);
   if (!p.ok()) return p.status();
   participant = std::move(p).value();
   const dds_entity_t pp = participant.get();
@@ -245,9 +246,10 @@ Status DdsStatusReader::Impl::take() {
 DdsStatusReader::DdsStatusReader(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 DdsStatusReader::~DdsStatusReader() = default;
 
-Result<std::unique_ptr<DdsStatusReader>> DdsStatusReader::create(std::uint32_t domain) {
+Result<std::unique_ptr<DdsStatusReader>> DdsStatusReader::create(std::uint32_t domain,
+                                                                 const std::string& security) {
   auto impl = std::make_unique<Impl>();
-  MG_RETURN_IF_ERROR(impl->start(domain));
+  MG_RETURN_IF_ERROR(impl->start(domain, security));
   return std::unique_ptr<DdsStatusReader>(new DdsStatusReader(std::move(impl)));
 }
 
@@ -333,8 +335,9 @@ std::uint64_t DdsStatusReader::rejected() const { return impl_->rejected; }
 std::uint64_t DdsStatusReader::dropped() const { return impl_->dropped; }
 
 Result<std::unique_ptr<StatusSource>> open_cluster_status(std::uint32_t domain,
-                                                          std::optional<std::int64_t> experiment) {
-  auto reader = DdsStatusReader::create(domain);
+                                                          std::optional<std::int64_t> experiment,
+                                                          const std::string& security) {
+  auto reader = DdsStatusReader::create(domain, security);
   MG_RETURN_IF_ERROR(reader);
   return StatusSource::open_feed(std::move(reader).value(), experiment);
 }

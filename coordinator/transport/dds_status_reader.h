@@ -59,7 +59,9 @@ inline constexpr std::size_t kMaxStatusPromotions = 4096;
 
 class DdsStatusReader final : public StatusFeed {
  public:
-  static Result<std::unique_ptr<DdsStatusReader>> create(std::uint32_t domain = kDefaultDomain);
+  // `security`: empty, or an identity directory (an observer's is enough).
+  static Result<std::unique_ptr<DdsStatusReader>> create(std::uint32_t domain = kDefaultDomain,
+                                                         const std::string& security = {});
   ~DdsStatusReader() override;
   DdsStatusReader(const DdsStatusReader&) = delete;
   DdsStatusReader& operator=(const DdsStatusReader&) = delete;
@@ -84,6 +86,7 @@ class DdsStatusReader final : public StatusFeed {
 // The status of the cluster on `domain` (all experiments, or the one given)
 // as a StatusSource over a DdsStatusReader.
 Result<std::unique_ptr<StatusSource>> open_cluster_status(std::uint32_t domain,
-                                                          std::optional<std::int64_t> experiment);
+                                                          std::optional<std::int64_t> experiment,
+                                                          const std::string& security = {});
 
 }  // namespace mg::coordinator

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "proto/idl/dds_handle.h"
+#include "proto/idl/dds_security.h"
 #include "proto/idl/submission.h"
 
 namespace mg::coordinator {
@@ -29,9 +30,9 @@ struct Endpoints {
   dds_entity_t request_topic = 0;
   dds_entity_t reply_topic = 0;
 
-  Status open(std::uint32_t domain, const dds_topic_descriptor_t* request, const char* request_name,
-              const dds_topic_descriptor_t* reply, const char* reply_name) {
-    auto p = dds::make_entity(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant");
+  Status open(std::uint32_t domain, const std::string& security, const dds_topic_descriptor_t* request,
+              const char* request_name, const dds_topic_descriptor_t* reply, const char* reply_name) {
+    auto p = dds::create_participant(domain, security);
     if (!p.ok()) return p.status();
     participant = std::move(p).value();
     request_topic = dds_create_topic(participant.get(), request, request_name, nullptr, nullptr);
@@ -57,12 +58,12 @@ CancelReply from_wire(const mg_idl_CancelReply& s) { return {text(s.request_id),
 // Writes `request` once both directions have matched, then waits for the
 // reply with its id.
 template <typename RequestWire, typename ReplyWire, typename Reply>
-Result<Reply> request_reply(std::uint32_t domain, const dds_topic_descriptor_t* request_desc,
+Result<Reply> request_reply(std::uint32_t domain, const std::string& security, const dds_topic_descriptor_t* request_desc,
                             const char* request_name, const dds_topic_descriptor_t* reply_desc,
                             const char* reply_name, const RequestWire& sample, const std::string& request_id,
                             double timeout_s) {
   Endpoints e;
-  MG_RETURN_IF_ERROR(e.open(domain, request_desc, request_name, reply_desc, reply_name));
+  MG_RETURN_IF_ERROR(e.open(domain, security, request_desc, request_name, reply_desc, reply_name));
   dds::Qos qos;
   set_request_qos(qos);
   const dds_entity_t reader = dds_create_reader(e.participant.get(), e.reply_topic, qos.get(), nullptr);
@@ -110,9 +111,9 @@ struct DdsSubmissionServer::Impl {
   dds_entity_t cancel_reader = 0;
   dds_entity_t cancel_writer = 0;
 
-  Status start(std::uint32_t domain) {
+  Status start(std::uint32_t domain, const std::string& security) {
     if (!notify.ok()) return Status::internal("eventfd: cannot create");
-    MG_RETURN_IF_ERROR(submit.open(domain, &mg_idl_Submission_desc, kSubmissionTopic, &mg_idl_SubmissionReply_desc,
+    MG_RETURN_IF_ERROR(submit.open(domain, security, &mg_idl_Submission_desc, kSubmissionTopic, &mg_idl_SubmissionReply_desc,
                                    kSubmissionReplyTopic));
     cancel_topic = dds_create_topic(submit.participant.get(), &mg_idl_CancelRequest_desc, kCancelTopic, nullptr,
                                     nullptr);
@@ -139,9 +140,10 @@ struct DdsSubmissionServer::Impl {
 DdsSubmissionServer::DdsSubmissionServer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 DdsSubmissionServer::~DdsSubmissionServer() = default;
 
-Result<std::unique_ptr<DdsSubmissionServer>> DdsSubmissionServer::create(std::uint32_t domain) {
+Result<std::unique_ptr<DdsSubmissionServer>> DdsSubmissionServer::create(std::uint32_t domain,
+                                                                         const std::string& security) {
   auto impl = std::make_unique<Impl>();
-  MG_RETURN_IF_ERROR(impl->start(domain));
+  MG_RETURN_IF_ERROR(impl->start(domain, security));
   return std::unique_ptr<DdsSubmissionServer>(new DdsSubmissionServer(std::move(impl)));
 }
 
@@ -182,24 +184,26 @@ Status DdsSubmissionServer::reply(const CancelReply& reply) {
   return dds::check(dds_write(impl_->cancel_writer, &sample), std::string("dds_write ") + kCancelReplyTopic);
 }
 
-Result<SubmitReply> request_submit(const SubmitRequest& request, std::uint32_t domain, double timeout_s) {
+Result<SubmitReply> request_submit(const SubmitRequest& request, std::uint32_t domain, const std::string& security,
+                                   double timeout_s) {
   mg_idl_Submission sample{};
   sample.request_id = chars(request.request_id);
   sample.submitter = chars(request.submitter);
   sample.topology_name = chars(request.topology_name);
   sample.topology = chars(request.topology);
   return request_reply<mg_idl_Submission, mg_idl_SubmissionReply, SubmitReply>(
-      domain, &mg_idl_Submission_desc, kSubmissionTopic, &mg_idl_SubmissionReply_desc, kSubmissionReplyTopic,
+      domain, security, &mg_idl_Submission_desc, kSubmissionTopic, &mg_idl_SubmissionReply_desc, kSubmissionReplyTopic,
       sample, request.request_id, timeout_s);
 }
 
-Result<CancelReply> request_cancel(const CancelRequest& request, std::uint32_t domain, double timeout_s) {
+Result<CancelReply> request_cancel(const CancelRequest& request, std::uint32_t domain, const std::string& security,
+                                   double timeout_s) {
   mg_idl_CancelRequest sample{};
   sample.request_id = chars(request.request_id);
   sample.submitter = chars(request.submitter);
   sample.experiment = request.experiment;
   return request_reply<mg_idl_CancelRequest, mg_idl_CancelReply, CancelReply>(
-      domain, &mg_idl_CancelRequest_desc, kCancelTopic, &mg_idl_CancelReply_desc, kCancelReplyTopic, sample,
+      domain, security, &mg_idl_CancelRequest_desc, kCancelTopic, &mg_idl_CancelReply_desc, kCancelReplyTopic, sample,
       request.request_id, timeout_s);
 }
 

@@ -34,7 +34,7 @@ class DdsSubmissionServer {
  public:
   // domain: as DdsCoordinatorTransport (0xFFFFFFFF: the configuration's).
   // Errors: a DDS entity could not be made (dds_strretcode in the message).
-  static Result<std::unique_ptr<DdsSubmissionServer>> create(std::uint32_t domain);
+  static Result<std::unique_ptr<DdsSubmissionServer>> create(std::uint32_t domain, const std::string& security);
   ~DdsSubmissionServer();
   DdsSubmissionServer(const DdsSubmissionServer&) = delete;
   DdsSubmissionServer& operator=(const DdsSubmissionServer&) = delete;
@@ -54,7 +54,10 @@ class DdsSubmissionServer {
 
 // The requester's side. Errors: no coordinator matched, or no reply came,
 // within timeout_s (kNotFound, saying which); a DDS call failed (kInternal).
-Result<SubmitReply> request_submit(const SubmitRequest& request, std::uint32_t domain, double timeout_s);
-Result<CancelReply> request_cancel(const CancelRequest& request, std::uint32_t domain, double timeout_s);
+// `security`: empty, or an identity directory (a submitter's).
+Result<SubmitReply> request_submit(const SubmitRequest& request, std::uint32_t domain, const std::string& security,
+                                   double timeout_s);
+Result<CancelReply> request_cancel(const CancelRequest& request, std::uint32_t domain, const std::string& security,
+                                   double timeout_s);
 
 }  // namespace mg::coordinator

@@ -34,4 +34,15 @@ target_link_libraries(mg_idl_types PUBLIC CycloneDDS::ddsc)
 target_include_directories(mg_idl_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 
 mg_library(mg_messages SOURCES messages.cc DEPS mg_proto)
-mg_library(mg_wire SOURCES wire.cc dds_handle.cc DEPS mg_messages mg_idl_types)
+mg_library(mg_wire SOURCES wire.cc dds_handle.cc dds_security.cc DEPS mg_messages mg_idl_types)
+
+# Cyclone's DDS Security plugins (Debian's libddsc0debian keeps them out of
+# the library path); dds_security.cc loads them by absolute path.
+find_file(MG_DDS_SECURITY_AUTH_PLUGIN libdds_security_auth.so
+          PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}
+                /usr/local/lib NO_DEFAULT_PATH)
+if(NOT MG_DDS_SECURITY_AUTH_PLUGIN)
+  message(FATAL_ERROR "libdds_security_auth.so not found: install Debian's libddsc0debian (deploy/local/deps.sh)")
+endif()
+get_filename_component(MG_DDS_SECURITY_PLUGIN_DIR ${MG_DDS_SECURITY_AUTH_PLUGIN} DIRECTORY)
+target_compile_definitions(mg_wire PRIVATE MG_DDS_SECURITY_PLUGIN_DIR="${MG_DDS_SECURITY_PLUGIN_DIR}")

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "proto/idl/dds_handle.h"
+#include "proto/idl/dds_security.h"
 #include "proto/idl/wire.h"
 
 namespace mg::worker {
@@ -16,12 +17,13 @@ struct DdsWorkerTransport::Impl {
   dds_entity_t result_writer = 0;
   dds_entity_t status_writer = 0;
 
-  Status start(const std::string& worker_id, std::uint32_t domain);
+  Status start(const std::string& worker_id, std::uint32_t domain, const std::string& security);
 };
 
-Status DdsWorkerTransport::Impl::start(const std::string& worker_id, std::uint32_t domain) {
+Status DdsWorkerTransport::Impl::start(const std::string& worker_id, std::uint32_t domain,
+                                      const std::string& security) {
   if (!notify.ok()) return Status::internal("eventfd: cannot create");
-  auto p = dds::make_entity(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant");
+  auto p = dds::create_participant(domain, security);
   if (!p.ok()) return p.status();
   participant = std::move(p).value();
   const dds_entity_t pp = participant.get();
@@ -64,9 +66,10 @@ DdsWorkerTransport::DdsWorkerTransport(std::unique_ptr<Impl> impl) : impl_(std::
 DdsWorkerTransport::~DdsWorkerTransport() = default;
 
 Result<std::unique_ptr<DdsWorkerTransport>> DdsWorkerTransport::create(const std::string& worker_id,
-                                                                       std::uint32_t domain) {
+                                                                       std::uint32_t domain,
+                                                                       const std::string& security) {
   auto impl = std::make_unique<Impl>();
-  MG_RETURN_IF_ERROR(impl->start(worker_id, domain));
+  MG_RETURN_IF_ERROR(impl->start(worker_id, domain, security));
   return std::unique_ptr<DdsWorkerTransport>(new DdsWorkerTransport(std::move(impl)));
 }
 

@@ -25,9 +25,12 @@ inline constexpr std::uint32_t kDefaultDomain = 0xFFFFFFFFu;  // the domain of t
 
 class DdsWorkerTransport : public WorkerTransport {
  public:
+  // `security`: empty, or an identity directory (a worker's, whose
+  // permissions grant the partitions of `worker_id`).
   // Errors: a DDS entity could not be made (named, with dds_strretcode).
   static Result<std::unique_ptr<DdsWorkerTransport>> create(const std::string& worker_id,
-                                                            std::uint32_t domain = kDefaultDomain);
+                                                            std::uint32_t domain = kDefaultDomain,
+                                                            const std::string& security = {});
   ~DdsWorkerTransport() override;
 
   int notify_fd() const override;
