@@ -1,5 +1,7 @@
 #include "coordinator/service/coordinator_service.h"
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdlib>
 #include <iostream>
@@ -8,6 +10,7 @@
 #include "coordinator/service/publish.h"
 #include "coordinator/service/session_id.h"
 #include "proto/assert.h"
+#include "proto/version.h"
 
 namespace mg::coordinator {
 namespace {
@@ -51,6 +54,7 @@ Status CoordinatorService::start_dds(DdsSettings settings) {
   MG_ASSERT(backend_ == nullptr, "CoordinatorService: one evaluation side");
   auto transport = DdsCoordinatorTransport::create(settings.domain, settings.config, security_);
   MG_RETURN_IF_ERROR(transport);
+  dds_session_ = settings.scheduler.session;
   transport_ = std::move(transport).value();
   runtime_ = std::make_unique<Runtime>(*transport_, std::move(settings.scheduler));
   RuntimeBackendSettings backend_settings;
@@ -114,6 +118,41 @@ Status CoordinatorService::tend() {
   if (workers_) MG_RETURN_IF_ERROR(workers_->check());
   if (runtime_) live_.update(runtime_->scheduler());
   if (submissions_) MG_RETURN_IF_ERROR(submissions_->serve(experiments_));
+  if (transport_) MG_RETURN_IF_ERROR(publish_coordinator_status());
+  return Status::ok();
+}
+
+Status CoordinatorService::publish_coordinator_status() {
+  const auto now = std::chrono::steady_clock::now();
+  if (published_ && now - published_at_ < std::chrono::seconds(1)) return Status::ok();
+  auto refused = transport_->participants_refused();
+  MG_RETURN_IF_ERROR(refused);
+  proto::CoordinatorStatus s;
+  s.session = dds_session_;
+  char host[256] = {};
+  s.host = gethostname(host, sizeof host - 1) == 0 && host[0] != '\0' ? host : "localhost";
+  s.pid = static_cast<std::uint32_t>(getpid());
+  s.version = proto::kVersion;
+  s.secured = transport_->secured();
+  s.participants_refused = *refused;
+  if (runtime_) {
+    const SchedulerCounters& c = runtime_->scheduler().counters();
+    s.workers_seen = c.workers_seen;
+    s.workers_lost = c.workers_lost;
+    s.batches_created = c.batches_created;
+    s.batches_completed = c.batches_completed;
+    s.batches_reissued = c.batches_reissued;
+    s.results_foreign = c.results_foreign;
+    s.results_duplicate = c.results_duplicate;
+    s.results_late = c.results_late;
+    s.results_malformed = c.results_malformed;
+    s.evaluations = c.creatures_completed;
+    s.transport_problems = runtime_->transport_problems();
+  }
+  published_at_ = now;
+  if (published_ && *published_ == s) return Status::ok();
+  MG_RETURN_IF_ERROR(transport_->publish_coordinator_status(s));
+  published_ = std::move(s);
   return Status::ok();
 }
 

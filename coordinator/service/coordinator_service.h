@@ -19,6 +19,7 @@
 // DDS's threads inherit the blocked signal mask.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -145,7 +146,14 @@ class CoordinatorService {
   LiveWorkers live_;  // before the dashboard, which reads it
   std::unique_ptr<Dashboard> dashboard_;
   std::unique_ptr<Store> store_;
+  // Publishes the coordinator's status (coordinator.idl) when it changed,
+  // at most once a second. Errors: DDS.
+  Status publish_coordinator_status();
+
   std::string security_;  // ServiceSettings::security
+  std::uint64_t dds_session_ = 0;
+  std::optional<proto::CoordinatorStatus> published_;
+  std::chrono::steady_clock::time_point published_at_{};
   std::optional<LocalSession> session_;
   std::unique_ptr<LocalWorkers> workers_;
   std::unique_ptr<DdsCoordinatorTransport> transport_;

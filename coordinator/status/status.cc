@@ -286,10 +286,27 @@ nlohmann::json status_json(const StatusReport& report) {
                        {"evaluations_per_s", or_null(w.evaluations_per_s)},
                        {"last_seen", w.last_seen}});
   }
+  json coordinators = json::array();
+  for (const CoordinatorStatusRow& c : report.coordinators) {
+    coordinators.push_back({{"host", c.host},
+                            {"pid", c.pid},
+                            {"session", c.session},
+                            {"version", c.version},
+                            {"secured", c.secured},
+                            {"participants_refused", c.participants_refused},
+                            {"workers_seen", c.workers_seen},
+                            {"workers_lost", c.workers_lost},
+                            {"batches_completed", c.batches_completed},
+                            {"batches_reissued", c.batches_reissued},
+                            {"results_ignored", c.results_ignored},
+                            {"transport_problems", c.transport_problems},
+                            {"evaluations", c.evaluations}});
+  }
   return {{"source", report.source},
           {"database", or_null(report.database)},
           {"experiments", experiments},
-          {"workers", workers}};
+          {"workers", workers},
+          {"coordinators", coordinators}};
 }
 
 }  // namespace mg::coordinator

@@ -102,11 +102,29 @@ struct WorkerStatusRow {
   std::string last_seen;            // ISO-8601 UTC
 };
 
+// A running coordinator (cluster only: coordinator.idl "CoordinatorStatus").
+struct CoordinatorStatusRow {
+  std::string host;
+  std::uint32_t pid = 0;
+  std::string session;  // 16 hex digits
+  std::string version;
+  bool secured = false;
+  std::uint64_t participants_refused = 0;  // kept out by DDS Security
+  std::uint64_t workers_seen = 0;
+  std::uint64_t workers_lost = 0;
+  std::uint64_t batches_completed = 0;
+  std::uint64_t batches_reissued = 0;
+  std::uint64_t results_ignored = 0;  // foreign + duplicate + late + malformed
+  std::uint64_t transport_problems = 0;
+  std::uint64_t evaluations = 0;
+};
+
 struct StatusReport {
   std::string source;                   // "database" or "cluster"
   std::optional<std::string> database;  // the file, when from a database
   std::vector<ExperimentStatus> experiments;  // by id
   std::vector<WorkerStatusRow> workers;       // by name
+  std::vector<CoordinatorStatusRow> coordinators;  // cluster only, by host and pid
 };
 
 // Every experiment in the file, or just `experiment`; read-only use of the

@@ -158,6 +158,18 @@ std::string status_text(const StatusReport& report) {
     workers.add({w.name, yes_no(w.alive), yes_no(w.busy), std::to_string(w.evaluations), rate, w.last_seen});
   }
   if (!workers.empty()) out << workers.str("  ");
+  if (report.source == "cluster") {
+    out << "\ncoordinators: " << report.coordinators.size() << "\n";
+    Table coordinators({"coordinator", "security", "refused", "evaluations", "batches", "re-issued", "workers lost",
+                        "results ignored"});
+    for (const CoordinatorStatusRow& c : report.coordinators) {
+      coordinators.add({c.host + ":" + std::to_string(c.pid), c.secured ? "on" : "off",
+                        c.secured ? std::to_string(c.participants_refused) : "-", std::to_string(c.evaluations),
+                        std::to_string(c.batches_completed), std::to_string(c.batches_reissued),
+                        std::to_string(c.workers_lost), std::to_string(c.results_ignored)});
+    }
+    if (!coordinators.empty()) out << coordinators.str("  ");
+  }
   return out.str();
 }
 

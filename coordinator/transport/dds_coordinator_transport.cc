@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "coordinator/transport/dds_participant_watch.h"
 #include "proto/assert.h"
 #include "proto/idl/dds_handle.h"
 #include "proto/idl/dds_security.h"
@@ -38,6 +39,9 @@ struct DdsCoordinatorTransport::Impl {
   dds_entity_t ground_writer = 0;
   dds_entity_t promotion_topic = 0;
   dds_entity_t promotion_writer = 0;
+  dds_entity_t coordinator_topic = 0;
+  dds_entity_t coordinator_writer = 0;
+  std::unique_ptr<DdsParticipantWatch> watch;  // only when secured
   std::map<std::string, WorkerLink, std::less<>> workers;
   std::map<dds_instance_handle_t, std::string> instances;  // status instance -> worker id
 
@@ -70,7 +74,9 @@ Status DdsCoordinatorTransport::Impl::start(std::uint32_t domain, const std::str
                              TopicSpec{&batch_topic, &mg_idl_Batch_desc, proto::kBatchTopic},
                              TopicSpec{&result_topic, &mg_idl_BatchResult_desc, proto::kBatchResultTopic},
                              TopicSpec{&ground_topic, &mg_idl_GroundStatus_desc, proto::kGroundStatusTopic},
-                             TopicSpec{&promotion_topic, &mg_idl_PromotionEvent_desc, proto::kPromotionTopic}}) {
+                             TopicSpec{&promotion_topic, &mg_idl_PromotionEvent_desc, proto::kPromotionTopic},
+                             TopicSpec{&coordinator_topic, &mg_idl_CoordinatorStatus_desc,
+                                       proto::kCoordinatorStatusTopic}}) {
     *t.out = dds_create_topic(pp, t.desc, t.name, nullptr, nullptr);
     MG_RETURN_IF_ERROR(dds::check(*t.out, std::string("dds_create_topic ") + t.name));
   }
@@ -92,6 +98,13 @@ Status DdsCoordinatorTransport::Impl::start(std::uint32_t domain, const std::str
   MG_RETURN_IF_ERROR(dds::check(ground_writer, "dds_create_writer mg_ground_status"));
   promotion_writer = dds_create_writer(pp, promotion_topic, status_qos.get(), nullptr);
   MG_RETURN_IF_ERROR(dds::check(promotion_writer, "dds_create_writer mg_promotion"));
+  coordinator_writer = dds_create_writer(pp, coordinator_topic, status_qos.get(), nullptr);
+  MG_RETURN_IF_ERROR(dds::check(coordinator_writer, "dds_create_writer mg_coordinator_status"));
+  if (!security.empty()) {
+    auto w = DdsParticipantWatch::create(pp);
+    MG_RETURN_IF_ERROR(w);
+    watch = std::move(w).value();
+  }
   return Status::ok();
 }
 
@@ -219,6 +232,18 @@ Status DdsCoordinatorTransport::publish_ground_status(const proto::GroundStatus&
 Status DdsCoordinatorTransport::publish_promotion(const proto::PromotionEvent& event) {
   const proto::wire::PromotionEventView view(event);
   return dds::check(dds_write(impl_->promotion_writer, view.sample()), "dds_write mg_promotion");
+}
+
+Status DdsCoordinatorTransport::publish_coordinator_status(const proto::CoordinatorStatus& status) {
+  const mg_idl_CoordinatorStatus sample = proto::wire::to_wire(status);
+  return dds::check(dds_write(impl_->coordinator_writer, &sample), "dds_write mg_coordinator_status");
+}
+
+bool DdsCoordinatorTransport::secured() const { return impl_->watch != nullptr; }
+
+Result<std::uint64_t> DdsCoordinatorTransport::participants_refused() {
+  if (!impl_->watch) return std::uint64_t{0};
+  return impl_->watch->refused();
 }
 
 }  // namespace mg::coordinator

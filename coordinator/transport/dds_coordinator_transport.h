@@ -49,6 +49,15 @@ class DdsCoordinatorTransport : public CoordinatorTransport {
   // (ground.idl), so a watcher started later sees each pool's latest.
   Status publish_promotion(const proto::PromotionEvent& event) override;
 
+  // coordinator.idl: RELIABLE, KEEP_LAST(1), TRANSIENT_LOCAL; the instance
+  // goes when the transport does.
+  Status publish_coordinator_status(const proto::CoordinatorStatus& status);
+  // Whether the participant was made with an identity (create's `security`).
+  bool secured() const;
+  // With security: participants refused so far (dds_participant_watch.h);
+  // without: 0.
+  Result<std::uint64_t> participants_refused();
+
  private:
   struct Impl;
   explicit DdsCoordinatorTransport(std::unique_ptr<Impl> impl);

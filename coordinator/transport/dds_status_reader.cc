@@ -101,6 +101,8 @@ struct DdsStatusReader::Impl {
   dds_entity_t ground_reader = 0;
   dds_entity_t promotion_reader = 0;
   dds_entity_t worker_reader = 0;
+  dds_entity_t coordinator_reader = 0;
+  std::map<std::uint64_t, proto::CoordinatorStatus> coordinators;  // by session
 
   std::map<std::pair<std::int64_t, std::string>, proto::GroundStatus> grounds;  // (experiment, label)
   std::map<std::int64_t, std::string> experiment_names;
@@ -135,7 +137,9 @@ Status DdsStatusReader::Impl::start(std::uint32_t domain, const std::string& sec
   };
   for (const ReaderSpec& r : {ReaderSpec{&ground_reader, &mg_idl_GroundStatus_desc, proto::kGroundStatusTopic},
                               ReaderSpec{&promotion_reader, &mg_idl_PromotionEvent_desc, proto::kPromotionTopic},
-                              ReaderSpec{&worker_reader, &mg_idl_WorkerStatus_desc, proto::kWorkerStatusTopic}}) {
+                              ReaderSpec{&worker_reader, &mg_idl_WorkerStatus_desc, proto::kWorkerStatusTopic},
+                              ReaderSpec{&coordinator_reader, &mg_idl_CoordinatorStatus_desc,
+                                         proto::kCoordinatorStatusTopic}}) {
     const dds_entity_t topic = dds_create_topic(pp, r.desc, r.name, nullptr, nullptr);
     MG_RETURN_IF_ERROR(dds::check(topic, std::string("dds_create_topic ") + r.name));
     *r.out = dds_create_reader(pp, topic, qos.get(), listener.get());
@@ -212,6 +216,25 @@ void DdsStatusReader::Impl::promotion(proto::PromotionEvent event) {
 
 Status DdsStatusReader::Impl::take() {
   notify.drain();
+  MG_RETURN_IF_ERROR(dds::take_all<mg_idl_CoordinatorStatus>(
+      coordinator_reader, "dds_take mg_coordinator_status",
+      [&](const mg_idl_CoordinatorStatus& s, const dds_sample_info_t& info) {
+        if (info.instance_state != DDS_IST_ALIVE) {
+          coordinators.erase(s.session);  // the key field is set in invalid samples too
+          return;
+        }
+        if (!info.valid_data) return;
+        auto c = proto::wire::from_wire(s);
+        if (!c.ok()) {
+          ++rejected;
+          return;
+        }
+        if (coordinators.find(c->session) == coordinators.end() && coordinators.size() >= kMaxStatusWorkers) {
+          ++dropped;
+          return;
+        }
+        coordinators[c->session] = std::move(c).value();
+      }));
   MG_RETURN_IF_ERROR(dds::take_all<mg_idl_GroundStatus>(
       ground_reader, "dds_take mg_ground_status", [&](const mg_idl_GroundStatus& s, const dds_sample_info_t& info) {
         if (!info.valid_data) return;
@@ -328,6 +351,29 @@ StatusReport DdsStatusReader::report() const {
   }
   std::stable_sort(report.workers.begin(), report.workers.end(),
                    [](const WorkerStatusRow& a, const WorkerStatusRow& b) { return a.name < b.name; });
+  for (const auto& [session, c] : m.coordinators) {
+    CoordinatorStatusRow row;
+    row.host = c.host;
+    row.pid = c.pid;
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(session));
+    row.session = hex;
+    row.version = c.version;
+    row.secured = c.secured;
+    row.participants_refused = c.participants_refused;
+    row.workers_seen = c.workers_seen;
+    row.workers_lost = c.workers_lost;
+    row.batches_completed = c.batches_completed;
+    row.batches_reissued = c.batches_reissued;
+    row.results_ignored = c.results_foreign + c.results_duplicate + c.results_late + c.results_malformed;
+    row.transport_problems = c.transport_problems;
+    row.evaluations = c.evaluations;
+    report.coordinators.push_back(std::move(row));
+  }
+  std::sort(report.coordinators.begin(), report.coordinators.end(),
+            [](const CoordinatorStatusRow& a, const CoordinatorStatusRow& b) {
+              return std::tie(a.host, a.pid) < std::tie(b.host, b.pid);
+            });
   return report;
 }
 

@@ -8,7 +8,8 @@ set(MG_IDL_FILES
     ${CMAKE_CURRENT_SOURCE_DIR}/worker.idl
     ${CMAKE_CURRENT_SOURCE_DIR}/batch.idl
     ${CMAKE_CURRENT_SOURCE_DIR}/ground.idl
-    ${CMAKE_CURRENT_SOURCE_DIR}/submission.idl)
+    ${CMAKE_CURRENT_SOURCE_DIR}/submission.idl
+    ${CMAKE_CURRENT_SOURCE_DIR}/coordinator.idl)
 
 # Every struct must say its extensibility (docs/architecture.md, "DDS rules"):
 # checked here because idlc is run with the implicit-extensibility warning

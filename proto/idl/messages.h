@@ -39,6 +39,7 @@ inline constexpr const char* kBatchTopic = "mg_batch";
 inline constexpr const char* kBatchResultTopic = "mg_batch_result";
 inline constexpr const char* kGroundStatusTopic = "mg_ground_status";
 inline constexpr const char* kPromotionTopic = "mg_promotion";
+inline constexpr const char* kCoordinatorStatusTopic = "mg_coordinator_status";
 // The partition a worker's batches are published in.
 std::string worker_partition(std::string_view worker_id);
 
@@ -119,6 +120,30 @@ struct BatchResult {
 // An error result for `batch`, naming the problem.
 BatchResult error_result(const BatchAssignment& batch, std::string_view worker_id,
                          std::string error);
+
+// The coordinator's own status (coordinator.idl "CoordinatorStatus"):
+// who it is, whether it is secured, and its counters since it started.
+struct CoordinatorStatus {
+  std::uint64_t session = 0;
+  std::string host;
+  std::uint32_t pid = 0;
+  std::string version;
+  std::uint32_t protocol = kRuntimeProtocol;
+  bool secured = false;
+  std::uint64_t participants_refused = 0;
+  std::uint64_t workers_seen = 0;
+  std::uint64_t workers_lost = 0;
+  std::uint64_t batches_created = 0;
+  std::uint64_t batches_completed = 0;
+  std::uint64_t batches_reissued = 0;
+  std::uint64_t results_foreign = 0;
+  std::uint64_t results_duplicate = 0;
+  std::uint64_t results_late = 0;
+  std::uint64_t results_malformed = 0;
+  std::uint64_t transport_problems = 0;
+  std::uint64_t evaluations = 0;
+  bool operator==(const CoordinatorStatus&) const = default;
+};
 
 enum class GroundState : std::uint8_t { kWaiting = 0, kRunning = 1, kFinished = 2, kFailed = 3 };
 std::string_view ground_state_name(GroundState s);  // "waiting", "running", "finished", "failed"

@@ -400,6 +400,53 @@ Result<GroundStatus> from_wire(const mg_idl_GroundStatus& w) {
   return s;
 }
 
+mg_idl_CoordinatorStatus to_wire(const CoordinatorStatus& s) {
+  mg_idl_CoordinatorStatus w{};
+  w.session = s.session;
+  w.host = c_str(s.host);
+  w.pid = s.pid;
+  w.version = c_str(s.version);
+  w.protocol = s.protocol;
+  w.secured = s.secured;
+  w.participants_refused = s.participants_refused;
+  w.workers_seen = s.workers_seen;
+  w.workers_lost = s.workers_lost;
+  w.batches_created = s.batches_created;
+  w.batches_completed = s.batches_completed;
+  w.batches_reissued = s.batches_reissued;
+  w.results_foreign = s.results_foreign;
+  w.results_duplicate = s.results_duplicate;
+  w.results_late = s.results_late;
+  w.results_malformed = s.results_malformed;
+  w.transport_problems = s.transport_problems;
+  w.evaluations = s.evaluations;
+  return w;
+}
+
+Result<CoordinatorStatus> from_wire(const mg_idl_CoordinatorStatus& w) {
+  CoordinatorStatus s;
+  s.session = w.session;
+  s.host = str(w.host);
+  if (s.host.empty()) return corrupt("host", "empty");
+  s.pid = w.pid;
+  s.version = str(w.version);
+  s.protocol = w.protocol;
+  s.secured = w.secured;
+  s.participants_refused = w.participants_refused;
+  s.workers_seen = w.workers_seen;
+  s.workers_lost = w.workers_lost;
+  s.batches_created = w.batches_created;
+  s.batches_completed = w.batches_completed;
+  s.batches_reissued = w.batches_reissued;
+  s.results_foreign = w.results_foreign;
+  s.results_duplicate = w.results_duplicate;
+  s.results_late = w.results_late;
+  s.results_malformed = w.results_malformed;
+  s.transport_problems = w.transport_problems;
+  s.evaluations = w.evaluations;
+  return s;
+}
+
 Result<PromotionEvent> from_wire(const mg_idl_PromotionEvent& w) {
   PromotionEvent e;
   e.experiment = w.experiment;

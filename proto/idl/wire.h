@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "proto/idl/batch.h"
+#include "proto/idl/coordinator.h"
 #include "proto/idl/ground.h"
 #include "proto/idl/messages.h"
 #include "proto/idl/worker.h"
@@ -87,6 +88,11 @@ Result<WorkerStatus> from_wire(const mg_idl_WorkerStatus& sample);
 Result<BatchAssignment> from_wire(const mg_idl_Batch& sample);
 Result<BatchResult> from_wire(const mg_idl_BatchResult& sample);
 Result<GroundStatus> from_wire(const mg_idl_GroundStatus& sample);
+
+// CoordinatorStatus holds no sequences: the view is the sample, borrowing
+// the strings of `status` (which must outlive it).
+mg_idl_CoordinatorStatus to_wire(const CoordinatorStatus& status);
+Result<CoordinatorStatus> from_wire(const mg_idl_CoordinatorStatus& sample);
 // Checks: pool and ground not empty, at most kMaxPromotedCreatures
 // creatures, each genome at most kMaxWireGenomeBytes and not empty, finite
 // fitness.
