@@ -10,6 +10,10 @@ namespace mg::proto::dds {
 
 Status check(dds_return_t rc, std::string_view what) {
   if (rc >= 0) return Status::ok();
+  if (rc == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) {
+    return Status::internal(std::string(what) +
+                            ": not allowed by this identity's permissions (docs/security.md, \"Roles\")");
+  }
   return Status::internal(std::string(what) + ": " + dds_strretcode(rc));
 }
 
