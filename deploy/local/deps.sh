@@ -6,7 +6,7 @@ set -euo pipefail
 PACKAGES=(
   cmake ninja-build g++ pkg-config ccache
   libode-dev                 # physics
-  cyclonedds-dev cyclonedds-tools  # DDS transport (C API, idlc)
+  cyclonedds-dev cyclonedds-tools  # DDS transport (C API, idlc); also what the Python binding is built against
   libeigen3-dev              # small vector algebra in the worker
   libsqlite3-dev sqlite3     # the store
   libjemalloc-dev            # the executables' allocator (docs/performance.md, "Allocator, row binds and ground starts")
@@ -25,6 +25,8 @@ PACKAGES=(
   chromium-driver            # browser tests: chromedriver (WebDriver)
   systemd                    # deploy tests: systemd-analyze verify of deploy/systemd/
   python3-venv               # deploy/local/tools.sh: the venv of the tests' Python tools
+  python3-dev                # deploy/local/tools.sh: Python.h, to compile the Python DDS binding (docs/python.md)
+  gcc                        # deploy/local/tools.sh: the C compiler of the Python DDS binding's extension
   slurm-wlm                  # deploy/slurm test: slurmctld, slurmd, sbatch/srun on a private test cluster
   munge                      # deploy/slurm test: Slurm's authentication daemon
   iproute2                   # network namespaces, veth pairs, bridges (ip): the deploy/slurm and multi-host tests

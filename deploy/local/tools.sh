@@ -1,20 +1,68 @@
 #!/usr/bin/env bash
-# Installs the Python tools the tests use (deploy/local/tools-requirements.txt,
-# every version pinned) into a venv: $MG_TOOLS_VENV, default build/tools-venv
-# (the tests' default too). Idempotent: does nothing when the venv already
-# holds exactly these requirements. Needs Debian's python3-venv (deps.sh).
+# Installs the Python environments the tests use, each into a venv of its
+# own with every version pinned:
+#   - the tests' tools (deploy/local/tools-requirements.txt) into
+#     $MG_TOOLS_VENV, default build/tools-venv (the tests' default too);
+#   - the Python DDS binding of docs/python.md (deploy/local/
+#     python-requirements.txt) into $MG_PYTHON_VENV, default
+#     build/python-venv.
+# Idempotent: a venv whose stamp says it already holds exactly its
+# requirements is left as it is. Needs Debian's python3-venv, python3-dev,
+# gcc and cyclonedds-dev (deps.sh).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-VENV="${MG_TOOLS_VENV:-$PWD/build/tools-venv}"
-REQ=deploy/local/tools-requirements.txt
-STAMP="$VENV/.requirements"
-if [[ -f "$STAMP" ]] && cmp -s "$STAMP" "$REQ"; then
-  exit 0
-fi
-echo "tools: installing $REQ into $VENV"
-rm -rf "$VENV"
-/usr/bin/python3 -m venv "$VENV"
-# --no-deps: exactly the pinned set; `pip check` fails if it misses a dependency.
-"$VENV/bin/pip" install --quiet --disable-pip-version-check --no-deps -r "$REQ"
-"$VENV/bin/pip" check >/dev/null
-cp "$REQ" "$STAMP"
+
+# Whether venv $1 was made for exactly the text $2 (its stamp).
+venv_is_current() {
+  [[ -f "$1/.requirements" ]] && [[ "$(cat "$1/.requirements")" == "$2" ]]
+}
+
+# The tests' tools: pure-Python packages from their wheels.
+install_tools() {
+  local venv="${MG_TOOLS_VENV:-$PWD/build/tools-venv}"
+  local req=deploy/local/tools-requirements.txt
+  venv_is_current "$venv" "$(cat "$req")" && return 0
+  echo "tools: installing $req into $venv"
+  rm -rf "$venv"
+  /usr/bin/python3 -m venv "$venv"
+  # --no-deps: exactly the pinned set; `pip check` fails if it misses a dependency.
+  "$venv/bin/pip" install --quiet --disable-pip-version-check --no-deps -r "$req"
+  "$venv/bin/pip" check >/dev/null
+  cat "$req" >"$venv/.requirements"
+}
+
+# The Python DDS binding: cyclonedds 0.10.2 compiled from its source
+# distribution against the system's Cyclone DDS (PyPI has no 0.10 wheel
+# for Debian 12's Python 3.11, and 11.x bundles a Cyclone that crashes
+# 0.10.2 peers: docs/python.md).
+install_python_dds() {
+  local venv="${MG_PYTHON_VENV:-$PWD/build/python-venv}"
+  local build_req=deploy/local/python-build-requirements.txt
+  local req=deploy/local/python-requirements.txt
+  # The stamp names the system library too: a new Debian Cyclone rebuilds the binding.
+  local want
+  want="$(cat "$build_req" "$req"; dpkg-query -W -f='${Package} ${Version}\n' cyclonedds-dev libddsc0debian)"
+  venv_is_current "$venv" "$want" && return 0
+  echo "tools: building $req into $venv"
+  rm -rf "$venv"
+  /usr/bin/python3 -m venv "$venv"
+  # setup.py looks for one prefix with include/, lib/libddsc.so and bin/idlc:
+  # the system's directories, as links. It records lib/libddsc.so's path in
+  # the package, so the prefix lives (and goes) with the venv.
+  local home="$venv/cyclonedds-home" libdir
+  libdir="$(dirname "$(dpkg -L cyclonedds-dev | grep '/libddsc\.so$')")"
+  mkdir "$home"
+  ln -s /usr/include "$home/include"
+  ln -s "$libdir" "$home/lib"
+  ln -s /usr/bin "$home/bin"
+  local pip=("$venv/bin/pip" --quiet --disable-pip-version-check)
+  "${pip[@]}" install --no-deps -r "$build_req"
+  # --no-build-isolation: built with the pinned setuptools and wheel above.
+  # --no-cache-dir: a cached wheel would carry another prefix's library path.
+  CYCLONEDDS_HOME="$home" "${pip[@]}" install --no-cache-dir --no-build-isolation --no-deps -r "$req"
+  "$venv/bin/pip" check >/dev/null
+  printf '%s' "$want" >"$venv/.requirements"
+}
+
+install_tools
+install_python_dds
