@@ -6,7 +6,7 @@ set -euo pipefail
 PACKAGES=(
   cmake ninja-build g++ pkg-config ccache
   libode-dev                 # physics
-  cyclonedds-dev cyclonedds-tools  # DDS transport (C API, idlc); also what the Python binding is built against
+  cyclonedds-dev cyclonedds-tools  # DDS transport (C API, idlc)
   libeigen3-dev              # small vector algebra in the worker
   libsqlite3-dev sqlite3     # the store
   libjemalloc-dev            # the executables' allocator (docs/performance.md, "Allocator, row binds and ground starts")
