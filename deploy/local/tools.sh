@@ -59,7 +59,8 @@ install_python_dds() {
   "${pip[@]}" install --no-deps -r "$build_req"
   # --no-build-isolation: built with the pinned setuptools and wheel above.
   # --no-cache-dir: a cached wheel would carry another prefix's library path.
-  CYCLONEDDS_HOME="$home" "${pip[@]}" install --no-cache-dir --no-build-isolation --no-deps -r "$req"
+  # --no-binary: never a prebuilt wheel, which would bring a Cyclone of its own.
+  CYCLONEDDS_HOME="$home" "${pip[@]}" install --no-binary cyclonedds --no-cache-dir --no-build-isolation --no-deps -r "$req"
   "$venv/bin/pip" check >/dev/null
   printf '%s' "$want" >"$venv/.requirements"
 }
