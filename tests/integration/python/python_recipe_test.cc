@@ -241,7 +241,7 @@ TEST(PythonRecipe, ReadsTheLiveClusterAndTheDatabaseAsStatusDoes) {
   // The cluster's latest promotion of the pool is one of the stored ones.
   for (const Promotion& p : promotions_of(live.promotions)) {
     const auto all = promotions_of(stored.promotions);
-    EXPECT_NE(std::find(all.begin(), all.end(), p), all.end()) << std::get<1>(p) << " #" << std::get<2>(p);
+    EXPECT_TRUE(std::find(all.begin(), all.end(), p) != all.end()) << std::get<1>(p) << " #" << std::get<2>(p);
   }
 
   // Every experiment has ended: a coordinator stopped then exits 0.
