@@ -25,6 +25,8 @@ PACKAGES=(
   chromium-driver            # browser tests: chromedriver (WebDriver)
   systemd                    # deploy tests: systemd-analyze verify of deploy/systemd/
   python3-venv               # deploy/local/tools.sh: the venv of the tests' Python tools
+  python3-dev                # deploy/local/tools.sh: Python.h, to compile the Python DDS binding (docs/python.md)
+  gcc                        # deploy/local/tools.sh: the C compiler of the Python DDS binding's extension
   slurm-wlm                  # deploy/slurm test: slurmctld, slurmd, sbatch/srun on a private test cluster
   munge                      # deploy/slurm test: Slurm's authentication daemon
   iproute2                   # network namespaces, veth pairs, bridges (ip): the deploy/slurm and multi-host tests
