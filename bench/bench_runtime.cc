@@ -29,6 +29,15 @@
 //                           records committed G steps per transaction.
 //   BM_SchedulerCapacity/B  fixed rounds without GA or store: what the
 //                           scheduler and the DDS transport alone sustain.
+//   BM_SecurityCost/S       what DDS Security costs: the same topology run
+//                           unsecured, then with every participant
+//                           secured (identities made by
+//                           deploy/security/morphogrid-pki.sh in TMPDIR),
+//                           side by side; ratio = secured / unsecured
+//                           evaluations per second. S = 0: real physics
+//                           (2 workers x 1 process, as BM_EndToEndEfficiency);
+//                           S = 1: stand-in workers (the coordinator's
+//                           capacity, where per-message costs show most).
 //   BM_EncodeGenome/0|1     the 300 genomes of a fresh capacity ground
 //                           encoded one byte at a time (0, how the codec
 //                           wrote before) and by proto::encode_genome (1).
@@ -45,7 +54,7 @@
 //
 // Run: bench_runtime --benchmark_format=json. Each runs once (a run is
 // seconds long and its own repetition). Internal modes (not for people):
-//   bench_runtime --as-worker DOMAIN PROCS|stand-in
+//   bench_runtime --as-worker DOMAIN PROCS|stand-in [SECURITY_DIR]
 //   bench_runtime --as-standalone FILE INDEX COUNT
 #include <benchmark/benchmark.h>
 
@@ -60,6 +69,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <cstring>
 #include <filesystem>
 #include <functional>
@@ -151,7 +161,7 @@ class Spawned {
 };
 
 // A worker process: like `morphogrid worker`, quiet.
-int worker_main(std::uint32_t domain, const std::string& procs) {
+int worker_main(std::uint32_t domain, const std::string& procs, const std::string& security) {
   coordinator::StopSignals signals;  // before the evaluators and DDS
   if (!signals.ok()) return 1;
   worker::WorkerSettings settings;
@@ -166,7 +176,7 @@ int worker_main(std::uint32_t domain, const std::string& procs) {
     if (!p.ok()) return 1;
     pool = std::move(p).value();
   }
-  auto transport = worker::DdsWorkerTransport::create(settings.worker_id, domain);
+  auto transport = worker::DdsWorkerTransport::create(settings.worker_id, domain, security);
   if (!transport.ok()) {
     std::fprintf(stderr, "bench worker: %s\n", transport.status().message().c_str());
     return 1;
@@ -245,10 +255,17 @@ struct RunStats {
   std::vector<coordinator::EvalBatch> evaluated;
 };
 
-// Runs `topology` through the runner on `workers` spawned workers.
+// Identity directories for a secured run (BM_SecurityCost).
+struct BenchSecurity {
+  std::string coordinator;
+  std::string worker;  // of the name "bench"
+};
+
+// Runs `topology` through the runner on `workers` spawned workers, secured
+// when `security` is given.
 RunStats run_distributed(const std::string& topology_text, std::uint32_t domain, int workers,
                          const std::string& procs, bool stand_in, std::size_t batch_creatures, bool record,
-                         coordinator::Store::Sync sync) {
+                         coordinator::Store::Sync sync, const BenchSecurity* security = nullptr) {
   RunStats out;
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("mg-bench-runtime-" + std::to_string(getpid()));
@@ -256,12 +273,15 @@ RunStats run_distributed(const std::string& topology_text, std::uint32_t domain,
   std::filesystem::create_directories(dir);
   std::vector<std::unique_ptr<Spawned>> children;
   for (int i = 0; i < workers; ++i) {
-    children.push_back(std::make_unique<Spawned>(std::vector<std::string>{"--as-worker", std::to_string(domain), procs}));
+    std::vector<std::string> args = {"--as-worker", std::to_string(domain), procs};
+    if (security != nullptr) args.push_back(security->worker);
+    children.push_back(std::make_unique<Spawned>(args));
   }
   {
     auto topo = coordinator::parse_topology(topology_text, "bench.toml");
     auto store = coordinator::Store::open((dir / "bench.db").string(), coordinator::Store::Mode::kReadWrite, sync);
-    auto transport = coordinator::DdsCoordinatorTransport::create(domain);
+    auto transport =
+        coordinator::DdsCoordinatorTransport::create(domain, {}, security != nullptr ? security->coordinator : "");
     if (!topo.ok() || !store.ok() || !transport.ok()) {
       out.error = !topo.ok() ? topo.status().message() : !store.ok() ? store.status().message() : transport.status().message();
       return out;
@@ -464,6 +484,58 @@ BENCHMARK(BM_CoordinatorCapacity)
     ->Iterations(1)
     ->UseManualTime()
     ->Unit(benchmark::kSecond);
+
+// A PKI in TMPDIR (made once per process): a coordinator identity and a
+// worker identity of the bench workers' name.
+const BenchSecurity* bench_security() {
+  static const std::optional<BenchSecurity> made = []() -> std::optional<BenchSecurity> {
+    const std::string dir =
+        (std::filesystem::temp_directory_path() / ("mg-bench-pki-" + std::to_string(getpid()))).string();
+    std::filesystem::remove_all(dir);
+    const std::string script = std::string(MG_SOURCE_DIR) + "/deploy/security/morphogrid-pki.sh";
+    for (const std::string& args : {" init " + dir, " identity " + dir + " coordinator coord",
+                                    " identity " + dir + " worker bench"}) {
+      if (std::system((script + args + " >/dev/null").c_str()) != 0) return std::nullopt;
+    }
+    return BenchSecurity{dir + "/identities/coord", dir + "/identities/bench"};
+  }();
+  return made ? &*made : nullptr;
+}
+
+void BM_SecurityCost(benchmark::State& state) {
+  const bool stand_in = state.range(0) != 0;
+  const std::string topology = stand_in ? tier1_topology("security", 4, 300, 3000, 10.0)
+                                        : tier1_topology("security", 2, 60, 30, 10.0);
+  const std::string procs = stand_in ? "stand-in" : "1";
+  const BenchSecurity* security = bench_security();
+  if (security == nullptr) {
+    state.SkipWithError("deploy/security/morphogrid-pki.sh failed (openssl?)");
+    return;
+  }
+  for (auto _ : state) {
+    const RunStats plain = run_distributed(topology, 203, 2, procs, stand_in, 24, false, coordinator::Store::Sync::kNormal);
+    const RunStats secured =
+        run_distributed(topology, 204, 2, procs, stand_in, 24, false, coordinator::Store::Sync::kNormal, security);
+    if (!plain.ok || !secured.ok) {
+      state.SkipWithError(("run failed: " + (plain.ok ? secured.error : plain.error)).c_str());
+      return;
+    }
+    const double a = static_cast<double>(plain.counters.creatures_completed) / plain.seconds;
+    const double b = static_cast<double>(secured.counters.creatures_completed) / secured.seconds;
+    state.SetIterationTime(plain.seconds + secured.seconds);
+    state.counters["unsecured_evaluations_per_s"] = a;
+    state.counters["secured_evaluations_per_s"] = b;
+    state.counters["ratio"] = b / a;
+    // Per CPU second of the coordinator process: less sensitive to other load.
+    state.counters["ratio_per_cpu_s"] =
+        (static_cast<double>(secured.counters.creatures_completed) / secured.cpu_seconds) /
+        (static_cast<double>(plain.counters.creatures_completed) / plain.cpu_seconds);
+    state.counters["unsecured_cpu_seconds"] = plain.cpu_seconds;
+    state.counters["secured_cpu_seconds"] = secured.cpu_seconds;
+    state.counters["evaluations"] = static_cast<double>(secured.counters.creatures_completed);
+  }
+}
+BENCHMARK(BM_SecurityCost)->Arg(0)->Arg(1)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
 
 // Stand-in workers plus a coordinator runtime in this process, for the
 // benchmarks below that drive the runtime without the runner.
@@ -797,8 +869,8 @@ BENCHMARK(BM_GroundStateRow)->Arg(0)->Arg(1);
 }  // namespace mg
 
 int main(int argc, char** argv) {
-  if (argc == 4 && std::strcmp(argv[1], "--as-worker") == 0) {
-    return mg::worker_main(static_cast<std::uint32_t>(std::atoi(argv[2])), argv[3]);
+  if ((argc == 4 || argc == 5) && std::strcmp(argv[1], "--as-worker") == 0) {
+    return mg::worker_main(static_cast<std::uint32_t>(std::atoi(argv[2])), argv[3], argc == 5 ? argv[4] : "");
   }
   if (argc == 5 && std::strcmp(argv[1], "--as-standalone") == 0) {
     return mg::standalone_main(argv[2], std::atoi(argv[3]), std::atoi(argv[4]));

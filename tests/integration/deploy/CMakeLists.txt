@@ -20,7 +20,7 @@ add_dependencies(deploy_multihost_slow_test morphogrid)
 mg_library(mg_test_deploy SOURCES unit_file.cc cli_options.cc install_tree.cc DEPS mg_test_support)
 target_compile_definitions(mg_test_deploy PRIVATE MG_CMAKE_COMMAND="${CMAKE_COMMAND}" MG_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
-mg_add_test(deploy_systemd_test SOURCES systemd_test.cc DEPS mg_test_deploy mg_test_child nlohmann_json::nlohmann_json
+mg_add_test(deploy_systemd_test SOURCES systemd_test.cc DEPS mg_test_deploy mg_test_child mg_test_pki nlohmann_json::nlohmann_json
             LABELS integration TIMEOUT 180)
 add_dependencies(deploy_systemd_test morphogrid)
 

@@ -21,6 +21,7 @@
 #include "tests/integration/deploy/install_tree.h"
 #include "tests/integration/deploy/unit_file.h"
 #include "tests/integration/runtime/child_process.h"
+#include "tests/integration/security/pki.h"
 #include "tests/support/test_data.h"
 
 namespace mg::testing {
@@ -113,6 +114,9 @@ TEST(Systemd, UnitsWithTheShippedEnvironmentFilesNameOnlyRealOptions) {
     EXPECT_EQ(check_command_line(without_program(*c), c->argv[1] + " unit"), "");
     EXPECT_EQ(c->env.at("CYCLONEDDS_URI"), "file:///etc/morphogrid/dds.xml");
   }
+  // DDS Security: each unit its own identity (docs/security.md).
+  EXPECT_EQ(coordinator.env.at("MORPHOGRID_SECURITY"), "/etc/morphogrid/coordinator-identity");
+  EXPECT_EQ(worker.env.at("MORPHOGRID_SECURITY"), "/etc/morphogrid/worker-identity");
   EXPECT_EQ(option_value(worker.argv, "--procs"), "4") << "the instance name is the number of processes";
   EXPECT_EQ(option_value(coordinator.argv, "--db"), "/var/lib/morphogrid/study.db");
   EXPECT_EQ(coordinator.working_directory, root.path() + "/var/lib/morphogrid");
@@ -165,11 +169,15 @@ TEST(Systemd, CoordinatorAndWorkerUnitsRunATopologyToTheDigestOfMorphogridRun) {
   write_file(r + "/etc/morphogrid/dds.env", "# loopback only, this test's discovery tag\nCYCLONEDDS_URI=" +
                                                 loopback_config_uri() + "\nMORPHOGRID_DOMAIN=" +
                                                 std::to_string(kDomain) + "\n");
+  // Secured, as the shipped environment files are: an identity each.
+  TestPki pki(r, "pki");
   write_file(r + "/etc/morphogrid/coordinator.env",
-             "MORPHOGRID_DB=" + r + "/var/lib/morphogrid/study.db\n" +
+             "MORPHOGRID_SECURITY=" + pki.identity("coordinator", "coord") + "\n" +
+                 "MORPHOGRID_DB=" + r + "/var/lib/morphogrid/study.db\n" +
                  "MORPHOGRID_COORDINATOR_ARGS=\"--json --min-workers 1 --sync normal --timeout " +
                  std::to_string(static_cast<int>(kRunTimeout)) + " " + topology + "\"\n");
-  write_file(r + "/etc/morphogrid/worker.env", "MORPHOGRID_WORKER_ARGS=\"--name systemd-test --log-batches\"\n");
+  write_file(r + "/etc/morphogrid/worker.env", "MORPHOGRID_SECURITY=" + pki.identity("worker", "systemd-test") +
+                                                   "\nMORPHOGRID_WORKER_ARGS=\"--name systemd-test --log-batches\"\n");
 
   Process worker = start(command_of(kWorkerUnit, "1", r), r, "worker");
   ASSERT_TRUE(worker.started()) << worker.start_error();
