@@ -67,6 +67,10 @@ spec:
           env:
             - name: CYCLONEDDS_URI
               value: file:///etc/morphogrid/dds.xml
+            # DDS Security (docs/security.md): the coordinator's identity,
+            # from the Secret morphogrid-coordinator-identity.
+            - name: MORPHOGRID_SECURITY
+              value: /etc/morphogrid-identity
           # Liveness: no probe. The coordinator exits by itself on every
           # failure it cannot go on from (exit 1; the kubelet starts it
           # again and it resumes from its last commit). A probe could only
@@ -91,10 +95,18 @@ spec:
               readOnly: true
             - name: tmp
               mountPath: /tmp
+            - name: identity
+              mountPath: /etc/morphogrid-identity
+              readOnly: true
       volumes:
         - name: dds
           configMap:
             name: morphogrid-dds
+        # kubectl create secret generic morphogrid-coordinator-identity --from-file=PKI/identities/NAME/
+        - name: identity
+          secret:
+            secretName: morphogrid-coordinator-identity
+            defaultMode: 0440
         - name: tmp
           emptyDir: {}
   volumeClaimTemplates:

@@ -29,6 +29,7 @@ spec:
         runAsNonRoot: true
         runAsUser: 10001
         runAsGroup: 10001
+        fsGroup: 10001  # the identity Secret's files: group-readable by the worker
         seccompProfile:
           type: RuntimeDefault
       initContainers:
@@ -62,6 +63,11 @@ spec:
           env:
             - name: CYCLONEDDS_URI
               value: file:///etc/morphogrid/dds.xml
+            # DDS Security (docs/security.md): the workers' identity, from
+            # the Secret morphogrid-worker-identity; the workers serve under
+            # its name, the only one its permissions allow.
+            - name: MORPHOGRID_SECURITY
+              value: /etc/morphogrid-identity
           # Liveness: a worker exits by itself when it cannot work (exit 1,
           # every evaluator process gone), and a busy one is never probed
           # for its load. What it cannot see is the coordinator pod coming
@@ -97,7 +103,15 @@ spec:
             - name: dds
               mountPath: /etc/morphogrid
               readOnly: true
+            - name: identity
+              mountPath: /etc/morphogrid-identity
+              readOnly: true
       volumes:
         - name: dds
           configMap:
             name: morphogrid-dds
+        # kubectl create secret generic morphogrid-worker-identity --from-file=PKI/identities/NAME/
+        - name: identity
+          secret:
+            secretName: morphogrid-worker-identity
+            defaultMode: 0440

@@ -66,6 +66,13 @@
 #   MG_STOP_WAIT      seconds to wait for the worker steps to exit after
 #                     SIGTERM before they are killed. Default: 90 (the
 #                     worker's --drain-timeout is 60).
+#   MG_COORDINATOR_IDENTITY, MG_WORKER_IDENTITY
+#                     DDS Security (docs/security.md): identity directories
+#                     on the shared filesystem made by deploy/security/
+#                     morphogrid-pki.sh (roles coordinator and worker); the
+#                     workers serve under the worker identity's name.
+#                     Required, unless MG_INSECURE=1 (a private network
+#                     where every host is trusted).
 #   MG_COORDINATOR_ARGS, MG_WORKER_ARGS, MG_DDS_ARGS
 #                     extra options of `coordinator`, `worker` and
 #                     `dds-config`, split on white space (e.g.
@@ -111,6 +118,16 @@ read_settings() {
   fi
   read -ra COORDINATOR_ARGS <<<"${MG_COORDINATOR_ARGS:-}"
   read -ra WORKER_ARGS <<<"${MG_WORKER_ARGS:-}"
+  if [[ "${MG_INSECURE:-0}" != 1 ]]; then
+    [[ -n "${MG_WORKER_IDENTITY:-}" ]] ||
+      die "MG_WORKER_IDENTITY: no identity for the workers (docs/security.md), or set MG_INSECURE=1"
+    WORKER_ARGS+=(--security "$(realpath "$MG_WORKER_IDENTITY")")
+    if [[ "$MG_MODE" == experiment ]]; then
+      [[ -n "${MG_COORDINATOR_IDENTITY:-}" ]] ||
+        die "MG_COORDINATOR_IDENTITY: no identity for the coordinator (docs/security.md), or set MG_INSECURE=1"
+      COORDINATOR_ARGS+=(--security "$(realpath "$MG_COORDINATOR_IDENTITY")")
+    fi
+  fi
   read -ra DDS_ARGS <<<"${MG_DDS_ARGS:-}"
 }
 

@@ -244,6 +244,7 @@ submit() {
   shift
   mkdir -p "$T/jobs"
   ctl env "$@" MG_BIN="$CLI" MG_RUN_DIR="$T/run-$name" MG_DDS_INTERFACE=eth0 MG_PROCS=1 \
+    MG_COORDINATOR_IDENTITY="$T/pki/identities/coord" MG_WORKER_IDENTITY="$T/pki/identities/slurm" \
     sbatch --parsable --chdir="$T" --output="$T/jobs/$name.out" --job-name="mg-$name" "${opts[@]}" \
     "$SBATCH_SCRIPT"
 }
@@ -278,6 +279,17 @@ write_topology() {
   printf '%s\n' "$text" >"$T/slurm-test.toml"
 }
 
+# The job's DDS Security identities (docs/security.md): the coordinator's,
+# the workers' (every node's worker serves as "slurm"), an observer's for
+# the login node.
+make_identities() {
+  local pki=$SOURCE_DIR/deploy/security/morphogrid-pki.sh
+  "$pki" init "$T/pki" >/dev/null || fail "morphogrid-pki.sh init"
+  "$pki" identity "$T/pki" coordinator coord >/dev/null || fail "morphogrid-pki.sh identity coordinator"
+  "$pki" identity "$T/pki" worker slurm >/dev/null || fail "morphogrid-pki.sh identity worker"
+  "$pki" identity "$T/pki" observer obs >/dev/null || fail "morphogrid-pki.sh identity observer"
+}
+
 # ---- the checks ---------------------------------------------------------------
 
 job_runs_topology_to_the_one_host_digest() {
@@ -292,7 +304,7 @@ job_runs_topology_to_the_one_host_digest() {
   say "Slurm job wall time: $wall ($(run_seconds "$wall") s) for the whole experiment on two nodes"
   local node
   for node in "${NODES[@]}"; do
-    (($(sqlite3 -readonly "$T/full.db" "SELECT count(*) FROM rounds WHERE worker LIKE '%$node.$node.%'") > 0)) ||
+    (($(sqlite3 -readonly "$T/full.db" "SELECT count(*) FROM rounds WHERE worker LIKE 'slurm.$node.%'") > 0)) ||
       fail "no round evaluated by the worker on $node"
   done
   wait "$REFERENCE_PID" || fail "the one-host morphogrid run failed"
@@ -307,7 +319,8 @@ job_runs_topology_to_the_one_host_digest() {
 # and two live workers, n1's and n2's.
 status_sees_two_workers() {
   local out
-  out=$(ctl env CYCLONEDDS_URI="file://$T/run-extra/dds.xml" "$CLI" status --json --wait 1 2>/dev/null) || return 1
+  out=$(ctl env CYCLONEDDS_URI="file://$T/run-extra/dds.xml" MORPHOGRID_SECURITY="$T/pki/identities/obs" \
+    "$CLI" status --json --wait 1 2>/dev/null) || return 1
   [[ $(grep -c '"alive": true' <<<"$out") -ge 2 && "$out" == *'"label": "walk#'* ]]
 }
 
@@ -336,7 +349,7 @@ cancelled_job_resumes_to_same_digest() {
   [[ "$(job_field "$again" ExitCode)" == 0:0 ]] || fail "job $again exit code $(job_field "$again" ExitCode)"
   [[ "$(job_field "$extra" ExitCode)" == 0:0 ]] || fail "job $extra exit code $(job_field "$extra" ExitCode)"
   grep -q 'resuming experiment' "$T/run-resume/coordinator.log" || fail "job $again did not resume the experiment"
-  (($(sqlite3 -readonly "$db" "SELECT count(*) FROM rounds WHERE worker LIKE '%n2.n2.%' AND rowid > $before") > 0)) ||
+  (($(sqlite3 -readonly "$db" "SELECT count(*) FROM rounds WHERE worker LIKE 'slurm.n2.%' AND rowid > $before") > 0)) ||
     fail "the workers-only job evaluated no round"
   [[ "$(digest "$db")" == "$(digest "$T/reference.db")" ]] || fail "resumed digest differs from the one-host run"
   say "PASS Slurm.CancelledJobResumesToSameDigest"
@@ -349,6 +362,7 @@ main() {
   trap cleanup EXIT
   trap 'exit 1' TERM INT
   write_topology
+  make_identities
   # The reference, on this host in one process, while the cluster starts.
   "$CLI" run "$T/slurm-test.toml" --db "$T/reference.db" --workers 0 --quiet --no-figures >"$T/reference.log" 2>&1 &
   REFERENCE_PID=$!
