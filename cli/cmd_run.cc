@@ -1,5 +1,5 @@
-// `morphogrid run TOPOLOGY... [--db FILE] [--workers N] [--http ADDR:PORT]
-//  [--quiet] [--no-figures]`: runs experiments to the end on this machine, keeping
+// `morphogrid run TOPOLOGY... [--db FILE] [--workers N] [--max-restarts N]
+//  [--http ADDR:PORT] [--quiet] [--no-figures]`: runs experiments to the end on this machine, keeping
 // everything in a SQLite database (docs/cli.md "run", docs/topology.md,
 // docs/schema.md).
 //
@@ -32,18 +32,33 @@
 // <db stem>-best-tier<N>.svg (<db stem>-<experiment>-... with several
 // experiments).
 //
+// Supervision (coordinator/service/supervisor.h): this process parses and
+// validates, then forks the coordinator part (everything above) as a
+// child, which it starts again, resuming from the database, when the
+// child is killed by a signal it did not ask for (a crash inside Cyclone
+// DDS, SIGKILL by the OOM killer), at most --max-restarts times with a
+// growing backoff. The process itself has no DDS participant and no
+// thread. The summary counts the restarts of the coordinator and of the
+// local workers with the signals seen.
+//
 // SIGINT/SIGTERM stop the run after the commit in progress (exit 130) and
 // stop the workers; the database is consistent at every instant anyway.
-// Exit 1: an experiment failed, or the store, DDS or the workers failed.
+// Exit 1: an experiment failed, or the store, DDS or the workers failed,
+// or the coordinator crashed once more than --max-restarts allows.
 //
 // Test hook: MG_TEST_PAUSE_IN_COMMIT=N makes the Nth step commit of this
 // process print "paused inside commit N" on stderr and sleep inside its
 // transaction for MG_TEST_PAUSE_SECONDS (default 60) before committing, so
-// a test can kill the process mid-transaction.
+// a test can kill the process mid-transaction. MG_TEST_CRASH_IN_COMMIT=N
+// makes the Nth step commit of every coordinator process print "crashing
+// inside commit N" and raise SIGSEGV inside its transaction (a crash the
+// supervisor must survive; with N=1 no coordinator ever gets past its
+// first commit, which uses up the restart budget).
 #include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -57,6 +72,7 @@
 #include "cli/run_summary.h"
 #include "coordinator/service/coordinator_service.h"
 #include "coordinator/service/stop_signals.h"
+#include "coordinator/service/supervisor.h"
 #include "plot/run_figures.h"
 #include "replay/replay.h"
 
@@ -64,11 +80,13 @@ namespace mg::cli {
 namespace {
 
 constexpr int kMaxWorkers = 1024;
+constexpr int kMaxRestartsLimit = 1000;
 
 struct RunOptions {
   std::vector<std::string> topologies;
   std::string db;
   int workers = -1;  // -1: one per core
+  int max_restarts = coordinator::SupervisorOptions{}.max_restarts;  // of the coordinator process
   std::string http;
   bool quiet = false;
   bool no_figures = false;
@@ -83,12 +101,15 @@ int default_workers() {
   return cores == 0 ? 1 : static_cast<int>(std::min(cores, static_cast<unsigned>(kMaxWorkers)));
 }
 
+using WorkerDeathObserver = std::function<void(const std::string&, int, int, bool)>;
+
 // The dashboard first (inside open), so a bad --http address changes
 // nothing; its requests open the database read-only, which exists a
 // moment later. Then the evaluation side: local workers, or `evaluator`.
 Result<std::unique_ptr<coordinator::CoordinatorService>> start_service(const RunOptions& o,
                                                                         const std::string& db_path, int workers,
-                                                                        LocalEvaluator& evaluator, int stop_fd) {
+                                                                        LocalEvaluator& evaluator, int stop_fd,
+                                                                        WorkerDeathObserver on_worker_death) {
   coordinator::ServiceSettings settings;
   settings.db_path = db_path;
   settings.http = o.http;
@@ -101,7 +122,7 @@ Result<std::unique_ptr<coordinator::CoordinatorService>> start_service(const Run
   MG_RETURN_IF_ERROR(service);
   if (workers == 0) {
     (*service)->evaluate_in_process(evaluator);
-  } else if (Status s = (*service)->start_local_workers(workers, stop_fd); !s.is_ok()) {
+  } else if (Status s = (*service)->start_local_workers(workers, stop_fd, std::move(on_worker_death)); !s.is_ok()) {
     return Status::internal(s.message());
   }
   return service;
@@ -130,7 +151,7 @@ Result<std::vector<std::int64_t>> attach_work(coordinator::CoordinatorService& s
 
 // The summary and the figures of the experiments that have ended.
 int print_results(coordinator::Store& store, const std::vector<std::int64_t>& ids, const RunOptions& o,
-                  const std::string& db_path) {
+                  const std::string& db_path, const coordinator::RestartLedger& ledger) {
   bool any_failed = false;
   plot::RunFigures figures;
   for (std::int64_t id : ids) {
@@ -148,30 +169,33 @@ int print_results(coordinator::Store& store, const std::vector<std::int64_t>& id
     for (const std::string& problem : figures.problems) print_error("run", problem);
     figures.problems.clear();
   }
+  std::cout << coordinator::restart_summary(ledger.counts()) << "\n";
   print_summary_footer(db_path, figures.written, std::cout);
   return any_failed ? kExitFailure : kExitOk;
 }
 
-int run_run(const RunOptions& o) {
-  if (o.workers < -1 || o.workers > kMaxWorkers) {
-    print_error("run", "--workers: must be in [0, " + std::to_string(kMaxWorkers) + "], got " +
-                           std::to_string(o.workers));
-    return kExitBadInput;
-  }
-  auto topologies = coordinator::load_topologies(o.topologies);
-  if (!topologies.ok()) {
-    std::cerr << topologies.status().message() << "\n";
-    return kExitBadInput;  // unreadable or invalid: nothing was opened or written
-  }
-  const std::string db_path = o.db.empty() ? default_db(o.topologies.front()) : o.db;
-  coordinator::StopSignals signals;  // before any thread
-  if (!signals.ok()) {
-    print_error("run", "cannot watch SIGINT/SIGTERM (signalfd failed)");
-    return kExitFailure;
-  }
+// "run: local worker local-2 died (SIGKILL); restarting it (1 of 10)",
+// counted in the ledger the summary prints.
+WorkerDeathObserver worker_death_observer(coordinator::RestartLedger& ledger, Progress*& progress) {
+  return [&ledger, &progress](const std::string& name, int status, int restarts, bool restarted) {
+    ledger.worker_died(status, restarted);
+    if (progress == nullptr) return;
+    const std::string how = coordinator::death_text(status);
+    progress->message("run: local worker " + name + " died (" + how + "); " +
+                      (restarted ? "restarting it (" + std::to_string(restarts) + " of " +
+                                       std::to_string(coordinator::LocalWorkerOptions{}.max_restarts) + ")"
+                                 : "not restarted: it has been restarted " + std::to_string(restarts) + " times"));
+  };
+}
+
+// The coordinator part of the run, in the supervisor's child process.
+int run_coordinator(const RunOptions& o, const std::vector<coordinator::Topology>& topologies,
+                    const std::string& db_path, coordinator::StopSignals& signals,
+                    coordinator::RestartLedger& ledger) {
   const int workers = o.workers < 0 ? default_workers() : o.workers;
   LocalEvaluator evaluator;
-  auto service = start_service(o, db_path, workers, evaluator, signals.fd());
+  Progress* progress_ptr = nullptr;  // set once it exists; workers are checked only while it does
+  auto service = start_service(o, db_path, workers, evaluator, signals.fd(), worker_death_observer(ledger, progress_ptr));
   if (!service.ok()) {
     print_error("run", service.status().message());
     return exit_for(service.status());
@@ -181,11 +205,12 @@ int run_run(const RunOptions& o) {
                               : isatty(STDERR_FILENO) != 0 ? Progress::Mode::kBars
                                                            : Progress::Mode::kLines;
   Progress progress(mode, store, std::cerr);
+  progress_ptr = &progress;
   if (const coordinator::LocalSession* session = (*service)->local_session(); session != nullptr && !o.quiet) {
     progress.message("run: " + std::to_string(workers) + " local worker" + (workers == 1 ? "" : "s") +
                      " on loopback DDS domain " + std::to_string(session->domain) + " (" + session->tag + ")");
   }
-  auto ids = attach_work(**service, *topologies, db_path, o.quiet, progress);
+  auto ids = attach_work(**service, topologies, db_path, o.quiet, progress);
   if (!ids.ok()) {
     print_error("run", ids.status().message());
     return exit_for(ids.status());
@@ -196,17 +221,56 @@ int run_run(const RunOptions& o) {
     return signals.stop_requested();
   });
   progress.finish();
+  progress_ptr = nullptr;
   (*service)->shut_down();
   if (!ran.is_ok()) {
     print_error("run", ran.message());
     return exit_for(ran);
   }
-  const int status = print_results(store, *ids, o, db_path);
+  const int status = print_results(store, *ids, o, db_path, ledger);
   if (signals.stop_requested() && (*service)->runner().has_work()) {
     std::cout << "stopped by " << signals.name() << " after the latest commit; run the same command to resume\n";
     return kExitStopped;
   }
   return status;
+}
+
+int run_run(const RunOptions& o) {
+  if (o.workers < -1 || o.workers > kMaxWorkers) {
+    print_error("run", "--workers: must be in [0, " + std::to_string(kMaxWorkers) + "], got " +
+                           std::to_string(o.workers));
+    return kExitBadInput;
+  }
+  if (o.max_restarts < 0 || o.max_restarts > kMaxRestartsLimit) {
+    print_error("run", "--max-restarts: must be in [0, " + std::to_string(kMaxRestartsLimit) + "], got " +
+                           std::to_string(o.max_restarts));
+    return kExitBadInput;
+  }
+  auto topologies = coordinator::load_topologies(o.topologies);
+  if (!topologies.ok()) {
+    std::cerr << topologies.status().message() << "\n";
+    return kExitBadInput;  // unreadable or invalid: nothing was opened or written
+  }
+  const std::string db_path = o.db.empty() ? default_db(o.topologies.front()) : o.db;
+  coordinator::StopSignals signals;  // before any thread (there is none here) and before the fork
+  if (!signals.ok()) {
+    print_error("run", "cannot watch SIGINT/SIGTERM (signalfd failed)");
+    return kExitFailure;
+  }
+  auto ledger = coordinator::RestartLedger::create();
+  if (ledger == nullptr) {
+    print_error("run", "cannot map the shared restart counters (mmap failed)");
+    return kExitFailure;
+  }
+  // A run SIGKILLed a moment ago leaves its coordinator dying (it follows
+  // its supervisor by PR_SET_PDEATHSIG); let it release the database.
+  coordinator::wait_for_database_unlocked(db_path, 2.0);
+  coordinator::SupervisorOptions supervision;
+  supervision.max_restarts = o.max_restarts;
+  supervision.exit_stopped = kExitStopped;
+  supervision.exit_failure = kExitFailure;
+  return coordinator::supervise([&] { return run_coordinator(o, *topologies, db_path, signals, *ledger); }, signals,
+                                *ledger, supervision, [](const std::string& line) { std::cerr << line << std::endl; });
 }
 
 }  // namespace
@@ -218,6 +282,9 @@ void add_run_command(CLI::App& app, CommandList& commands) {
   sub->add_option("--db", opts->db, "Database file (default: <first topology's name>.db here)");
   sub->add_option("--workers", opts->workers,
                   "Local worker processes on loopback DDS (default: one per core; 0: evaluate in this process)");
+  sub->add_option("--max-restarts", opts->max_restarts,
+                  "Restarts of the coordinator process after a crash (a signal), each resuming from the database "
+                  "(default: " + std::to_string(coordinator::SupervisorOptions{}.max_restarts) + ")");
   sub->add_option("--http", opts->http, "Serve the dashboard on ADDR:PORT (loopback only, e.g. 127.0.0.1:8080)");
   sub->add_flag("--quiet", opts->quiet, "No progress; print only the summary");
   sub->add_flag("--no-figures", opts->no_figures,

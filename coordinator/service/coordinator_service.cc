@@ -1,6 +1,9 @@
 #include "coordinator/service/coordinator_service.h"
 
+#include <sys/resource.h>
+
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <iostream>
 #include <thread>
@@ -12,17 +15,32 @@
 namespace mg::coordinator {
 namespace {
 
-void install_commit_pause_hook(Store& store) {
-  const char* pause = std::getenv("MG_TEST_PAUSE_IN_COMMIT");
-  if (pause == nullptr) return;
-  const long target = std::strtol(pause, nullptr, 10);
-  const char* secs = std::getenv("MG_TEST_PAUSE_SECONDS");
-  const long seconds = secs != nullptr ? std::strtol(secs, nullptr, 10) : 60;
+long env_number(const char* name, long otherwise) {
+  const char* text = std::getenv(name);
+  return text != nullptr ? std::strtol(text, nullptr, 10) : otherwise;
+}
+
+// The test hooks of ServiceSettings::commit_pause_hook, counted over this
+// process's step commits.
+void install_test_commit_hooks(Store& store) {
+  const long pause_at = env_number("MG_TEST_PAUSE_IN_COMMIT", 0);
+  const long crash_at = env_number("MG_TEST_CRASH_IN_COMMIT", 0);
+  if (pause_at <= 0 && crash_at <= 0) return;
+  const long seconds = env_number("MG_TEST_PAUSE_SECONDS", 60);
   auto count = std::make_shared<long>(0);
-  store.set_commit_hook([target, seconds, count](std::string_view what) {
-    if (what != "commit_step" || ++*count != target) return;
-    std::cerr << "paused inside commit " << target << std::endl;
-    std::this_thread::sleep_for(std::chrono::seconds(seconds));
+  store.set_commit_hook([pause_at, crash_at, seconds, count](std::string_view what) {
+    if (what != "commit_step") return;
+    ++*count;
+    if (*count == pause_at) {
+      std::cerr << "paused inside commit " << pause_at << std::endl;
+      std::this_thread::sleep_for(std::chrono::seconds(seconds));
+    }
+    if (*count == crash_at) {
+      std::cerr << "crashing inside commit " << crash_at << std::endl;
+      const rlimit no_core{0, 0};
+      setrlimit(RLIMIT_CORE, &no_core);
+      std::raise(SIGSEGV);
+    }
   });
 }
 
@@ -40,7 +58,7 @@ Result<std::unique_ptr<CoordinatorService>> CoordinatorService::open(ServiceSett
   auto store = Store::open(settings.db_path, Store::Mode::kReadWrite, settings.sync);
   MG_RETURN_IF_ERROR(store);
   service->store_ = std::move(store).value();
-  if (settings.commit_pause_hook) install_commit_pause_hook(*service->store_);
+  if (settings.commit_pause_hook) install_test_commit_hooks(*service->store_);
   return service;
 }
 
@@ -58,11 +76,13 @@ Status CoordinatorService::start_dds(DdsSettings settings) {
   return Status::ok();
 }
 
-Status CoordinatorService::start_local_workers(int count, int stop_fd) {
+Status CoordinatorService::start_local_workers(int count, int stop_fd,
+                                               std::function<void(const std::string&, int, int, bool)> on_worker_death) {
   MG_ASSERT(backend_ == nullptr, "CoordinatorService: one evaluation side");
   session_ = make_local_session(random_session_id());
   LocalWorkerOptions options;
   options.count = count;
+  options.on_death = std::move(on_worker_death);
   auto started = LocalWorkers::start(*session_, options);
   MG_RETURN_IF_ERROR(started);
   workers_ = std::move(started).value();

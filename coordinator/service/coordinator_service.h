@@ -49,9 +49,12 @@ struct ServiceSettings {
   std::string http;                         // "ADDR:PORT": serve the dashboard; empty: none
   bool dashboard_live_workers = true;       // false: the dashboard shows the store's workers rows
   ReplayJsonFunction replay;                // the dashboard's replay panel; may be empty
-  // Test hook of `run`: MG_TEST_PAUSE_IN_COMMIT=N makes the Nth step
+  // Test hooks of `run`: MG_TEST_PAUSE_IN_COMMIT=N makes the Nth step
   // commit print "paused inside commit N" on stderr and sleep inside its
-  // transaction for MG_TEST_PAUSE_SECONDS (default 60).
+  // transaction for MG_TEST_PAUSE_SECONDS (default 60);
+  // MG_TEST_CRASH_IN_COMMIT=N makes the Nth step commit of this process
+  // print "crashing inside commit N" and raise SIGSEGV inside its
+  // transaction (no core file), so that commit is lost as in a real crash.
   bool commit_pause_hook = false;
 };
 
@@ -95,8 +98,10 @@ class CoordinatorService {
   Status start_dds(DdsSettings settings);
   // `count` >= 1 local worker processes on a loopback session of their own
   // (local_workers.h), then start_dds() on it. REQUIRES: this process has
-  // no DDS participant yet (the workers are forked first).
-  Status start_local_workers(int count, int stop_fd);
+  // no DDS participant yet (the workers are forked first). `on_worker_death`
+  // (may be empty) is told of every worker that ended (LocalWorkerOptions::on_death).
+  Status start_local_workers(int count, int stop_fd,
+                             std::function<void(const std::string&, int, int, bool)> on_worker_death = {});
   // Evaluation in this process. REQUIRES: `evaluator` outlives the service.
   void evaluate_in_process(Evaluator& evaluator);
 

@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -127,21 +128,34 @@ Status LocalWorkers::spawn(Worker& w) {
   return Status::ok();
 }
 
+Status LocalWorkers::ended(Worker& w, int wait_status) {
+  w.pid = -1;
+  const bool restart = w.restarts < options_.max_restarts;
+  if (restart) ++w.restarts;
+  if (options_.on_death) options_.on_death(w.name, wait_status, w.restarts, restart);
+  if (!restart) {
+    return Status::internal("local worker " + w.name + " ended (" + exit_text(wait_status) + ") after " +
+                            std::to_string(w.restarts) + " restarts");
+  }
+  ++restarts_;
+  const double doubled = options_.first_backoff_s * static_cast<double>(1 << std::min(w.restarts - 1, 20));
+  w.pending = true;
+  w.restart_at = std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                        std::chrono::duration<double>(std::min(options_.max_backoff_s, doubled)));
+  return Status::ok();
+}
+
 Status LocalWorkers::check() {
+  const auto now = std::chrono::steady_clock::now();
   for (Worker& w : workers_) {
-    if (w.pid <= 0) continue;
-    int status = 0;
-    const pid_t r = waitpid(w.pid, &status, WNOHANG);
-    if (r != w.pid) continue;
-    w.pid = -1;
-    if (w.restarts >= options_.max_restarts) {
-      return Status::internal("local worker " + w.name + " exited (" + exit_text(status) + ") after " +
-                              std::to_string(w.restarts) + " restarts");
+    if (w.pid > 0) {
+      int status = 0;
+      if (waitpid(w.pid, &status, WNOHANG) == w.pid) MG_RETURN_IF_ERROR(ended(w, status));
     }
-    ++w.restarts;
-    ++restarts_;
+    if (!w.pending || now < w.restart_at) continue;
+    w.pending = false;
     // The group may be gone with its leader; a worker then leads a new one.
-    if (kill(-group_, 0) != 0) group_ = 0;
+    if (group_ > 0 && kill(-group_, 0) != 0) group_ = 0;
     MG_RETURN_IF_ERROR(spawn(w));
   }
   return Status::ok();
@@ -156,6 +170,7 @@ std::vector<pid_t> LocalWorkers::pids() const {
 }
 
 void LocalWorkers::stop() {
+  for (Worker& w : workers_) w.pending = false;
   for (const Worker& w : workers_) {
     if (w.pid > 0) kill(w.pid, SIGTERM);
   }

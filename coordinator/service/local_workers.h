@@ -17,7 +17,19 @@
 // has PR_SET_PDEATHSIG(SIGKILL) set, as have their evaluator processes:
 // when `run` dies, even by SIGKILL, they die with it. stop() (also the
 // destructor) sends SIGTERM, waits up to its grace period, then SIGKILLs
-// the group.
+// the group. The coordinator of `run` is itself a child of a supervisor
+// (supervisor.h) that starts it again when it crashes; its workers die
+// with it and the new one starts its own.
+//
+// Restarts: a worker that ends, whether it exits or is killed by a signal
+// (SIGSEGV, SIGKILL, ...), is started again, up to max_restarts times per
+// worker. The k-th restart of a worker waits first_backoff_s * 2^(k-1),
+// at most max_backoff_s (0.25, 0.5, 1, 2, 4, 4, ... s by default), without
+// holding up the caller: check() starts it once the time has come. With
+// the defaults a worker that dies as soon as it starts is retried for
+// about half a minute (a storm of crashes caused by a peer may last that
+// long), while a worker that keeps failing for a reason of its own still
+// ends the run within that time.
 //
 // Thread rules: one thread, and it must be the thread that lives as long
 // as the workers (PR_SET_PDEATHSIG follows the thread that forked).
@@ -25,7 +37,9 @@
 
 #include <sys/types.h>
 
+#include <chrono>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -53,9 +67,15 @@ LocalSession make_local_session(std::uint64_t session);
 
 struct LocalWorkerOptions {
   int count = 1;                      // >= 1
-  int max_restarts = 3;               // per worker, for workers that exit by themselves
+  int max_restarts = 10;              // per worker, however it ended
+  double first_backoff_s = 0.25;      // before a worker's first restart; doubles each time
+  double max_backoff_s = 4.0;
   double grace_s = 3.0;               // stop(): SIGTERM, then SIGKILL after this long
   std::string exe = "/proc/self/exe";  // the morphogrid binary
+  // Told of every worker that ended (not of those stop() ends): its name,
+  // its waitpid status, its restarts so far (this one included) and
+  // whether it will be restarted. May be empty.
+  std::function<void(const std::string& name, int wait_status, int restarts, bool restarted)> on_death;
 };
 
 class LocalWorkers {
@@ -67,9 +87,9 @@ class LocalWorkers {
   LocalWorkers(const LocalWorkers&) = delete;
   LocalWorkers& operator=(const LocalWorkers&) = delete;
 
-  // Reaps workers that exited by themselves and starts them again, up to
-  // max_restarts each. Errors: a worker exited more often than that
-  // (kInternal naming it and its last exit status); call stop() then.
+  // Reaps workers that ended and starts them again once their backoff has
+  // passed, up to max_restarts each. Errors: a worker ended more often
+  // than that (kInternal naming it and how it last ended); call stop() then.
   Status check();
   // Stops every worker (idempotent).
   void stop();
@@ -81,9 +101,13 @@ class LocalWorkers {
  private:
   struct Worker {
     std::string name;
-    pid_t pid = -1;
+    pid_t pid = -1;  // -1: not running (waiting for its restart, or stopped)
     int restarts = 0;
+    bool pending = false;  // to be started at restart_at
+    std::chrono::steady_clock::time_point restart_at;
   };
+  // A worker that ended: counts it and schedules its restart.
+  Status ended(Worker& w, int wait_status);
   LocalWorkers(const LocalSession& session, LocalWorkerOptions options);
   Status spawn(Worker& w);
 

@@ -35,6 +35,8 @@ class StopSignals {
   bool wait(int timeout_ms);
   // "SIGTERM" or "SIGINT": the latest signal read (SIGINT before any).
   const char* name() const;
+  // SIGINT or SIGTERM: the latest signal read (SIGINT before any), to pass on.
+  int signal_number() const { return signal_ == 0 ? SIGINT : signal_; }
 
  private:
   sigset_t mask_{};
