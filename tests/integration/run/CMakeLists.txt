@@ -13,6 +13,16 @@ add_dependencies(run_workers_test morphogrid)
 # Supervision: a crashed coordinator process and crashed local workers are
 # started again and the run ends with the undisturbed digest; SIGINT is a
 # clean stop; a coordinator that keeps crashing uses up --max-restarts.
-mg_add_test(run_supervise_test SOURCES run_supervise_test.cc
-            DEPS mg_coordinator mg_test_child LABELS integration TIMEOUT 240)
+mg_library(mg_test_supervised_run SOURCES supervised_run.cc DEPS mg_coordinator mg_test_child GTest::gtest)
+mg_add_test(run_supervise_test SOURCES run_supervise_test.cc DEPS mg_test_supervised_run
+            LABELS integration TIMEOUT 240)
 add_dependencies(run_supervise_test morphogrid)
+# A foreign DDS client (PyPI's cyclonedds 11.0.1 from deploy/local/tools.sh,
+# in MG_FOREIGN_VENV) reads mg_ground_status of a `run` and crashes its
+# Cyclone 0.10.2 processes; the run still ends with the undisturbed digest.
+# Skipped without the venv, unless MG_REQUIRE_FOREIGN_CLIENT=1 (CI).
+set(MG_FOREIGN_VENV ${PROJECT_SOURCE_DIR}/build/foreign-venv CACHE PATH "The foreign-client venv of deploy/local/tools.sh")
+mg_add_test(run_foreign_client_test SOURCES foreign_client_test.cc DEPS mg_test_supervised_run
+            LABELS integration TIMEOUT 240)
+target_compile_definitions(run_foreign_client_test PRIVATE MG_FOREIGN_VENV="${MG_FOREIGN_VENV}")
+add_dependencies(run_foreign_client_test morphogrid)

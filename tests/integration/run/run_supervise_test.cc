@@ -1,6 +1,6 @@
 // The supervision of `morphogrid run` (docs/cli.md "run", coordinator/
 // service/supervisor.h), end to end on experiments/smoke.toml with local
-// workers: a coordinator child killed by SIGSEGV mid-run is started again
+// workers (tests/integration/run/supervised_run.h): a coordinator child killed by SIGSEGV mid-run is started again
 // and resumes from the database, local workers killed by SIGKILL and
 // SIGSEGV are started again, and the run ends with the digest of an
 // undisturbed run and a summary that counts the restarts; SIGINT is still
@@ -8,118 +8,26 @@
 // digest; a coordinator that crashes at every start (the test hook
 // MG_TEST_CRASH_IN_COMMIT) uses up --max-restarts and the run exits 1
 // naming the signal.
-//
-// The process tree: the test's child is the supervisor (the `run`
-// process), its only child the coordinator, whose children are the local
-// workers (`morphogrid worker`), each with an evaluator process. Waits
-// are for the database, the output and /proc, each with a deadline.
-#include <dirent.h>
+// Waits are for the database, the output and /proc, each with a deadline.
 #include <signal.h>
-#include <sys/resource.h>
-#include <unistd.h>
 
 #include <fstream>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
-#include "coordinator/store/store.h"
+#include "tests/integration/run/supervised_run.h"
 #include "tests/integration/runtime/child_process.h"
-#include "tests/support/test_data.h"
 
 namespace mg::testing {
 namespace {
 
 constexpr double kRunTimeout = 120.0;
 
-// experiments/smoke.toml with 48 tournaments per Tier-1 ground instead of
-// 24 (about 3 s of work instead of 1.5), so that a run is still going
-// while the test acts on it. Written once per test process.
-const std::string& topology() {
-  static const TestDir dir("topology");
-  static const std::string path = [] {
-    const std::string file = dir.file("smoke48.toml");
-    const std::string smoke = read_file(std::string(MG_SOURCE_DIR) + "/experiments/smoke.toml");
-    write_file(file, replace_once(smoke, "population = 12\ntournaments = 24\ntournament_size",
-                                  "population = 12\ntournaments = 48\ntournament_size"));
-    return file;
-  }();
-  return path;
-}
-
-std::string trimmed(std::string s) {
-  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
-  return s;
-}
-
-std::string digest_of(const std::string& db, const std::string& dir) {
-  Child d({"digest", "--db", db}, dir, "digest");
-  EXPECT_EQ(d.wait(60.0), std::optional<int>(0)) << d.err();
-  return trimmed(d.out());
-}
-
-std::int64_t rounds_in(const std::string& db) {
-  auto store = coordinator::Store::open(db, coordinator::Store::Mode::kReadOnly);
-  if (!store.ok()) return 0;
-  auto n = (*store)->count_rows("rounds");
-  return n.ok() ? *n : 0;
-}
-
-// The digest of an undisturbed smoke run (in-process evaluation: the same
-// digest as with workers), once per test process.
-const std::string& undisturbed_digest() {
-  static const std::string digest = [] {
-    const TestDir tmp("reference");
-    Child run({"run", topology(), "--db", tmp.path() + "/ref.db", "--workers", "0", "--quiet"}, tmp.path(), "ref");
-    EXPECT_EQ(run.wait(kRunTimeout), std::optional<int>(0)) << run.err();
-    return digest_of(tmp.path() + "/ref.db", tmp.path());
-  }();
-  return digest;
-}
-
-// Live (not zombie) processes whose parent is `parent`, from /proc.
-std::vector<pid_t> children_of(pid_t parent) {
-  std::vector<pid_t> out;
-  DIR* proc = opendir("/proc");
-  if (proc == nullptr) return out;
-  while (dirent* e = readdir(proc)) {
-    const pid_t pid = static_cast<pid_t>(std::atoi(e->d_name));
-    if (pid <= 0) continue;
-    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
-    std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
-    const std::size_t close = text.rfind(')');
-    if (close == std::string::npos) continue;
-    std::istringstream rest(text.substr(close + 2));
-    char state = 0;
-    long ppid = 0;
-    rest >> state >> ppid;
-    if (ppid == parent && state != 'Z') out.push_back(pid);
-  }
-  closedir(proc);
-  return out;
-}
-
-// The coordinator process of a supervised run: the supervisor's only child.
-std::optional<pid_t> coordinator_of(const Process& run) {
-  const std::vector<pid_t> c = children_of(run.pid());
-  if (c.size() != 1) return std::nullopt;
-  return c.front();
-}
-
-std::size_t count_of(const std::string& text, const std::string& needle) {
-  std::size_t n = 0;
-  for (std::size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
-  return n;
-}
-
-// No core files from the signals these tests send (children inherit it).
-void no_core_files() {
-  const rlimit none{0, 0};
-  setrlimit(RLIMIT_CORE, &none);
-}
+const std::string& topology() { return long_smoke(48); }
+const std::string& reference_digest() { return undisturbed_digest(topology()); }
 
 // Kills one local worker of coordinator `coordinator` with `sig` and waits
 // until the coordinator has started a new one (its announcement on stderr).
@@ -146,7 +54,7 @@ void kill_a_worker_and_see_it_restarted(Child& run, pid_t coordinator, int sig, 
 
 TEST(RunSupervise, CrashedCoordinatorAndWorkersAreRestartedAndTheDigestIsUndisturbed) {
   no_core_files();
-  const std::string reference = undisturbed_digest();
+  const std::string reference = reference_digest();
   const TestDir tmp("crash");
   const std::string db = tmp.path() + "/crash.db";
   Child run({"run", topology(), "--db", db, "--workers", "2"}, tmp.path(), "crash");
@@ -183,7 +91,7 @@ TEST(RunSupervise, CrashedCoordinatorAndWorkersAreRestartedAndTheDigestIsUndistu
 }
 
 TEST(RunSupervise, SigintIsACleanStopNotACrashAndTheRunResumes) {
-  const std::string reference = undisturbed_digest();
+  const std::string reference = reference_digest();
   const TestDir tmp("sigint");
   const std::string db = tmp.path() + "/int.db";
   const std::vector<std::string> args = {"run", topology(), "--db", db, "--workers", "2"};
@@ -244,7 +152,7 @@ TEST(RunSupervise, ACoordinatorThatKeepsCrashingUsesUpTheRestartBudgetAndExitsOn
   // Without the hook the same command resumes and finishes.
   Child again({"run", topology(), "--db", db, "--workers", "1", "--quiet"}, tmp.path(), "again");
   ASSERT_EQ(again.wait(kRunTimeout), std::optional<int>(0)) << again.err();
-  EXPECT_EQ(digest_of(db, tmp.path()), undisturbed_digest());
+  EXPECT_EQ(digest_of(db, tmp.path()), reference_digest());
 }
 
 TEST(RunSupervise, BadMaxRestartsIsExitTwo) {
