@@ -53,6 +53,21 @@ std::string seconds_text(double s) {
   return text;
 }
 
+// Reaps whatever children have ended; true (and `status`) once `pid` is
+// among them. The others are orphans of the coordinator (its workers),
+// which become the supervisor's when it is PID 1, as in a container.
+bool reap(pid_t pid, int& status) {
+  bool found = false;
+  int st = 0;
+  for (pid_t r; (r = ::waitpid(-1, &st, WNOHANG)) > 0;) {
+    if (r == pid) {
+      status = st;
+      found = true;
+    }
+  }
+  return found;
+}
+
 // Waits for the child to end, passing every SIGINT/SIGTERM the supervisor
 // receives on to it. A pidfd makes the wait event-driven; without one
 // (an old kernel) the child is polled every 100 ms.
@@ -60,8 +75,7 @@ int wait_for_child(pid_t pid, StopSignals& signals) {
   const int pidfd = static_cast<int>(::syscall(SYS_pidfd_open, pid, 0));
   int status = 0;
   for (;;) {
-    const pid_t r = ::waitpid(pid, &status, WNOHANG);
-    if (r == pid || (r < 0 && errno != EINTR)) break;
+    if (reap(pid, status)) break;
     pollfd fds[2] = {{signals.fd(), POLLIN, 0}, {pidfd, POLLIN, 0}};
     ::poll(fds, pidfd >= 0 ? 2 : 1, pidfd >= 0 ? -1 : 100);
     if ((fds[0].revents & POLLIN) != 0 && signals.stop_requested()) ::kill(pid, signals.signal_number());
