@@ -12,6 +12,7 @@
 #include <cstring>
 #include <thread>
 
+#include "coordinator/service/supervisor.h"
 #include "proto/assert.h"
 
 extern char** environ;
@@ -47,12 +48,6 @@ constexpr const char* kLoopbackTail = R"(      <ParticipantIndex>auto</Participa
   </Domain>
 </CycloneDDS>
 )";
-
-std::string exit_text(int status) {
-  if (WIFEXITED(status)) return "exit status " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) return std::string("signal ") + strsignal(WTERMSIG(status));
-  return "status " + std::to_string(status);
-}
 
 }  // namespace
 
@@ -134,7 +129,7 @@ Status LocalWorkers::ended(Worker& w, int wait_status) {
   if (restart) ++w.restarts;
   if (options_.on_death) options_.on_death(w.name, wait_status, w.restarts, restart);
   if (!restart) {
-    return Status::internal("local worker " + w.name + " ended (" + exit_text(wait_status) + ") after " +
+    return Status::internal("local worker " + w.name + " ended (" + death_text(wait_status) + ") after " +
                             std::to_string(w.restarts) + " restarts");
   }
   ++restarts_;

@@ -26,3 +26,6 @@ mg_add_test(run_foreign_client_test SOURCES foreign_client_test.cc DEPS mg_test_
             LABELS integration TIMEOUT 240)
 target_compile_definitions(run_foreign_client_test PRIVATE MG_FOREIGN_VENV="${MG_FOREIGN_VENV}")
 add_dependencies(run_foreign_client_test morphogrid)
+# The restart machinery without DDS: supervise(), the shared restart
+# counts, LocalWorkers' backoff and budget (a self-killing stand-in worker).
+mg_add_test(run_restarts_test SOURCES run_restarts_test.cc DEPS mg_service mg_test_support LABELS unit)

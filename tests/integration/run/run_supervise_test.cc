@@ -63,6 +63,12 @@ TEST(RunSupervise, CrashedCoordinatorAndWorkersAreRestartedAndTheDigestIsUndistu
   ASSERT_TRUE(wait_for([&] { return (first = coordinator_of(run)).has_value() || !run.running(); }, 30.0));
   ASSERT_TRUE(first.has_value()) << run.err();
   kill_a_worker_and_see_it_restarted(run, *first, SIGKILL, "SIGKILL");
+  // The supervisor has one thread and no socket: no DDS participant, so
+  // nothing on the network reaches it. (Its coordinator has both.)
+  EXPECT_EQ(thread_count(run.pid()), 1u);
+  EXPECT_EQ(socket_count(run.pid()), 0u);
+  EXPECT_GT(thread_count(*first), 1u);
+  EXPECT_GT(socket_count(*first), 0u);
 
   // The coordinator crashes after some committed rounds.
   ASSERT_TRUE(wait_for([&] { return rounds_in(db) >= 6 || !run.running(); }, 60.0));

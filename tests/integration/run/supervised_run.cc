@@ -2,6 +2,7 @@
 
 #include <dirent.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
@@ -91,6 +92,34 @@ std::optional<pid_t> coordinator_of(const Process& run) {
   const std::vector<pid_t> c = children_of(run.pid());
   if (c.size() != 1) return std::nullopt;
   return c.front();
+}
+
+namespace {
+
+std::vector<std::string> entries(const std::string& dir) {
+  std::vector<std::string> out;
+  DIR* d = opendir(dir.c_str());
+  if (d == nullptr) return out;
+  while (dirent* e = readdir(d)) {
+    if (e->d_name[0] != '.') out.emplace_back(e->d_name);
+  }
+  closedir(d);
+  return out;
+}
+
+}  // namespace
+
+std::size_t thread_count(pid_t pid) { return entries("/proc/" + std::to_string(pid) + "/task").size(); }
+
+std::size_t socket_count(pid_t pid) {
+  const std::string fds = "/proc/" + std::to_string(pid) + "/fd/";
+  std::size_t n = 0;
+  for (const std::string& fd : entries(fds)) {
+    char target[256] = {};
+    const ssize_t len = readlink((fds + fd).c_str(), target, sizeof target - 1);
+    if (len > 0 && std::string(target, static_cast<std::size_t>(len)).rfind("socket:", 0) == 0) ++n;
+  }
+  return n;
 }
 
 std::size_t count_of(const std::string& text, const std::string& needle) {

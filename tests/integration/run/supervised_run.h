@@ -39,6 +39,10 @@ std::vector<pid_t> children_of(pid_t parent);
 // The coordinator process of a supervised run: the supervisor's only child.
 std::optional<pid_t> coordinator_of(const Process& run);
 
+// Threads of process `pid`, and its open sockets (DDS needs some), from /proc.
+std::size_t thread_count(pid_t pid);
+std::size_t socket_count(pid_t pid);
+
 // How often `needle` occurs in `text`.
 std::size_t count_of(const std::string& text, const std::string& needle);
 
