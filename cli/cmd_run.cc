@@ -70,6 +70,7 @@
 #include "cli/local_evaluator.h"
 #include "cli/progress.h"
 #include "cli/run_summary.h"
+#include "cli/security_option.h"
 #include "coordinator/service/coordinator_service.h"
 #include "coordinator/service/stop_signals.h"
 #include "coordinator/service/supervisor.h"
@@ -90,6 +91,7 @@ struct RunOptions {
   std::string http;
   bool quiet = false;
   bool no_figures = false;
+  std::string security;  // --security DIR; in run_run: the checked absolute path or ""
 };
 
 std::string default_db(const std::string& topology) {
@@ -114,6 +116,7 @@ Result<std::unique_ptr<coordinator::CoordinatorService>> start_service(const Run
   settings.db_path = db_path;
   settings.http = o.http;
   settings.dashboard_live_workers = workers > 0;
+  settings.security = o.security;
   settings.replay = [](const coordinator::Store& store, std::int64_t id) {
     return replay::replay_trajectory_json(store, id, replay::ReplayOptions{});
   };
@@ -235,7 +238,7 @@ int run_coordinator(const RunOptions& o, const std::vector<coordinator::Topology
   return status;
 }
 
-int run_run(const RunOptions& o) {
+int run_run(RunOptions o) {
   if (o.workers < -1 || o.workers > kMaxWorkers) {
     print_error("run", "--workers: must be in [0, " + std::to_string(kMaxWorkers) + "], got " +
                            std::to_string(o.workers));
@@ -246,6 +249,12 @@ int run_run(const RunOptions& o) {
                            std::to_string(o.max_restarts));
     return kExitBadInput;
   }
+  auto security = security_dir(o.security);
+  if (!security.ok()) {
+    print_error("run", security.status().message());
+    return kExitBadInput;
+  }
+  o.security = *security;
   auto topologies = coordinator::load_topologies(o.topologies);
   if (!topologies.ok()) {
     std::cerr << topologies.status().message() << "\n";
@@ -287,6 +296,7 @@ void add_run_command(CLI::App& app, CommandList& commands) {
                   "(default: " + std::to_string(coordinator::SupervisorOptions{}.max_restarts) + ")");
   sub->add_option("--http", opts->http, "Serve the dashboard on ADDR:PORT (loopback only, e.g. 127.0.0.1:8080)");
   sub->add_flag("--quiet", opts->quiet, "No progress; print only the summary");
+  add_security_option(sub, opts->security);
   sub->add_flag("--no-figures", opts->no_figures,
                 "Do not draw the figures (<db stem>-fitness.svg and <db stem>-best-tier<N>.svg next to the database)");
   commands.push_back({sub, [opts]() { return run_run(*opts); }});

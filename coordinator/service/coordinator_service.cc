@@ -1,6 +1,7 @@
 #include "coordinator/service/coordinator_service.h"
 
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <csignal>
@@ -11,6 +12,7 @@
 #include "coordinator/service/publish.h"
 #include "coordinator/service/session_id.h"
 #include "proto/assert.h"
+#include "proto/version.h"
 
 namespace mg::coordinator {
 namespace {
@@ -48,6 +50,7 @@ void install_test_commit_hooks(Store& store) {
 
 Result<std::unique_ptr<CoordinatorService>> CoordinatorService::open(ServiceSettings settings) {
   std::unique_ptr<CoordinatorService> service(new CoordinatorService());
+  service->security_ = settings.security;
   if (!settings.http.empty()) {
     std::function<nlohmann::json()> live;
     if (settings.dashboard_live_workers) live = service->live_.getter();
@@ -66,8 +69,9 @@ CoordinatorService::~CoordinatorService() { shut_down(); }
 
 Status CoordinatorService::start_dds(DdsSettings settings) {
   MG_ASSERT(backend_ == nullptr, "CoordinatorService: one evaluation side");
-  auto transport = DdsCoordinatorTransport::create(settings.domain, settings.config);
+  auto transport = DdsCoordinatorTransport::create(settings.domain, settings.config, security_);
   MG_RETURN_IF_ERROR(transport);
+  dds_session_ = settings.scheduler.session;
   transport_ = std::move(transport).value();
   runtime_ = std::make_unique<Runtime>(*transport_, std::move(settings.scheduler));
   RuntimeBackendSettings backend_settings;
@@ -83,6 +87,7 @@ Status CoordinatorService::start_local_workers(int count, int stop_fd,
   LocalWorkerOptions options;
   options.count = count;
   options.on_death = std::move(on_worker_death);
+  options.security = security_;
   auto started = LocalWorkers::start(*session_, options);
   MG_RETURN_IF_ERROR(started);
   workers_ = std::move(started).value();
@@ -122,7 +127,7 @@ Result<std::vector<std::int64_t>> CoordinatorService::attach(
 
 Status CoordinatorService::open_submissions(std::uint32_t domain, SubmissionService::Log log) {
   MG_ASSERT(runner_ != nullptr, "CoordinatorService::open_submissions: after attach");
-  auto submissions = SubmissionService::create(domain, *runner_, std::move(log));
+  auto submissions = SubmissionService::create(domain, security_, *runner_, std::move(log));
   MG_RETURN_IF_ERROR(submissions);
   submissions_ = std::move(submissions).value();
   return Status::ok();
@@ -132,6 +137,41 @@ Status CoordinatorService::tend() {
   if (workers_) MG_RETURN_IF_ERROR(workers_->check());
   if (runtime_) live_.update(runtime_->scheduler());
   if (submissions_) MG_RETURN_IF_ERROR(submissions_->serve(experiments_));
+  if (transport_) MG_RETURN_IF_ERROR(publish_coordinator_status());
+  return Status::ok();
+}
+
+Status CoordinatorService::publish_coordinator_status() {
+  const auto now = std::chrono::steady_clock::now();
+  if (published_ && now - published_at_ < std::chrono::seconds(1)) return Status::ok();
+  auto refused = transport_->participants_refused();
+  MG_RETURN_IF_ERROR(refused);
+  proto::CoordinatorStatus s;
+  s.session = dds_session_;
+  char host[256] = {};
+  s.host = gethostname(host, sizeof host - 1) == 0 && host[0] != '\0' ? host : "localhost";
+  s.pid = static_cast<std::uint32_t>(getpid());
+  s.version = proto::kVersion;
+  s.secured = transport_->secured();
+  s.participants_refused = *refused;
+  if (runtime_) {
+    const SchedulerCounters& c = runtime_->scheduler().counters();
+    s.workers_seen = c.workers_seen;
+    s.workers_lost = c.workers_lost;
+    s.batches_created = c.batches_created;
+    s.batches_completed = c.batches_completed;
+    s.batches_reissued = c.batches_reissued;
+    s.results_foreign = c.results_foreign;
+    s.results_duplicate = c.results_duplicate;
+    s.results_late = c.results_late;
+    s.results_malformed = c.results_malformed;
+    s.evaluations = c.creatures_completed;
+    s.transport_problems = runtime_->transport_problems();
+  }
+  published_at_ = now;
+  if (published_ && *published_ == s) return Status::ok();
+  MG_RETURN_IF_ERROR(transport_->publish_coordinator_status(s));
+  published_ = std::move(s);
   return Status::ok();
 }
 

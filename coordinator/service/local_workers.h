@@ -72,6 +72,7 @@ struct LocalWorkerOptions {
   double max_backoff_s = 4.0;
   double grace_s = 3.0;               // stop(): SIGTERM, then SIGKILL after this long
   std::string exe = "/proc/self/exe";  // the morphogrid binary
+  std::string security;               // passed on as --security; empty: none
   // Told of every worker that ended (not of those stop() ends): its name,
   // its waitpid status, its restarts so far (this one included) and
   // whether it will be restarted. May be empty.

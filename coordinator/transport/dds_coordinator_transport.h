@@ -32,10 +32,13 @@ class DdsCoordinatorTransport : public CoordinatorTransport {
   // CYCLONEDDS_URI; the transport creates that domain and owns it.
   // REQUIRES: a non-empty config comes with an explicit domain id, and no
   // other entity of this process uses that domain id.
+  // `security`: empty, or an identity directory (proto/security_identity.h)
+  // for DDS Security.
   // Errors: a DDS entity could not be made (the message names it and gives
   // dds_strretcode), e.g. a configuration that does not parse.
   static Result<std::unique_ptr<DdsCoordinatorTransport>> create(std::uint32_t domain = kDefaultDomain,
-                                                                 const std::string& config = {});
+                                                                 const std::string& config = {},
+                                                                 const std::string& security = {});
   ~DdsCoordinatorTransport() override;
 
   int notify_fd() const override;
@@ -45,6 +48,15 @@ class DdsCoordinatorTransport : public CoordinatorTransport {
   // RELIABLE, KEEP_LAST(1) per (experiment, pool), TRANSIENT_LOCAL
   // (ground.idl), so a watcher started later sees each pool's latest.
   Status publish_promotion(const proto::PromotionEvent& event) override;
+
+  // coordinator.idl: RELIABLE, KEEP_LAST(1), TRANSIENT_LOCAL; the instance
+  // goes when the transport does.
+  Status publish_coordinator_status(const proto::CoordinatorStatus& status);
+  // Whether the participant was made with an identity (create's `security`).
+  bool secured() const;
+  // With security: participants refused so far (dds_participant_watch.h);
+  // without: 0.
+  Result<std::uint64_t> participants_refused();
 
  private:
   struct Impl;
