@@ -5,7 +5,10 @@
 #     $MG_TOOLS_VENV, default build/tools-venv (the tests' default too);
 #   - the Python DDS binding of docs/python.md (deploy/local/
 #     python-requirements.txt) into $MG_PYTHON_VENV, default
-#     build/python-venv.
+#     build/python-venv;
+#   - a foreign DDS client for one test (deploy/local/
+#     foreign-client-requirements.txt: PyPI's cyclonedds 11.0.1) into
+#     $MG_FOREIGN_VENV, default build/foreign-venv.
 # Idempotent: a venv whose stamp says it already holds exactly its
 # requirements is left as it is. Needs Debian's python3-venv, python3-dev,
 # gcc and cyclonedds-dev (deps.sh).
@@ -65,5 +68,22 @@ install_python_dds() {
   printf '%s' "$want" >"$venv/.requirements"
 }
 
+# The foreign DDS client of tests/integration/run/foreign_client_test.cc:
+# cyclonedds 11.0.1 from its wheel, which bundles Cyclone DDS 11, whose
+# type-lookup replies crash the 0.10.2 processes of `morphogrid run` (the
+# test checks that the run survives). Every dependency pinned.
+install_foreign_client() {
+  local venv="${MG_FOREIGN_VENV:-$PWD/build/foreign-venv}"
+  local req=deploy/local/foreign-client-requirements.txt
+  venv_is_current "$venv" "$(cat "$req")" && return 0
+  echo "tools: installing $req into $venv"
+  rm -rf "$venv"
+  /usr/bin/python3 -m venv "$venv"
+  "$venv/bin/pip" install --quiet --disable-pip-version-check --no-deps -r "$req"
+  "$venv/bin/pip" check >/dev/null
+  cat "$req" >"$venv/.requirements"
+}
+
 install_tools
 install_python_dds
+install_foreign_client
