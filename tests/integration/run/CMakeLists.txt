@@ -22,7 +22,7 @@ add_dependencies(run_supervise_test morphogrid)
 # Cyclone 0.10.2 processes; the run still ends with the undisturbed digest.
 # Skipped without the venv, unless MG_REQUIRE_FOREIGN_CLIENT=1 (CI).
 set(MG_FOREIGN_VENV ${PROJECT_SOURCE_DIR}/build/foreign-venv CACHE PATH "The foreign-client venv of deploy/local/tools.sh")
-mg_add_test(run_foreign_client_test SOURCES foreign_client_test.cc DEPS mg_test_supervised_run
+mg_add_test(run_foreign_client_test SOURCES foreign_client_test.cc DEPS mg_test_supervised_run mg_test_pki
             LABELS integration TIMEOUT 240)
 target_compile_definitions(run_foreign_client_test PRIVATE MG_FOREIGN_VENV="${MG_FOREIGN_VENV}")
 add_dependencies(run_foreign_client_test morphogrid)

@@ -14,7 +14,8 @@
 // when the test sends SIGTERM once the run is over.
 //
 // Needs the venv of deploy/local/tools.sh (MG_FOREIGN_VENV); skipped
-// without it unless MG_REQUIRE_FOREIGN_CLIENT=1 (CI).
+// without it unless MG_REQUIRE_FOREIGN_CLIENT=1 (CI). The same reader
+// against a secured run (`run --security`) crashes nothing.
 #include <signal.h>
 
 #include <cstdio>
@@ -23,11 +24,13 @@
 #include <optional>
 #include <regex>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "tests/integration/run/supervised_run.h"
 #include "tests/integration/runtime/child_process.h"
+#include "tests/integration/security/pki.h"
 #include "tests/support/test_data.h"
 
 namespace mg::testing {
@@ -53,27 +56,35 @@ std::string loopback_config_with_tag(const std::string& tag) {
   return xml.insert(at + std::string("<Discovery>").size(), "\n      <Tag>" + tag + "</Tag>");
 }
 
-TEST(ForeignClient, ACyclone11ReaderCrashesTheRunWhichStillEndsWithTheUndisturbedDigest) {
-  if (!std::filesystem::exists(venv_python())) {
-    if (foreign_client_required()) FAIL() << venv_python() << " is missing (MG_REQUIRE_FOREIGN_CLIENT=1)";
-    GTEST_SKIP() << venv_python() << " is missing: run deploy/local/tools.sh (deploy/local/test.sh does)";
-  }
-  no_core_files();
-  // 72 tournaments per Tier-1 ground: the run lasts long enough (about
-  // 6 s of work) for the reader to start and be discovered.
-  const std::string& topology = long_smoke(72);
-  const std::string reference = undisturbed_digest(topology);
-  const TestDir tmp("foreign");
+struct WithReader {
+  std::optional<int> status;  // of `run`
+  std::string out, err;       // of `run`
+  std::string digest;
+};
+
+// `morphogrid run` of `topology` (with `extra` options) and, once it has
+// announced its domain, the 11.x reader on that domain and discovery tag.
+WithReader run_with_reader(const std::string& topology, const TestDir& tmp,
+                           const std::vector<std::string>& extra = {}) {
+  WithReader r;
   const std::string db = tmp.file("foreign.db");
-  Child run({"run", topology, "--db", db, "--workers", "2", "--no-figures"}, tmp.path(), "run");
+  std::vector<std::string> args = {"run", topology, "--db", db, "--workers", "2", "--no-figures"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  Child run(args, tmp.path(), "run");
   std::smatch session;
   const std::regex announced("run: 2 local workers on loopback DDS domain ([0-9]+) \\((mg-run-[0-9a-f]{16})\\)");
   std::string err;
-  ASSERT_TRUE(wait_for([&] { return std::regex_search(err = run.err(), session, announced) || !run.running(); }, 30.0));
-  ASSERT_FALSE(session.empty()) << err;
+  EXPECT_TRUE(wait_for([&] { return std::regex_search(err = run.err(), session, announced) || !run.running(); }, 30.0));
+  if (session.empty()) {
+    ADD_FAILURE() << err;
+    return r;
+  }
   const std::string domain = session[1].str();
   const std::string xml = loopback_config_with_tag(session[2].str());
-  ASSERT_FALSE(xml.empty()) << "deploy/dds/loopback.xml is not the loopback-only configuration";
+  if (xml.empty()) {
+    ADD_FAILURE() << "deploy/dds/loopback.xml is not the loopback-only configuration";
+    return r;
+  }
   write_file(tmp.file("foreign.xml"), xml);
 
   ProcessOptions reader_options;
@@ -81,24 +92,66 @@ TEST(ForeignClient, ACyclone11ReaderCrashesTheRunWhichStillEndsWithTheUndisturbe
                          domain, "20"};
   reader_options.env = {{"CYCLONEDDS_URI", "file://" + tmp.file("foreign.xml")}};
   Process reader(reader_options);
-  ASSERT_TRUE(reader.started()) << reader.start_error();
-  ASSERT_TRUE(wait_for([&] { return reader.out().find("reader: ready on domain " + domain) != std::string::npos ||
+  EXPECT_TRUE(reader.started()) << reader.start_error();
+  EXPECT_TRUE(wait_for([&] { return reader.out().find("reader: ready on domain " + domain) != std::string::npos ||
                                     !reader.running(); },
                        30.0));
   EXPECT_NE(reader.out().find("reader: cyclonedds 11.0.1"), std::string::npos) << reader.out() << reader.err();
 
-  const std::optional<int> status = run.wait(120.0);
+  r.status = run.wait(120.0);
   reader.signal(SIGTERM);
   EXPECT_EQ(reader.wait(30.0), std::optional<int>(0)) << reader.out() << reader.err();
-  ASSERT_EQ(status, std::optional<int>(0)) << run.err();
-  const std::string out = run.out();
+  r.out = run.out();
+  r.err = run.err();
+  if (r.status == std::optional<int>(0)) r.digest = digest_of(db, tmp.path());
+  return r;
+}
+
+bool skip_without_venv() {
+  if (std::filesystem::exists(venv_python())) return false;
+  if (foreign_client_required()) {
+    ADD_FAILURE() << venv_python() << " is missing (MG_REQUIRE_FOREIGN_CLIENT=1)";
+    return false;
+  }
+  return true;
+}
+
+TEST(ForeignClient, ACyclone11ReaderCrashesTheRunWhichStillEndsWithTheUndisturbedDigest) {
+  if (skip_without_venv()) GTEST_SKIP() << venv_python() << " is missing: run deploy/local/tools.sh (deploy/local/test.sh does)";
+  ASSERT_TRUE(std::filesystem::exists(venv_python()));
+  no_core_files();
+  // 72 tournaments per Tier-1 ground: the run lasts long enough (about
+  // 6 s of work) for the reader to start and be discovered.
+  const std::string& topology = long_smoke(72);
+  const std::string reference = undisturbed_digest(topology);
+  const TestDir tmp("foreign");
+  const WithReader r = run_with_reader(topology, tmp);
+  ASSERT_EQ(r.status, std::optional<int>(0)) << r.err;
   std::smatch restarts;
-  ASSERT_TRUE(std::regex_search(out, restarts, std::regex("restarts: coordinator ([0-9]+) [^\n]*\n"))) << out;
+  ASSERT_TRUE(std::regex_search(r.out, restarts, std::regex("restarts: coordinator ([0-9]+) [^\n]*\n"))) << r.out;
   std::printf("with the cyclonedds 11.0.1 reader: %s", restarts[0].str().c_str());
-  EXPECT_GE(std::stoi(restarts[1].str()), 1) << run.err();
-  EXPECT_NE(run.err().find("run: coordinator died (SIGSEGV); restarting (1 of 5)"), std::string::npos) << run.err();
-  EXPECT_NE(out.find("resuming experiment 1"), std::string::npos) << out;
-  EXPECT_EQ(digest_of(db, tmp.path()), reference);
+  EXPECT_GE(std::stoi(restarts[1].str()), 1) << r.err;
+  EXPECT_NE(r.err.find("run: coordinator died (SIGSEGV); restarting (1 of 5)"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("resuming experiment 1"), std::string::npos) << r.out;
+  EXPECT_EQ(r.digest, reference);
+}
+
+// DDS Security (docs/security.md): the reader has no identity, so its
+// discovery data is never parsed and no type is looked up: nothing dies.
+TEST(ForeignClient, AgainstASecuredRunTheSameReaderCrashesNothing) {
+  if (skip_without_venv()) GTEST_SKIP() << venv_python() << " is missing: run deploy/local/tools.sh (deploy/local/test.sh does)";
+  ASSERT_TRUE(std::filesystem::exists(venv_python()));
+  no_core_files();
+  const std::string& topology = long_smoke(72);
+  const std::string reference = undisturbed_digest(topology);
+  const TestDir tmp("foreign-secured");
+  TestPki pki(tmp.path(), "pki");
+  const WithReader r = run_with_reader(topology, tmp, {"--security", pki.identity("coordinator", "coord")});
+  ASSERT_EQ(r.status, std::optional<int>(0)) << r.err;
+  EXPECT_EQ(r.err.find("died"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("ddsi_xt_type_init_impl"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out.find("resuming experiment"), std::string::npos) << r.out;
+  EXPECT_EQ(r.digest, reference);
 }
 
 }  // namespace
