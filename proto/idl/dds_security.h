@@ -7,15 +7,17 @@
 // process picks its own identity whatever CYCLONEDDS_URI says, and a
 // configuration file needs no <Security> section.
 //
-// Refusals: Cyclone 0.10 reports a participant or endpoint it refuses only
-// in its log (a warning per refused remote endpoint, one per failed
-// handshake step). A process that creates a secured participant installs a
-// log sink that passes every line on to stderr unchanged and counts those
-// reports (security_refusals()); the texts are Cyclone 0.10.2's
-// (ddsi_security_omg.c, ddsi_handshake.c), kept in one table in the .cc.
+// Errors: Cyclone says why it refuses a secured participant (an expired
+// certificate, permissions the CA did not sign) only in its log. A process
+// that creates one installs a log sink that passes every line on to stderr
+// unchanged, as Cyclone's own sink does, and keeps the error lines logged
+// while the participant was being created, for the returned Status.
 //
-// Thread rules: any thread; the counters are updated from Cyclone's
-// threads under a mutex.
+// What DDS Security refuses later (remote participants without an
+// identity) is counted by coordinator/transport/dds_participant_watch.h.
+//
+// Thread rules: any thread; the sink runs on Cyclone's threads and keeps
+// its state under a mutex.
 #pragma once
 
 #include <cstdint>
@@ -36,24 +38,5 @@ namespace mg::proto::dds {
 // permissions CA, a subject that does not match) fails with Cyclone's own
 // reason, which it logged, in the message.
 Result<Entity> create_participant(dds_domainid_t domain, const std::string& security_dir);
-
-struct SecurityRefusals {
-  // Remote participants without an identity (DDS Security off): distinct
-  // participants whose endpoints were refused.
-  std::uint64_t unauthenticated = 0;
-  // Handshake steps that failed: a certificate not from this cluster's CA,
-  // expired or revoked, a forged token.
-  std::uint64_t authentication_failed = 0;
-  // Remote endpoints of authenticated participants that their permissions
-  // do not allow (a worker identity writing submissions).
-  std::uint64_t access_denied = 0;
-};
-
-// Since the process started; all zero when no secured participant was made.
-SecurityRefusals security_refusals();
-
-// One Cyclone log line as the sink sees it, for tests: counts it as
-// security_refusals() does.
-void count_security_log_line(std::string_view line);
 
 }  // namespace mg::proto::dds
