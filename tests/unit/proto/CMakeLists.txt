@@ -6,3 +6,4 @@ mg_add_test(genome_validate_test SOURCES genome_validate_test.cc DEPS mg_proto L
 mg_add_test(genome_codec_test SOURCES genome_json_test.cc genome_binary_test.cc
             genome_robustness_test.cc DEPS mg_proto LABELS unit)
 mg_add_test(random_genome_test SOURCES random_genome_test.cc DEPS mg_proto LABELS unit)
+mg_add_test(proto_security_identity_test SOURCES security_identity_test.cc DEPS mg_proto mg_test_support LABELS unit)
