@@ -21,17 +21,22 @@ venv_is_current() {
 }
 
 # The tests' tools: pure-Python packages from their wheels.
-install_tools() {
-  local venv="${MG_TOOLS_VENV:-$PWD/build/tools-venv}"
-  local req=deploy/local/tools-requirements.txt
+# VENV REQ: the wheels pinned in REQ into a new venv VENV, unless it holds
+# exactly them already. --no-deps: exactly the pinned set; `pip check`
+# fails if it misses a dependency.
+install_pinned() {
+  local venv=$1 req=$2
   venv_is_current "$venv" "$(cat "$req")" && return 0
   echo "tools: installing $req into $venv"
   rm -rf "$venv"
   /usr/bin/python3 -m venv "$venv"
-  # --no-deps: exactly the pinned set; `pip check` fails if it misses a dependency.
   "$venv/bin/pip" install --quiet --disable-pip-version-check --no-deps -r "$req"
   "$venv/bin/pip" check >/dev/null
   cat "$req" >"$venv/.requirements"
+}
+
+install_tools() {
+  install_pinned "${MG_TOOLS_VENV:-$PWD/build/tools-venv}" deploy/local/tools-requirements.txt
 }
 
 # The Python DDS binding: cyclonedds 0.10.2 compiled from its source
@@ -73,15 +78,7 @@ install_python_dds() {
 # type-lookup replies crash the 0.10.2 processes of `morphogrid run` (the
 # test checks that the run survives). Every dependency pinned.
 install_foreign_client() {
-  local venv="${MG_FOREIGN_VENV:-$PWD/build/foreign-venv}"
-  local req=deploy/local/foreign-client-requirements.txt
-  venv_is_current "$venv" "$(cat "$req")" && return 0
-  echo "tools: installing $req into $venv"
-  rm -rf "$venv"
-  /usr/bin/python3 -m venv "$venv"
-  "$venv/bin/pip" install --quiet --disable-pip-version-check --no-deps -r "$req"
-  "$venv/bin/pip" check >/dev/null
-  cat "$req" >"$venv/.requirements"
+  install_pinned "${MG_FOREIGN_VENV:-$PWD/build/foreign-venv}" deploy/local/foreign-client-requirements.txt
 }
 
 install_tools

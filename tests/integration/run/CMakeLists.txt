@@ -7,7 +7,7 @@ mg_add_test(run_parts_test SOURCES run_parts_test.cc
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MG_RUN_TEST_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 mg_add_test(run_workers_test SOURCES run_workers_test.cc
-            DEPS mg_service mg_coordinator mg_wire mg_test_child mg_test_chromium PkgConfig::MG_RUN_TEST_HTTPLIB
+            DEPS mg_service mg_coordinator mg_wire mg_test_child mg_test_supervised_run mg_test_chromium PkgConfig::MG_RUN_TEST_HTTPLIB
             nlohmann_json::nlohmann_json LABELS integration TIMEOUT 600)
 add_dependencies(run_workers_test morphogrid)
 # Supervision: a crashed coordinator process and crashed local workers are

@@ -10,7 +10,6 @@
 // Synchronisation is by polling the database and the processes' output,
 // never by sleeping a fixed time; every child is killed when a test fails
 // (tests/integration/runtime/child_process.h).
-#include <dirent.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -19,7 +18,6 @@
 #include <map>
 #include <regex>
 #include <set>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -34,6 +32,7 @@
 #include "proto/genome/binary_codec.h"
 #include "proto/idl/dds_handle.h"
 #include "proto/idl/wire.h"
+#include "tests/integration/run/supervised_run.h"
 #include "tests/integration/runtime/child_process.h"
 #include "tests/support/chromium.h"
 #include "tests/support/test_data.h"
@@ -72,28 +71,6 @@ const std::string& in_process_digest() {
     return digest_of(tmp.path() + "/ref.db", tmp.path());
   }();
   return digest;
-}
-
-// Process ids whose parent is `parent` (from /proc).
-std::vector<pid_t> children_of(pid_t parent) {
-  std::vector<pid_t> out;
-  DIR* proc = opendir("/proc");
-  if (proc == nullptr) return out;
-  while (dirent* e = readdir(proc)) {
-    const pid_t pid = static_cast<pid_t>(std::atoi(e->d_name));
-    if (pid <= 0) continue;
-    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
-    std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
-    const std::size_t close = text.rfind(')');
-    if (close == std::string::npos) continue;
-    std::istringstream rest(text.substr(close + 2));
-    char state = 0;
-    long ppid = 0;
-    rest >> state >> ppid;
-    if (ppid == parent) out.push_back(pid);
-  }
-  closedir(proc);
-  return out;
 }
 
 // Every descendant of `root`.
