@@ -7,7 +7,7 @@ find_package(SQLite3 REQUIRED)
 set(MG_PYTHON_VENV ${PROJECT_SOURCE_DIR}/build/python-venv CACHE PATH "The Python DDS venv of deploy/local/tools.sh")
 mg_library(mg_test_python_recipe SOURCES recipe.cc DEPS mg_test_support)
 mg_add_test(python_recipe_test SOURCES python_recipe_test.cc
-            DEPS mg_test_python_recipe mg_test_child nlohmann_json::nlohmann_json SQLite::SQLite3
+            DEPS mg_test_python_recipe mg_test_child mg_test_pki nlohmann_json::nlohmann_json SQLite::SQLite3
             LABELS integration TIMEOUT 180)
 target_compile_definitions(python_recipe_test PRIVATE MG_PYTHON_VENV="${MG_PYTHON_VENV}")
 add_dependencies(python_recipe_test morphogrid)

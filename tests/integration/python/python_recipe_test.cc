@@ -2,7 +2,8 @@
 // generation with idlc, the DDS reader mg_cluster.py, the database reader
 // mg_db.py) are taken from the page, the readers run in the venv of
 // deploy/local/tools.sh ($MG_PYTHON_VENV, default build/python-venv)
-// against a live coordinator and worker on the loopback DDS configuration
+// against a live coordinator and worker, secured with DDS Security (the
+// readers use an observer identity), on the loopback DDS configuration
 // (domain 163) and their database, and what they print is compared with
 // `morphogrid status --json` (cluster and database) and with plain SQL.
 // Without the venv the test is skipped, naming the command that makes it,
@@ -23,6 +24,7 @@
 
 #include "tests/integration/python/recipe.h"
 #include "tests/integration/runtime/child_process.h"
+#include "tests/integration/security/pki.h"
 #include "tests/support/test_data.h"
 
 namespace mg::testing {
@@ -208,10 +210,16 @@ TEST(PythonRecipe, ReadsTheLiveClusterAndTheDatabaseAsStatusDoes) {
   lay_out_recipes(dir);
   if (HasFatalFailure()) return;
 
+  // A secured cluster, as clusters run (docs/security.md): the recipe
+  // reads it with an observer's identity.
+  TestPki pki(dir, "pki");
+  const std::string observer = pki.identity("observer", "obs");
   const std::string domain = std::to_string(kDomain);
-  Child worker({"worker", "--domain", domain, "--name", "py-w1", "--procs", "2"}, dir, "worker");
+  Child worker({"worker", "--domain", domain, "--name", "py-w1", "--procs", "2", "--security",
+                pki.identity("worker", "py-w1")},
+               dir, "worker");
   Child coordinator({"coordinator", "--serve", "--db", db, source_dir() + "/experiments/smoke.toml", "--domain",
-                     domain, "--sync", "normal"},
+                     domain, "--sync", "normal", "--security", pki.identity("coordinator", "coord")},
                     dir, "coordinator");
   const auto finished = [&] { return !lines_with(coordinator.err(), "[smoke] experiment finished").empty(); };
   // A coordinator that exits (it should not, with --serve) ends the wait too.
@@ -220,8 +228,9 @@ TEST(PythonRecipe, ReadsTheLiveClusterAndTheDatabaseAsStatusDoes) {
 
   // The cluster, as mg_cluster.py hears it and as status does.
   const EnvAdditions env = {{"CYCLONEDDS_URI", loopback_config_uri()}, {"PYTHONPATH", dir + "/build/python-types"}};
-  const Report live = report_of(run({python, "mg_cluster.py", "--domain", domain, "--wait", "3"}, dir, env));
-  const nlohmann::json cluster = status_json({"--domain", domain, "--wait", "3"});
+  const Report live =
+      report_of(run({python, "mg_cluster.py", "--domain", domain, "--wait", "3", "--security", observer}, dir, env));
+  const nlohmann::json cluster = status_json({"--domain", domain, "--wait", "3", "--security", observer});
   expect_grounds_as_status(live.grounds, only_experiment(cluster));
   ASSERT_FALSE(live.promotions.empty());
   EXPECT_EQ(promotions_of(live.promotions), promotions_of(only_experiment(cluster)));
