@@ -1,5 +1,7 @@
 #include "coordinator/transport/dds_coordinator_transport.h"
 
+#include <algorithm>
+#include <array>
 #include <map>
 #include <optional>
 #include <string>
@@ -16,12 +18,19 @@ namespace dds = proto::dds;
 
 namespace {
 
+using ParticipantPrefix = std::array<std::uint8_t, 12>;  // the participant part of a GUID
+
+// Publications whose participant is remembered at most (a map cleared
+// when full: a lookup is cheap, the bound is what matters).
+constexpr std::size_t kMaxPublications = 4096;
+
 struct WorkerLink {
   dds::Entity publisher;  // in the worker's partition; owns the writer
   dds_entity_t writer = 0;
   bool matched = false;   // the writer has matched the worker's reader
   bool announced = false; // a status was passed on
   std::optional<proto::WorkerStatus> pending;  // latest status not yet passed on
+  dds_instance_handle_t status_publication = 0;  // the writer of its status
 };
 
 }  // namespace
@@ -44,12 +53,57 @@ struct DdsCoordinatorTransport::Impl {
   std::unique_ptr<DdsParticipantWatch> watch;  // only when secured
   std::map<std::string, WorkerLink, std::less<>> workers;
   std::map<dds_instance_handle_t, std::string> instances;  // status instance -> worker id
+  std::map<dds_instance_handle_t, ParticipantPrefix> publishers;  // publication -> its participant
 
   Status start(std::uint32_t domain, const std::string& config, const std::string& security);
   Status open_link(const std::string& worker_id);
   void status_sample(const mg_idl_WorkerStatus& sample, const dds_sample_info_t& info,
                      std::vector<TransportEvent>& out);
+  std::optional<ParticipantPrefix> participant_of(dds_entity_t reader, dds_instance_handle_t publication);
+  void result_sample(const mg_idl_BatchResult& sample, const dds_sample_info_t& info,
+                     std::vector<TransportEvent>& out);
 };
+
+// The participant of a writer matched with `reader`, or nullopt when
+// Cyclone no longer knows the writer.
+std::optional<ParticipantPrefix> DdsCoordinatorTransport::Impl::participant_of(dds_entity_t reader,
+                                                                              dds_instance_handle_t publication) {
+  if (auto it = publishers.find(publication); it != publishers.end()) return it->second;
+  dds_builtintopic_endpoint_t* e = dds_get_matched_publication_data(reader, publication);
+  if (e == nullptr) return std::nullopt;
+  ParticipantPrefix p{};
+  std::copy_n(e->participant_key.v, p.size(), p.begin());
+  dds_builtintopic_free_endpoint(e);
+  if (publishers.size() >= kMaxPublications) publishers.clear();
+  publishers.emplace(publication, p);
+  return p;
+}
+
+// A result for an announced worker is passed on only when it comes from
+// the participant that announced that worker: a participant that may
+// publish results cannot answer for another worker, even knowing its id
+// and the session. One whose participant cannot be told is dropped too
+// (its batch is re-issued when its lease ends). Results for workers not
+// (or no longer) announced go on to the scheduler, which ignores them.
+void DdsCoordinatorTransport::Impl::result_sample(const mg_idl_BatchResult& sample, const dds_sample_info_t& info,
+                                                  std::vector<TransportEvent>& out) {
+  if (!info.valid_data) return;
+  auto r = proto::wire::from_wire(sample);
+  if (!r.ok()) {
+    out.push_back(TransportProblem{"batch result: " + r.status().message()});
+    return;
+  }
+  if (auto w = workers.find(r->worker_id); w != workers.end()) {
+    const std::optional<ParticipantPrefix> worker = participant_of(status_reader, w->second.status_publication);
+    const std::optional<ParticipantPrefix> from = participant_of(result_reader, info.publication_handle);
+    if (!worker || !from || *from != *worker) {
+      out.push_back(TransportProblem{"batch result for worker " + r->worker_id +
+                                     ": published by another participant than the worker's; dropped"});
+      return;
+    }
+  }
+  out.push_back(std::move(r).value());
+}
 
 Status DdsCoordinatorTransport::Impl::start(std::uint32_t domain, const std::string& config,
                                              const std::string& security) {
@@ -150,6 +204,7 @@ void DdsCoordinatorTransport::Impl::status_sample(const mg_idl_WorkerStatus& sam
       it = workers.find(id);
     }
     it->second.pending = std::move(status).value();
+    it->second.status_publication = info.publication_handle;
     return;
   }
   if (info.instance_state == DDS_IST_ALIVE) return;
@@ -203,15 +258,7 @@ Status DdsCoordinatorTransport::take_events(std::vector<TransportEvent>& out) {
   }
   return dds::take_all<mg_idl_BatchResult>(
       m.result_reader, "dds_take mg_batch_result",
-      [&](const mg_idl_BatchResult& sample, const dds_sample_info_t& info) {
-        if (!info.valid_data) return;
-        auto r = proto::wire::from_wire(sample);
-        if (r.ok()) {
-          out.push_back(std::move(r).value());
-        } else {
-          out.push_back(TransportProblem{"batch result: " + r.status().message()});
-        }
-      });
+      [&](const mg_idl_BatchResult& sample, const dds_sample_info_t& info) { m.result_sample(sample, info, out); });
 }
 
 Status DdsCoordinatorTransport::send_batch(const proto::BatchAssignment& batch) {

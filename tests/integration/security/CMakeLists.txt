@@ -1,5 +1,5 @@
 # DDS Security on loopback: secured runs, strangers, roles (docs/security.md).
-# Domains 140-144 are this folder's.
+# Domains 140-145 are this folder's.
 add_executable(mg_test_intruder intruder.cc)
 target_link_libraries(mg_test_intruder PRIVATE mg_wire)
 target_include_directories(mg_test_intruder PRIVATE ${PROJECT_SOURCE_DIR})

@@ -10,6 +10,13 @@
 // The security tests run it against a secured coordinator (everything
 // must be refused) and against an unsecured one (it must take effect, so
 // the secured case is known to test something).
+//
+// mg_test_intruder --impersonate IDENTITY DOMAIN SECONDS: a participant
+// WITH an identity that may read worker statuses and publish results (a
+// coordinator's) waits for a worker's status and the coordinator's
+// session, then for SECONDS publishes results in that worker's name for
+// batch ids 1-64 of that session, every 20 ms, and ends with "impersonated
+// <worker id>: N results written".
 #include <time.h>
 
 #include <chrono>
@@ -22,7 +29,9 @@
 #include <dds/dds.h>
 
 #include "proto/idl/batch.h"
+#include "proto/idl/coordinator.h"
 #include "proto/idl/dds_handle.h"
+#include "proto/idl/dds_security.h"
 #include "proto/idl/messages.h"
 #include "proto/idl/submission.h"
 #include "proto/idl/wire.h"
@@ -66,9 +75,83 @@ mg::proto::BatchAssignment forged_batch() {
   return b;
 }
 
+// Waits up to 60 s for `reader` to hold a sample, calling keep(sample)
+// for each one that carries data (while it is still on loan).
+template <typename Sample, typename Keep>
+bool wait_for_sample(dds_entity_t reader, Keep&& keep) {
+  for (int i = 0; i < 600; ++i) {
+    bool got = false;
+    (void)dds::take_all<Sample>(reader, "take", [&](const Sample& s, const dds_sample_info_t& info) {
+      if (!info.valid_data) return;
+      keep(s);
+      got = true;
+    });
+    if (got) return true;
+    const timespec pause{0, 100'000'000};
+    nanosleep(&pause, nullptr);
+  }
+  return false;
+}
+
+int impersonate(const std::string& identity, dds_domainid_t domain, double seconds) {
+  auto pp = dds::create_participant(domain, identity);
+  if (!pp.ok()) {
+    std::fprintf(stderr, "%s\n", pp.status().message().c_str());
+    return 1;
+  }
+  const dds_entity_t p = pp->get();
+  dds::Qos status_qos;
+  dds::set_status_qos(status_qos);
+  const dds_entity_t ws_topic = dds_create_topic(p, &mg_idl_WorkerStatus_desc, mg::proto::kWorkerStatusTopic, nullptr, nullptr);
+  const dds_entity_t cs_topic =
+      dds_create_topic(p, &mg_idl_CoordinatorStatus_desc, mg::proto::kCoordinatorStatusTopic, nullptr, nullptr);
+  const dds_entity_t ws_reader = dds_create_reader(p, ws_topic, status_qos.get(), nullptr);
+  const dds_entity_t cs_reader = dds_create_reader(p, cs_topic, status_qos.get(), nullptr);
+  const dds_entity_t result = writer(p, &mg_idl_BatchResult_desc, mg::proto::kBatchResultTopic, nullptr);
+  if (ws_reader < 0 || cs_reader < 0 || result < 0) {
+    std::fprintf(stderr, "cannot create the readers and the writer\n");
+    return 1;
+  }
+  // A sample's strings go with its loan: copied while it is lent.
+  std::string victim;
+  std::uint64_t session = 0;
+  if (!wait_for_sample<mg_idl_WorkerStatus>(ws_reader, [&](const mg_idl_WorkerStatus& w) {
+        victim = w.worker_id != nullptr ? w.worker_id : "";
+      })) {
+    std::fprintf(stderr, "no worker status heard\n");
+    return 1;
+  }
+  if (!wait_for_sample<mg_idl_CoordinatorStatus>(cs_reader, [&](const mg_idl_CoordinatorStatus& c) {
+        session = c.session;
+      })) {
+    std::fprintf(stderr, "no coordinator status heard\n");
+    return 1;
+  }
+  std::uint64_t written = 0;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  for (std::uint64_t n = 0; std::chrono::steady_clock::now() < end; ++n) {
+    mg::proto::BatchResult r;
+    r.worker_id = victim;
+    r.session = session;
+    r.batch_id = 1 + n % 64;
+    r.attempt = 1;
+    r.ok = true;
+    const mg::proto::wire::BatchResultView view(r);
+    if (dds_write(result, view.sample()) == DDS_RETCODE_OK) ++written;
+    const timespec pause{0, 20'000'000};
+    nanosleep(&pause, nullptr);
+  }
+  std::printf("impersonated %s: %llu results written\n", victim.c_str(), static_cast<unsigned long long>(written));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 5 && std::string(argv[1]) == "--impersonate") {
+    return impersonate(argv[2], static_cast<dds_domainid_t>(std::strtoul(argv[3], nullptr, 10)),
+                       std::strtod(argv[4], nullptr));
+  }
   if (argc < 3) {
     std::fprintf(stderr, "usage: mg_test_intruder DOMAIN SECONDS [TOPOLOGY]\n");
     return 2;

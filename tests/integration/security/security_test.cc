@@ -5,7 +5,7 @@
 // The stranger (mg_test_intruder) is shown to take over an unsecured
 // coordinator, so the secured case tests something.
 //
-// Domains 140-144 are this folder's.
+// Domains 140-145 are this folder's.
 #include <signal.h>
 
 #include <cstdio>
@@ -224,6 +224,53 @@ TEST(Security, StrangersGetNoBatchChangeNothingAndAreCountedInStatus) {
   EXPECT_EQ(worker_count(impostor.err(), "batches"), 0) << impostor.err();
   EXPECT_GE(worker_count(worker.err(), "batches"), 1) << worker.err();
   EXPECT_EQ(worker_count(worker.err(), "rejected"), 0) << worker.err();
+}
+
+// A participant that holds an identity allowed to read worker statuses and
+// publish results (a coordinator's) learns the worker's id and the
+// session, and publishes results in the worker's name: the coordinator
+// takes results only from the participant that announced the worker.
+TEST(Security, AnIdentityThatMayPublishResultsCannotAnswerForAnotherWorker) {
+  const TestDir dir;
+  TestPki pki(dir.path(), "pki");
+  const std::string domain = "145";
+  ASSERT_EQ(cli({"run", smoke_path(), "--db", dir.file("alone.db"), "--workers", "0", "--quiet", "--no-figures"}).status, 0);
+  const std::string db = dir.file("impersonated.db");
+  const std::string coord = pki.identity("coordinator", "coord");
+  Child coordinator({"coordinator", "--db", db, "--serve", "--domain", domain, "--sync", "normal", "--security", coord,
+                     smoke_path()},
+                    dir.path(), "coordinator");
+  ProcessOptions o;
+  o.argv = {std::string(MG_BINARY_DIR) + "/tests/integration/security/mg_test_intruder", "--impersonate", coord, domain,
+            "8"};
+  o.env = loopback_env();
+  Process forger(o);
+  ASSERT_TRUE(forger.started()) << forger.start_error();
+  Child worker({"worker", "--domain", domain, "--security", pki.identity("worker", "w1")}, dir.path(), "w1");
+  const Process::Finished forged = forger.finish(120.0);
+  ASSERT_EQ(forged.status, 0) << forger.err();
+  ASSERT_NE(forger.out().find("impersonated w1."), std::string::npos) << forger.out();
+  ASSERT_TRUE(wait_for(
+      [&] { return query_int(db, "SELECT count(*) FROM experiments WHERE status = 'finished'").value_or(0) == 1; },
+      120.0))
+      << coordinator.err();
+  std::optional<nlohmann::json> status;
+  ASSERT_TRUE(wait_for(
+      [&] {
+        status = cluster_status(domain, pki.identity("observer", "obs"));
+        return status && !status->is_discarded() && !(*status)["coordinators"].empty() &&
+               (*status)["coordinators"][0].value("transport_problems", 0) > 0;
+      },
+      60.0))
+      << (status ? status->dump() : "no status") << coordinator.err();
+  // Dropped before the scheduler: had one reached it for a batch in flight,
+  // its missing creatures would have made the batch malformed and
+  // re-issued. (A forged result that arrives while the worker is not
+  // announced yet is ignored by the scheduler as foreign.)
+  const nlohmann::json& c = (*status)["coordinators"][0];
+  EXPECT_EQ(c.value("batches_reissued", 1), 0) << c.dump();
+  EXPECT_FALSE(lines_with(coordinator.err(), "published by another participant than the worker's; dropped").empty());
+  EXPECT_EQ(digest(db), digest(dir.file("alone.db")));
 }
 
 TEST(Security, EachRoleMayDoOnlyItsPart) {
