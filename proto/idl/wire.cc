@@ -366,6 +366,11 @@ Result<BatchResult> from_wire(const mg_idl_BatchResult& w) {
       return corrupt("creatures[" + std::to_string(i) + "].failure",
                      "unknown failure " + std::to_string(c.failure));
     }
+    // A fitness that is not a number would poison every comparison of
+    // the GA and the store's statistics: the whole result is refused.
+    if (!std::isfinite(c.fitness)) {
+      return corrupt("creatures[" + std::to_string(i) + "].fitness", "not finite");
+    }
     CreatureResult cr;
     cr.item = c.item;
     cr.result.fitness = c.fitness;

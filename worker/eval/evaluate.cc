@@ -63,6 +63,10 @@ class Evaluation {
   EvalResult run() {
     observer_.on_world_created(ph_, world_);
     if (settle()) measure();
+    // Finite states give a finite fitness; should a task's measure still
+    // give NaN or an infinity, the creature fails here rather than the
+    // whole batch being refused by the coordinator (wire.h).
+    if (!failure_ && !std::isfinite(fitness_)) failure_ = GuardTrip{Failure::kNonFinite, "fitness is not finite"};
     EvalResult r;
     r.valid = !failure_.has_value();
     r.failure = failure_ ? failure_->failure : Failure::kNone;
