@@ -79,11 +79,12 @@ std::optional<ParticipantPrefix> DdsCoordinatorTransport::Impl::participant_of(d
   return p;
 }
 
-// A result for an announced worker is passed on only when it comes from
-// the participant that announced that worker: a participant that may
-// publish results cannot answer for another worker, even knowing its id
-// and the session. One whose participant cannot be told is dropped too
-// (its batch is re-issued when its lease ends). Results for workers not
+// A result for an announced worker is dropped when it comes from another
+// participant than the one that announced that worker: a participant that
+// may publish results cannot answer for another worker, even knowing its
+// id and the session. When Cyclone cannot tell either participant (a
+// writer that is gone) the result goes on, and the scheduler's checks
+// decide, so a lookup never costs a real result. Results for workers not
 // (or no longer) announced go on to the scheduler, which ignores them.
 void DdsCoordinatorTransport::Impl::result_sample(const mg_idl_BatchResult& sample, const dds_sample_info_t& info,
                                                   std::vector<TransportEvent>& out) {
@@ -96,7 +97,7 @@ void DdsCoordinatorTransport::Impl::result_sample(const mg_idl_BatchResult& samp
   if (auto w = workers.find(r->worker_id); w != workers.end()) {
     const std::optional<ParticipantPrefix> worker = participant_of(status_reader, w->second.status_publication);
     const std::optional<ParticipantPrefix> from = participant_of(result_reader, info.publication_handle);
-    if (!worker || !from || *from != *worker) {
+    if (worker && from && *from != *worker) {
       out.push_back(TransportProblem{"batch result for worker " + r->worker_id +
                                      ": published by another participant than the worker's; dropped"});
       return;
