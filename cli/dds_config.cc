@@ -1,10 +1,14 @@
 #include "cli/dds_config.h"
 
 #include <arpa/inet.h>
+#include <stdlib.h>
 
 #include <cctype>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
+
+#include "coordinator/service/local_workers.h"
 
 namespace mg::cli {
 namespace {
@@ -192,6 +196,12 @@ Result<std::string> render_cluster_dds(const ClusterDdsOptions& o) {
     << "      <Verbosity>warning</Verbosity>\n      <OutputFile>stderr</OutputFile>\n"
     << "    </Tracing>\n  </Domain>\n</CycloneDDS>\n";
   return x.str();
+}
+
+bool default_to_loopback_dds() {
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  if (uri != nullptr && *uri != '\0') return false;
+  return setenv("CYCLONEDDS_URI", coordinator::loopback_dds_config("").c_str(), 1) == 0;
 }
 
 }  // namespace mg::cli

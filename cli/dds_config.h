@@ -15,6 +15,10 @@
 // ~1 MiB batch and never a whole IP-fragmented datagram; a large receive
 // buffer for those fragments; the short participant lease of the loopback
 // configuration.
+//
+// A process given no configuration (CYCLONEDDS_URI unset or empty) does
+// not fall back to Cyclone's default, which sends multicast discovery on
+// the machine's network: it stays on loopback (default_to_loopback_dds).
 #pragma once
 
 #include <cstdint>
@@ -51,5 +55,14 @@ std::vector<std::string> split_host_list(const std::vector<std::string>& values)
 
 // The XML, or invalid_argument naming the option at fault.
 Result<std::string> render_cluster_dds(const ClusterDdsOptions& options);
+
+// When CYCLONEDDS_URI is unset or empty, sets it to the loopback-only
+// configuration built into the binary (deploy/dds/loopback.xml, without a
+// discovery tag) and returns true; otherwise leaves it and returns false.
+// So a `coordinator`, `worker`, `status`, `watch`, `submit` or `cancel`
+// started without a configuration meets the processes of this machine and
+// sends nothing off it; a cluster's hosts need the file `dds-config`
+// writes. Called by main before any thread exists (setenv).
+bool default_to_loopback_dds();
 
 }  // namespace mg::cli

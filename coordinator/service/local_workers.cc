@@ -53,6 +53,7 @@ constexpr const char* kLoopbackTail = R"(      <ParticipantIndex>auto</Participa
 
 std::string loopback_dds_config(std::string_view discovery_tag) {
   MG_ASSERT(discovery_tag.find_first_of("<>&") == std::string_view::npos, "a discovery tag is plain text");
+  if (discovery_tag.empty()) return std::string(kLoopbackHead) + kLoopbackTail;
   return std::string(kLoopbackHead) + "      <Tag>" + std::string(discovery_tag) + "</Tag>\n" + kLoopbackTail;
 }
 

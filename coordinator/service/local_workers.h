@@ -53,8 +53,8 @@ inline constexpr std::uint32_t kRunFirstDomain = 210;
 inline constexpr std::uint32_t kRunDomainCount = 20;
 
 // deploy/dds/loopback.xml (its <CycloneDDS> element) with
-// <Discovery><Tag>tag</Tag></Discovery> added. REQUIRES: tag holds no '<',
-// '>' or '&'.
+// <Discovery><Tag>tag</Tag></Discovery> added (none for an empty tag).
+// REQUIRES: tag holds no '<', '>' or '&'.
 std::string loopback_dds_config(std::string_view discovery_tag);
 
 struct LocalSession {

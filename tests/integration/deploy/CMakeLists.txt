@@ -35,3 +35,9 @@ add_dependencies(deploy_k8s_test morphogrid)
 # then a full compile in the build stage); root, podman, mmdebstrap.
 mg_add_test(deploy_container_test SOURCES container_test.cc DEPS mg_test_deploy LABELS slow TIMEOUT 5400)
 add_dependencies(deploy_container_test morphogrid)
+
+# A coordinator and a worker without a DDS configuration stay on loopback
+# (cli/dds_config.h): inside a namespace of the test, with a counter of the
+# UDP packets leaving on any other interface.
+mg_add_test(deploy_dds_default_test SOURCES dds_default_test.cc DEPS mg_test_support LABELS integration TIMEOUT 400)
+add_dependencies(deploy_dds_default_test morphogrid)
