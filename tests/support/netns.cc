@@ -206,6 +206,17 @@ void NamespaceNetwork::set_link(const NetHost& host, bool up) const {
 
 std::vector<std::string> NamespaceNetwork::namespaces() const { return made_; }
 
+ProcessOptions in_namespace(const NamespaceNetwork& net, const NetHost& host, const std::vector<std::string>& argv,
+                            const std::string& dir, const std::string& name) {
+  ProcessOptions o;
+  o.argv = net.exec_prefix(host);
+  o.argv.insert(o.argv.end(), argv.begin(), argv.end());
+  o.cwd = dir;
+  o.stdout_path = dir + "/" + name + ".out";
+  o.stderr_path = dir + "/" + name + ".err";
+  return o;
+}
+
 std::vector<std::string> list_netns() {
   const auto ipp = find_program("ip");
   if (!ipp) return {};

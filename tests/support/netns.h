@@ -34,6 +34,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/process.h"
+
 namespace mg::testing {
 
 // The interface of a host namespace on the bridge.
@@ -110,6 +112,11 @@ class NamespaceNetwork {
   std::deque<NetHost> hosts_;  // a deque: the references handed out stay valid
   std::vector<std::string> made_;  // namespaces made, in order
 };
+
+// Options for a Process that runs `argv` in `host`'s namespace, working in
+// `dir`, with its standard output and error in <dir>/<name>.out and .err.
+ProcessOptions in_namespace(const NamespaceNetwork& net, const NetHost& host, const std::vector<std::string>& argv,
+                            const std::string& dir, const std::string& name);
 
 // The namespaces of the machine (`ip netns list`).
 std::vector<std::string> list_netns();

@@ -40,19 +40,16 @@ long udp_out(const NamespaceNetwork& net, const NetHost& host, const std::string
   return at == std::string::npos ? -1 : std::stol(table.substr(at + 16));
 }
 
-std::unique_ptr<Process> start_in(const NamespaceNetwork& net, const NetHost& host, std::vector<std::string> env,
-                                  const std::vector<std::string>& args, const std::string& dir,
-                                  const std::string& name) {
-  ProcessOptions o;
-  o.argv = net.exec_prefix(host);
-  o.argv.push_back("/usr/bin/env");
-  o.argv.insert(o.argv.end(), env.begin(), env.end());
-  o.argv.push_back(cli_path());
-  o.argv.insert(o.argv.end(), args.begin(), args.end());
-  o.cwd = dir;
-  o.stdout_path = dir + "/" + name + ".out";
-  o.stderr_path = dir + "/" + name + ".err";
-  auto p = std::make_unique<Process>(std::move(o));
+// `morphogrid ARGS` in `host`'s namespace under `env ENV...` (which unsets
+// or empties CYCLONEDDS_URI).
+std::unique_ptr<Process> start_in(const NamespaceNetwork& net, const NetHost& host,
+                                  const std::vector<std::string>& env, const std::vector<std::string>& args,
+                                  const std::string& dir, const std::string& name) {
+  std::vector<std::string> argv = {"/usr/bin/env"};
+  argv.insert(argv.end(), env.begin(), env.end());
+  argv.push_back(cli_path());
+  argv.insert(argv.end(), args.begin(), args.end());
+  auto p = std::make_unique<Process>(in_namespace(net, host, argv, dir, name));
   EXPECT_TRUE(p->started()) << name << ": " << p->start_error();
   return p;
 }

@@ -90,14 +90,10 @@ std::string dds_config(const NamespaceNetwork& net, const NetHost& host, Discove
 std::unique_ptr<Process> start_in(const NamespaceNetwork& net, const NetHost& host, const std::string& config,
                                   const std::vector<std::string>& args, const std::string& dir,
                                   const std::string& name) {
-  ProcessOptions o;
-  o.argv = net.exec_prefix(host);
-  o.argv.push_back(cli_path());
-  o.argv.insert(o.argv.end(), args.begin(), args.end());
+  std::vector<std::string> argv = {cli_path()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  ProcessOptions o = in_namespace(net, host, argv, dir, name);
   o.env = {{"CYCLONEDDS_URI", "file://" + config}};
-  o.cwd = dir;
-  o.stdout_path = dir + "/" + name + ".out";
-  o.stderr_path = dir + "/" + name + ".err";
   auto p = std::make_unique<Process>(std::move(o));
   EXPECT_TRUE(p->started()) << name << ": " << p->start_error();
   return p;

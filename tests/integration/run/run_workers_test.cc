@@ -44,35 +44,6 @@ constexpr double kRunTimeout = 240.0;
 
 std::string smoke_path() { return std::string(MG_SOURCE_DIR) + "/experiments/smoke.toml"; }
 
-std::string trimmed(std::string s) {
-  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
-  return s;
-}
-
-std::string digest_of(const std::string& db, const std::string& dir) {
-  Child d({"digest", "--db", db}, dir, "digest");
-  EXPECT_EQ(d.wait(60.0), std::optional<int>(0)) << d.err();
-  return trimmed(d.out());
-}
-
-std::int64_t rounds_in(const std::string& db) {
-  auto store = coordinator::Store::open(db, coordinator::Store::Mode::kReadOnly);
-  if (!store.ok()) return 0;
-  auto n = (*store)->count_rows("rounds");
-  return n.ok() ? *n : 0;
-}
-
-// The in-process digest of the smoke topology, once per test process.
-const std::string& in_process_digest() {
-  static const std::string digest = [] {
-    const TestDir tmp("reference");
-    Child run({"run", smoke_path(), "--db", tmp.path() + "/ref.db", "--workers", "0", "--quiet"}, tmp.path(), "ref");
-    EXPECT_EQ(run.wait(kRunTimeout), std::optional<int>(0)) << run.err();
-    return digest_of(tmp.path() + "/ref.db", tmp.path());
-  }();
-  return digest;
-}
-
 // Every descendant of `root`.
 std::vector<pid_t> descendants(pid_t root) {
   std::vector<pid_t> out;
@@ -191,7 +162,7 @@ void expect_events_match_store(const std::vector<proto::PromotionEvent>& events,
 }
 
 TEST(RunWorkers, SameDigestWithZeroOneAndTwoWorkersAndPromotionsOnDds) {
-  const std::string reference = in_process_digest();
+  const std::string reference = undisturbed_digest(smoke_path());
   ASSERT_EQ(reference.size(), 32u) << reference;
   for (int n = 1; n <= 2; ++n) {
     SCOPED_TRACE(std::to_string(n) + " workers");
@@ -247,7 +218,7 @@ TEST(RunWorkers, SameDigestWithZeroOneAndTwoWorkersAndPromotionsOnDds) {
 }
 
 TEST(RunWorkers, SigintStopsWorkersAndTheRerunReachesTheUndisturbedDigest) {
-  const std::string reference = in_process_digest();
+  const std::string reference = undisturbed_digest(smoke_path());
   const TestDir tmp("sigint");
   const std::string db = tmp.path() + "/int.db";
   const std::vector<std::string> args = {"run", smoke_path(), "--db", db, "--workers", "2"};

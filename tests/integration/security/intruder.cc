@@ -7,6 +7,9 @@
 // matched, every 50 ms, and ends with one line of how many readers each
 // writer matched: "matched status=N result=N submission=N cancel=N batch=N".
 //
+// It runs only with CYCLONEDDS_URI set (the tests give it the loopback
+// configuration), never with Cyclone's default one.
+//
 // The security tests run it against a secured coordinator (everything
 // must be refused) and against an unsecured one (it must take effect, so
 // the secured case is known to test something).
@@ -148,6 +151,12 @@ int impersonate(const std::string& identity, dds_domainid_t domain, double secon
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Never Cyclone's default configuration, which multicasts on the machine's network.
+  const char* uri = std::getenv("CYCLONEDDS_URI");
+  if (uri == nullptr || *uri == '\0') {
+    std::fprintf(stderr, "mg_test_intruder: CYCLONEDDS_URI is not set; refusing Cyclone's default (multicast) configuration\n");
+    return 2;
+  }
   if (argc == 5 && std::string(argv[1]) == "--impersonate") {
     return impersonate(argv[2], static_cast<dds_domainid_t>(std::strtoul(argv[3], nullptr, 10)),
                        std::strtod(argv[4], nullptr));
