@@ -152,6 +152,7 @@ Result<Ground> Ground::create_from_seed(const GroundSpec& spec_in, const proto::
   GaState s;
   s.ground_key = streams::ground_key(spec.experiment_seed, spec.ground);
   s.tier = 2;
+  InfusionReport report;
   for (int slot = 0; slot < spec.population; ++slot) {
     Individual ind;
     ind.id = s.next_id++;
@@ -161,10 +162,12 @@ Result<Ground> Ground::create_from_seed(const GroundSpec& spec_in, const proto::
     Result<InfusionReport> r =
         infuse_vision(ind.genome, spec.vision, topology, weights, spec.budget, spec.infusion);
     if (!r.ok()) return r.status().with_context("seed genome");
+    if (slot == 0) report = std::move(r).value();
     ind.lineage.op = Operator::kClone;
     s.population.push_back(std::move(ind));
   }
   Ground g(spec, std::move(s));
+  g.infusion_ = std::move(report);
   g.encode_population();
   return g;
 }

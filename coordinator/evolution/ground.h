@@ -26,6 +26,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -141,6 +142,9 @@ class Ground {
 
   const GroundSpec& spec() const { return spec_; }
   const GaState& state() const { return state_; }
+  // What infusion added to each clone (the same for all of them) of a
+  // ground made by create_from_seed; empty for any other ground.
+  const std::optional<InfusionReport>& infusion() const { return infusion_; }
   bool census_done() const { return state_.phase == Phase::kEvolving; }
   bool finished() const { return census_done() && state_.tournaments >= spec_.tournaments; }
 
@@ -166,6 +170,7 @@ class Ground {
 
   GroundSpec spec_;
   GaState state_;
+  std::optional<InfusionReport> infusion_;
   // encode_genome() of each slot's genome, updated with every birth, so
   // plan() copies bytes instead of encoding every participant each round.
   std::vector<std::vector<std::uint8_t>> encoded_;

@@ -87,6 +87,15 @@ void add_chosen_links(proto::Genome& g, Candidates& candidates, const proto::Gen
 
 }  // namespace
 
+proto::GenomeBudget with_vision_allowance(const proto::GenomeBudget& budget, std::size_t vision_count) {
+  const int n = static_cast<int>(vision_count);
+  proto::GenomeBudget b = budget;
+  b.max_neurons_per_node += n;
+  b.max_links_per_subnetwork += n * budget.max_neurons_per_node;
+  b.max_total_neurons += n * budget.max_parts;
+  return b;
+}
+
 Result<InfusionReport> infuse_vision(proto::Genome& genome, const VisionList& vision,
                                      Rng& topology_rng, Rng& weight_rng,
                                      const proto::GenomeBudget& budget,

@@ -30,6 +30,7 @@
 // or the result over another budget (kOverBudget).
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 #include "coordinator/evolution/vision_list.h"
@@ -50,6 +51,17 @@ struct InfusionReport {
   std::vector<int> linked_children;  // nodes whose subnetwork received parent links
   std::vector<int> skipped_children; // direct-child nodes left out (see above)
 };
+
+// The budget of a Tier-2 ground whose clones get `vision_count` vision
+// neurons: `budget` with room for exactly what infusion adds to a genome
+// that fits `budget`, so that infusion never fails or thins out for want of
+// room, and every vision setting gets every link the definition names.
+// Per vision neuron: one neuron in the root's subnetwork
+// (max_neurons_per_node), one link to each valid neuron of a receiving
+// subnetwork (max_links_per_subnetwork grows by max_neurons_per_node), and
+// one neuron in every part grown from the root's node (max_total_neurons
+// grows by max_parts). The other limits are unchanged.
+proto::GenomeBudget with_vision_allowance(const proto::GenomeBudget& budget, std::size_t vision_count);
 
 // REQUIRES: `genome` passes validate_genome(genome, budget).
 Result<InfusionReport> infuse_vision(proto::Genome& genome, const VisionList& vision,

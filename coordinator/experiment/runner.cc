@@ -7,6 +7,7 @@
 #include <system_error>
 #include <thread>
 
+#include "coordinator/evolution/vision_list.h"
 #include "coordinator/experiment/pools.h"
 
 namespace mg::coordinator {
@@ -224,6 +225,11 @@ Result<std::optional<Runner::Made>> Runner::make_tier2(Experiment& e, Active& g)
   // The user-facing id, as status and the summary print it.
   std::string how = "tier 2, seed #" + std::to_string(member.individual_id) + " of " + source_label + " (rank " +
                     std::to_string(member.rank) + ") from pool " + def.source_pool;
+  if (const auto& infusion = made->infusion(); infusion && !infusion->neurons.empty()) {
+    how += ", vision " + format_vision_list(made->spec().vision) + ": " + std::to_string(infusion->links) +
+           " links, " + std::to_string(infusion->linked_children.size()) + " children linked, " +
+           std::to_string(infusion->skipped_children.size()) + " left out";
+  }
   return std::optional<Made>(Made{&g, std::move(made).value(), member.id, std::move(how)});
 }
 

@@ -4,6 +4,7 @@
 #include <map>
 #include <string>
 
+#include "coordinator/evolution/vision_infusion.h"
 #include "coordinator/topology/toml_reader.h"
 #include "coordinator/topology/topology.h"
 #include "coordinator/topology/topology_internal.h"
@@ -166,7 +167,11 @@ std::vector<GroundInstance> expand_instances(const Topology& topology) {
 GroundSpec instance_spec(const Topology& topology, const GroundInstance& instance) {
   MG_ASSERT(instance.ground >= 0 && static_cast<std::size_t>(instance.ground) < topology.grounds.size(),
             "instance of another topology");
-  GroundSpec spec = topology.grounds[static_cast<std::size_t>(instance.ground)].spec;
+  const GroundDef& def = topology.grounds[static_cast<std::size_t>(instance.ground)];
+  GroundSpec spec = def.spec;
+  // Tier-2 clones fit the topology's budget before infusion and its
+  // allowance after (docs/topology.md, "budget").
+  if (def.tier == 2) spec.budget = with_vision_allowance(spec.budget, spec.vision.size());
   spec.experiment_seed = instance.seed;
   spec.ground = static_cast<std::uint64_t>(instance.ground);
   return spec;

@@ -1,6 +1,7 @@
 // Tier-2 operators: topology-preserving weight mutation and vision infusion.
 #include <algorithm>
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -163,6 +164,57 @@ TEST(VisionInfusion, HoldsOnRandomGenomesForEverySubset) {
     if (::testing::Test::HasFailure()) return;
   }
   EXPECT_GT(infused, 1800);
+}
+
+// With the Tier-2 allowance, every genome that fits the budget takes every
+// vision subset, and each vision neuron gets the same links whichever
+// subset it comes with: no setting loses a replica or a link to room.
+TEST(VisionInfusion, WithTheAllowanceEverySubsetFitsAndEachNeuronGetsTheSameLinks) {
+  Rng rng(Rng::derive(5, "allowance"));
+  const proto::GenomeBudget budget;
+  const std::vector<VisionList> subsets = {
+      {VisionNeuron::kSva}, {VisionNeuron::kSvd}, {VisionNeuron::kSvaz},
+      {VisionNeuron::kSva, VisionNeuron::kSvd}, {VisionNeuron::kSva, VisionNeuron::kSvaz},
+      {VisionNeuron::kSvd, VisionNeuron::kSvaz}, {VisionNeuron::kSva, VisionNeuron::kSvd, VisionNeuron::kSvaz}};
+  // Random genomes, and the hard case: a root at the neuron and link budgets.
+  std::vector<Genome> genomes;
+  for (int i = 0; i < 500; ++i) genomes.push_back(proto::random_genome(rng, budget));
+  Genome full = walker();
+  auto& root = full.nodes[0].brain;
+  while (static_cast<int>(root.neurons.size()) < budget.max_neurons_per_node) {
+    root.neurons.push_back(neuron(NeuronKind::kComputational));
+  }
+  for (std::uint16_t t = 3; static_cast<int>(root.links.size()) < budget.max_links_per_subnetwork; ++t) {
+    root.links.push_back({{Scope::kLocal, 0, static_cast<std::uint16_t>(t % 10)}, static_cast<std::uint16_t>(3 + t % 7), 0.1});
+  }
+  ASSERT_EQ(testing::budget_problem(full, budget), "");
+  {
+    // Without the allowance this root cannot take three vision neurons.
+    Genome g = full;
+    Rng topo(1);
+    Rng weights(2);
+    EXPECT_EQ(infuse_vision(g, subsets.back(), topo, weights, budget).status().code(), Status::Code::kOverBudget);
+  }
+  genomes.push_back(full);
+  for (std::size_t i = 0; i < genomes.size(); ++i) {
+    const Genome& before = genomes[i];
+    std::optional<int> per_neuron;
+    for (const VisionList& vision : subsets) {
+      const proto::GenomeBudget room = with_vision_allowance(budget, vision.size());
+      Genome g = before;
+      Rng topo(Rng::derive(7, "topology", {i}));
+      Rng weights(Rng::derive(7, "weights", {i}));
+      auto report = infuse_vision(g, vision, topo, weights, room);
+      ASSERT_TRUE(report.ok()) << "genome " << i << ", " << format_vision_list(vision) << ": "
+                               << report.status().to_string();
+      expect_infusion_contract(before, g, vision, room);
+      ASSERT_EQ(report->links % static_cast<int>(vision.size()), 0);
+      const int links = report->links / static_cast<int>(vision.size());
+      if (!per_neuron) per_neuron = links;
+      EXPECT_EQ(links, *per_neuron) << "genome " << i << ", " << format_vision_list(vision);
+      if (::testing::Test::HasFailure()) return;
+    }
+  }
 }
 
 TEST(VisionInfusion, IsReproducibleAndClonesDifferOnlyInWeights) {
