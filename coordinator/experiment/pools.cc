@@ -42,9 +42,9 @@ PoolReadiness pool_readiness(const PoolDef& pool, std::span<const PoolFiller> fi
   return out;
 }
 
-std::size_t choose_seed_member(std::uint64_t instance_seed, std::size_t members) {
+std::size_t choose_seed_member(std::uint64_t draw_seed, std::size_t members) {
   MG_ASSERT(members > 0, "choose_seed_member of an empty pool");
-  Rng rng(seed_choice_key(instance_seed));
+  Rng rng(seed_choice_key(draw_seed));
   return static_cast<std::size_t>(rng.below(members));
 }
 

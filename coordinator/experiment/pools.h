@@ -17,8 +17,10 @@
 // their order therefore never depend on which ground finished first.
 //
 // Seeding: a Tier-2 instance starts from member
-//   Rng(seed_choice_key(instance seed)).below(members)
-// of its pool, in the order above.
+//   Rng(seed_choice_key(seed_draw_seed(topology, instance))).below(members)
+// of its pool, in the order above: its instance seed's draw, or for a
+// paired ground the draw replica r shares with the other paired grounds of
+// the pool (topology.h).
 #pragma once
 
 #include <cstddef>
@@ -48,7 +50,8 @@ struct PoolReadiness {
 
 PoolReadiness pool_readiness(const PoolDef& pool, std::span<const PoolFiller> fillers);
 
-// Index of the member a Tier-2 instance starts from. REQUIRES: members > 0.
-std::size_t choose_seed_member(std::uint64_t instance_seed, std::size_t members);
+// Index of the member a Tier-2 instance starts from, given its
+// seed_draw_seed(). REQUIRES: members > 0.
+std::size_t choose_seed_member(std::uint64_t draw_seed, std::size_t members);
 
 }  // namespace mg::coordinator

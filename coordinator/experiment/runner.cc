@@ -210,7 +210,7 @@ Result<std::optional<Runner::Made>> Runner::make_tier2(Experiment& e, Active& g)
     MG_RETURN_IF_ERROR(fail(e, g, "pool \"" + def.source_pool + "\" is empty: the grounds filling it promoted nobody"));
     return std::optional<Made>();
   }
-  const PromotionRow& member = ready.members[choose_seed_member(g.inst.seed, ready.members.size())];
+  const PromotionRow& member = ready.members[choose_seed_member(seed_draw_seed(e.topology, g.inst), ready.members.size())];
   auto seed = store_.genome(member.ground_id, member.individual);
   MG_RETURN_IF_ERROR(seed);
   std::string source_label;

@@ -62,6 +62,9 @@ struct GroundDef {
   int tier = 1;
   int replicas = 1;
   std::string source_pool;     // empty: random genotypes (Tier 1)
+  // source.paired: replica r starts from the member replica r of every
+  // other paired ground of the same pool starts from (seed_draw_seed).
+  bool paired = false;
   PromotionRule promotion;
   // Everything but experiment_seed and ground, which instance_spec() fills.
   GroundSpec spec;
@@ -99,6 +102,13 @@ struct GroundInstance {
 std::vector<GroundInstance> expand_instances(const Topology& topology);
 std::uint64_t instance_seed(std::uint64_t experiment_seed, int ground, int replica);
 std::uint64_t seed_choice_key(std::uint64_t instance_seed);
+// The seed a Tier-2 instance's draw from its pool derives from
+// (choose_seed_member): its instance seed; for a paired ground (source.paired)
+// one seed per pool and replica number, Rng::derive(experiment seed,
+// "paired-seed", {pool index, replica}), so replica r of every paired ground
+// of a pool draws the same member. REQUIRES: the instance's ground has a
+// source pool of `topology`.
+std::uint64_t seed_draw_seed(const Topology& topology, const GroundInstance& instance);
 // The GroundSpec an instance runs with. REQUIRES: instance from expand_instances(topology).
 GroundSpec instance_spec(const Topology& topology, const GroundInstance& instance);
 

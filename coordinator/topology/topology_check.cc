@@ -8,6 +8,7 @@
 #include "coordinator/topology/toml_reader.h"
 #include "coordinator/topology/topology.h"
 #include "coordinator/topology/topology_internal.h"
+#include "proto/assert.h"
 #include "proto/rng.h"
 
 namespace mg::coordinator {
@@ -148,6 +149,18 @@ std::uint64_t instance_seed(std::uint64_t experiment_seed, int ground, int repli
 }
 
 std::uint64_t seed_choice_key(std::uint64_t seed) { return Rng::derive(seed, "seed-choice"); }
+
+std::uint64_t seed_draw_seed(const Topology& topology, const GroundInstance& instance) {
+  const GroundDef& def = topology.grounds[static_cast<std::size_t>(instance.ground)];
+  if (!def.paired) return instance.seed;
+  for (std::size_t p = 0; p < topology.pools.size(); ++p) {
+    if (topology.pools[p].name == def.source_pool) {
+      return Rng::derive(topology.seed, "paired-seed", {p, static_cast<std::uint64_t>(instance.replica)});
+    }
+  }
+  MG_ASSERT(false, "seed_draw_seed: the ground has no source pool of this topology");
+  return 0;
+}
 
 std::vector<GroundInstance> expand_instances(const Topology& topology) {
   std::vector<GroundInstance> out;

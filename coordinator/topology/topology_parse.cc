@@ -145,8 +145,9 @@ Status read_source(const TableReader& t, GroundDef& g, GroundPositions& pos) {
   Result<std::optional<TableReader>> sub = t.sub_table("source");
   if (!sub.ok()) return t.error("source", "must be \"random\" or a table { pool = \"name\" }");
   const TableReader& s = **sub;
-  MG_RETURN_IF_ERROR(s.only_keys({"pool"}));
+  MG_RETURN_IF_ERROR(s.only_keys({"pool", "paired"}));
   MG_RETURN_IF_ERROR(s.read_name("pool", g.source_pool, true));
+  MG_RETURN_IF_ERROR(s.read_bool("paired", g.paired));
   pos.source = s.pos_of_key("pool");
   return Status::ok();
 }

@@ -280,6 +280,52 @@ proto::Genome topology_of(proto::Genome g) {
   return g;
 }
 
+// source.paired: replica r of every paired ground of a pool starts from the
+// same member (a paired comparison of settings), whatever its vision; an
+// unpaired ground keeps its own draw.
+TEST(Runner, ReplicaROfEveryPairedGroundStartsFromTheSameSeed) {
+  const std::string paired = "source = { pool = \"walkers\", paired = true }\nreplicas = 4";
+  const std::string more =
+      "[[grounds]]\nname = \"follow-b\"\ntier = 2\ntask = \"light\"\n" + paired +
+      "\nvision = [\"sva\", \"svaz\"]\npopulation = 9\ntournaments = 3\neval_seconds = 1\n"
+      "light = { start_distance = 5.0, sensing_radius = 10.0 }\n"
+      "[[grounds]]\nname = \"follow-c\"\ntier = 2\ntask = \"light\"\nsource = { pool = \"walkers\" }\n"
+      "replicas = 4\nvision = [\"svd\"]\npopulation = 9\ntournaments = 3\neval_seconds = 1\n"
+      "light = { start_distance = 5.0, sensing_radius = 10.0 }\n";
+  std::string t = text("paired", 5, "source = { pool = \"walkers\" }", paired);
+  t = mg::testing::replace_once(t, "promotion = { pool = \"walkers\", best = 2 }\n",
+                                "promotion = { pool = \"walkers\", best = 2 }\n" + more);
+  Env env;
+  Runner runner(*env.store, env.backend, env.options());
+  auto id = runner.submit(topo(t));
+  ASSERT_TRUE(id.ok()) << id.status().message();
+  ASSERT_TRUE(runner.run().is_ok());
+  auto grounds = env.store->grounds(*id);
+  ASSERT_TRUE(grounds.ok());
+  auto promotions = env.store->promotions(*id);
+  ASSERT_EQ(promotions->size(), 6u);  // 3 walkers x best 2
+  std::map<std::string, std::int64_t> seed_of;
+  for (const GroundRow& g : *grounds) {
+    if (g.tier != 2) continue;
+    ASSERT_TRUE(g.seed_promotion.has_value()) << g.label;
+    seed_of[g.label] = *g.seed_promotion;
+    if (g.label.rfind("follow-c#", 0) == 0) {
+      EXPECT_EQ((*promotions)[choose_seed_member(g.seed, promotions->size())].id, *g.seed_promotion) << g.label;
+    }
+  }
+  std::set<std::int64_t> paired_seeds;
+  for (int r = 0; r < 4; ++r) {
+    const std::string a = "follow#" + std::to_string(r);
+    const std::string b = "follow-b#" + std::to_string(r);
+    ASSERT_EQ(seed_of.count(a), 1u);
+    ASSERT_EQ(seed_of.count(b), 1u);
+    EXPECT_EQ(seed_of[a], seed_of[b]) << "replica " << r;
+    paired_seeds.insert(seed_of[a]);
+  }
+  // The pairing is per replica, not one seed for all.
+  EXPECT_GT(paired_seeds.size(), 1u);
+}
+
 TEST(Runner, EveryTier2IndividualHasItsSeedsMorphology) {
   Env env;
   Runner runner(*env.store, env.backend, env.options());

@@ -163,6 +163,16 @@ TEST(Topology, RejectsReferencesToUndeclaredPools) {
             "t.toml:23:19: grounds[1].source.pool: no pool named \"jumpers\" (declared: walkers)");
 }
 
+TEST(Topology, ReadsPairedSeedsAndRejectsANonBoolean) {
+  auto t = parse_topology(replace_once(base(), "source = { pool = \"walkers\" }", "source = { pool = \"walkers\", paired = true }"),
+                          "t.toml");
+  ASSERT_TRUE(t.ok()) << t.status().message();
+  EXPECT_TRUE(t->grounds[1].paired);
+  EXPECT_FALSE(parse_topology(base(), "t.toml")->grounds[1].paired);
+  EXPECT_EQ(error_of(replace_once(base(), "source = { pool = \"walkers\" }", "source = { pool = \"walkers\", paired = 1 }")),
+            "t.toml:23:39: grounds[1].source.paired: must be true or false, got an integer");
+}
+
 TEST(Topology, RejectsATier2GroundWithoutASource) {
   EXPECT_EQ(error_of(replace_once(base(), "source = { pool = \"walkers\" }\n", "")),
             "t.toml:19:1: grounds[1].source: a tier-2 ground needs a source pool: source = { pool = \"name\" }");
