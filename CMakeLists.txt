@@ -64,6 +64,7 @@ add_subdirectory(coordinator)
 add_subdirectory(web)
 add_subdirectory(replay)
 add_subdirectory(plot)
+add_subdirectory(analysis)
 add_subdirectory(cli)
 include(MgInstall)
 
