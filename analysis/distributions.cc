@@ -1,5 +1,6 @@
 #include "analysis/distributions.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -15,6 +16,31 @@ struct BetaTails {
   double lower;  // I_x(a, b)
   double upper;  // 1 - I_x(a, b)
 };
+
+// lgamma(x) - ((x - 1/2) log x - x + log(2 pi) / 2), the remainder of
+// Stirling's formula, by its asymptotic series. REQUIRES: x >= 10, where the
+// terms kept leave an error below 1e-17.
+double stirling_remainder(double x) {
+  const double x2 = x * x;
+  return (1.0 / 12.0 - (1.0 / 360.0 - (1.0 / 1260.0 - 1.0 / (1680.0 * x2)) / x2) / x2) / x;
+}
+
+// log B(a, b) = lgamma(a) + lgamma(b) - lgamma(a + b). When the larger
+// argument is big, lgamma(large) - lgamma(large + small) is a difference of
+// two large numbers, so it is taken from Stirling's formula in a form
+// without cancellation: -(large - 1/2) log1p(small / large)
+// - small log(large + small) + small + remainder(large) - remainder(large + small).
+double log_beta(double a, double b) {
+  const double small = std::min(a, b);
+  const double large = std::max(a, b);
+  if (large < 10.0) return std::lgamma(a) + std::lgamma(b) - std::lgamma(a + b);
+  const double ratio = -(large - 0.5) * std::log1p(small / large) - small * std::log(large + small) + small +
+                       stirling_remainder(large) - stirling_remainder(large + small);
+  return std::lgamma(small) + ratio;
+}
+
+// log x for x in (0, 1], from whichever of x and y = 1 - x is exact enough.
+double log_of(double x, double y) { return x > 0.5 ? std::log1p(-y) : std::log(x); }
 
 // The continued fraction of I_x(a, b) (the expansion in
 //   I_x(a,b) = x^a y^b / (a B(a,b)) * 1 / (1 + d1 / (1 + d2 / (1 + ...)))
@@ -42,8 +68,7 @@ double beta_continued_fraction(double a, double b, double x, double y) {
     f *= delta;
     if (std::fabs(delta - 1.0) < kEps) break;
   }
-  const double log_beta = std::lgamma(a) + std::lgamma(b) - std::lgamma(a + b);
-  const double log_front = a * std::log(x) + b * std::log(y) - log_beta;
+  const double log_front = a * log_of(x, y) + b * log_of(y, x) - log_beta(a, b);
   return std::exp(log_front) / (a * f);
 }
 

@@ -6,8 +6,9 @@
 // outside the stated domain gives NaN (never a crash, never an assert), and
 // the statistics built on them check their inputs and report a Status.
 //
-// Accuracy: about 1e-14 relative over the ranges the statistics use
-// (degrees of freedom up to about 1e6, probabilities down to 1e-300).
+// Accuracy (checked against 40-digit arithmetic): about 1e-14 relative for
+// Student's t up to 1e4 degrees of freedom; the continued fraction's first
+// terms cancel for large df/2, so the error grows to about 1e-12 at 1e6.
 //
 // Thread rules: pure functions. They call std::lgamma, which in glibc also
 // stores the sign of the result in the global `signgam`; nothing here reads
