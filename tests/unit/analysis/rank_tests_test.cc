@@ -370,9 +370,9 @@ TEST(Wilcoxon, PrattZerosAndTiesMatchHandComputationAndScipy) {
 // E = 54 / 2 = 27, Var = (4 + 9 + 16 + 2 * 30.25 + 49 + 64 + 81 + 100) / 4
 // = 95.875, z = -26.5 / sqrt(95.875) = -2.706407482297276,
 // p = 0.006801553132897053 (scipy.stats.wilcoxon, zero_method='pratt',
-// method='asymptotic', correction=True). The zero-dropping
-// rule gives R's published p = 0.009091 (zero_method='wilcox':
-// 0.009090698015925044), so the two rules are told apart.
+// method='asymptotic', correction=True). Dropping the zero instead (the
+// rule of R's wilcox.test) gives 0.009090698015925044
+// (zero_method='wilcox'), so the two rules are told apart.
 TEST(Wilcoxon, StudentSleepDataWithPratt) {
   const std::vector<double> g1 = {7, -16, -2, -12, -1, 34, 37, 8, 0, 20};
   const std::vector<double> g2 = {19, 8, 11, 1, -1, 44, 55, 16, 46, 34};
