@@ -145,14 +145,21 @@ SignedRanks signed_ranks(std::span<const double> x, std::span<const double> y) {
 }  // namespace
 
 Ranks average_ranks(std::span<const double> values) {
+  // A total order: NaN after every number, NaNs equal among themselves.
+  auto less = [&](std::size_t a, std::size_t b) {
+    const bool nan_a = std::isnan(values[a]);
+    const bool nan_b = std::isnan(values[b]);
+    return nan_a || nan_b ? (!nan_a && nan_b) : values[a] < values[b];
+  };
+  auto same = [&](std::size_t a, std::size_t b) { return !less(a, b) && !less(b, a); };
   std::vector<std::size_t> order(values.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return values[a] < values[b]; });
+  std::stable_sort(order.begin(), order.end(), less);
   Ranks r;
   r.ranks.resize(values.size());
   for (std::size_t start = 0; start < order.size();) {
     std::size_t end = start + 1;
-    while (end < order.size() && values[order[end]] == values[order[start]]) ++end;
+    while (end < order.size() && same(order[end], order[start])) ++end;
     // Positions start .. end-1 hold ranks start+1 .. end; their mean:
     const double rank = static_cast<double>(start + 1 + end) / 2.0;
     for (std::size_t k = start; k < end; ++k) r.ranks[order[k]] = rank;

@@ -29,8 +29,9 @@ namespace mg::analysis {
 
 // Average ranks: rank 1 for the smallest value; a group of t equal values
 // shares the mean of the t ranks it covers. tie_sizes lists every group
-// with t >= 2 (in ascending order of value). REQUIRES: no NaN (unchecked
-// here: the callers check their samples first).
+// with t >= 2 (in ascending order of value). The statistics refuse NaN
+// before they rank; given NaNs anyway, this ranks them after every number,
+// as one group of equal values.
 struct Ranks {
   std::vector<double> ranks;           // ranks[i] is the rank of values[i]
   std::vector<std::size_t> tie_sizes;  // sizes of the groups of equal values

@@ -27,7 +27,9 @@ double brute_force_mann_whitney_p(const std::vector<double>& x, const std::vecto
   pooled.insert(pooled.end(), y.begin(), y.end());
   std::vector<double> sorted = pooled;
   std::sort(sorted.begin(), sorted.end());
-  auto rank_of = [&](double v) { return static_cast<int>(std::lower_bound(sorted.begin(), sorted.end(), v) - sorted.begin()) + 1; };
+  auto rank_of = [&](double v) {
+    return static_cast<int>(std::lower_bound(sorted.begin(), sorted.end(), v) - sorted.begin()) + 1;
+  };
   const int n1 = static_cast<int>(x.size());
   const int n = static_cast<int>(pooled.size());
   int observed = -n1 * (n1 + 1) / 2;
@@ -54,7 +56,8 @@ double brute_force_signed_rank_p(const std::vector<double>& x, const std::vector
   std::sort(sorted.begin(), sorted.end());
   int observed = 0;
   for (std::size_t i = 0; i < x.size(); ++i) {
-    if (x[i] > y[i]) observed += static_cast<int>(std::lower_bound(sorted.begin(), sorted.end(), magnitude[i]) - sorted.begin()) + 1;
+    if (x[i] <= y[i]) continue;
+    observed += static_cast<int>(std::lower_bound(sorted.begin(), sorted.end(), magnitude[i]) - sorted.begin()) + 1;
   }
   std::uint64_t below = 0, above = 0;
   for (std::uint32_t mask = 0; mask < (1u << n); ++mask) {
@@ -85,6 +88,18 @@ TEST(AverageRanks, TiesShareTheMeanRank) {
   const Ranks s = average_ranks(w);
   EXPECT_EQ(s.ranks, (std::vector<double>{2, 2, 2, 4.5, 4.5}));
   EXPECT_EQ(s.tie_sizes, (std::vector<std::size_t>{3, 2}));
+}
+
+// NaN has no place in an order; the statistics refuse it before ranking,
+// and average_ranks itself puts NaNs last, in one group, instead of
+// leaving the sort with an inconsistent comparison.
+TEST(AverageRanks, NaNsRankLastTogether) {
+  const std::vector<double> v = {2, kNaN, 1, kNaN, 3};
+  const Ranks r = average_ranks(v);
+  EXPECT_EQ(r.ranks, (std::vector<double>{2, 4.5, 1, 4.5, 3}));
+  EXPECT_EQ(r.tie_sizes, (std::vector<std::size_t>{2}));
+  EXPECT_EQ(p_value_method_name(PValueMethod::kExact), "exact");
+  EXPECT_EQ(p_value_method_name(PValueMethod::kNormal), "normal");
 }
 
 // ---- Mann-Whitney U ----
