@@ -179,6 +179,33 @@ CREATE TABLE workers (
   evaluations INTEGER NOT NULL
 );
 
+CREATE TABLE assessments (
+  id            INTEGER PRIMARY KEY,
+  ground_id     INTEGER NOT NULL REFERENCES grounds(id),
+  individual    INTEGER NOT NULL,
+  placements    INTEGER NOT NULL CHECK (placements >= 1),
+  seed          INTEGER NOT NULL,
+  valid         INTEGER NOT NULL,
+  mean          REAL,
+  sd            REAL,
+  ci_low        REAL,
+  ci_high       REAL,
+  level         REAL NOT NULL,
+  tournament_fitness REAL,
+  assessed_at   TEXT NOT NULL,
+  UNIQUE (ground_id, individual, placements, seed)
+);
+
+CREATE TABLE assessment_placements (
+  assessment_id INTEGER NOT NULL REFERENCES assessments(id),
+  placement     INTEGER NOT NULL,
+  env_seed      INTEGER NOT NULL,
+  valid         INTEGER NOT NULL,
+  fitness       REAL NOT NULL,
+  failure       TEXT NOT NULL,
+  PRIMARY KEY (assessment_id, placement)
+);
+
 CREATE INDEX grounds_by_experiment ON grounds (experiment_id, status);
 CREATE INDEX promotions_by_ground ON promotions (ground_id);
 

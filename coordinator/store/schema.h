@@ -10,7 +10,7 @@
 
 namespace mg::coordinator {
 
-inline constexpr int kSchemaVersion = 3;
+inline constexpr int kSchemaVersion = 4;
 // PRAGMA application_id of every morphogrid database: "MGRD".
 inline constexpr std::int32_t kApplicationId = 0x4D475244;
 

@@ -407,7 +407,8 @@ Result<std::int64_t> Store::count_rows(std::string_view table) const {
   const auto guard = lock();
   static constexpr std::string_view kTables[] = {"experiments", "pools", "grounds", "ground_states",
                                                  "rounds", "individuals", "evaluations", "tournaments",
-                                                 "tournament_stats", "promotions", "workers"};
+                                                 "tournament_stats", "promotions", "workers", "assessments",
+                                                 "assessment_placements"};
   bool known = false;
   for (std::string_view t : kTables) known = known || t == table;
   if (!known) return Status::invalid_argument("count_rows: unknown table \"" + std::string(table) + "\"");

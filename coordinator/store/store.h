@@ -123,6 +123,33 @@ struct WorkerRow {
   std::int64_t evaluations = 0;
 };
 
+// One held-out light placement of an assessment (`morphogrid assess`).
+struct AssessmentPlacement {
+  int placement = 0;           // 0 .. placements - 1
+  std::uint64_t env_seed = 0;  // the evaluation's environment seed
+  bool valid = false;
+  double fitness = 0.0;        // 0 when !valid
+  std::string failure;         // proto::failure_name(); "none" when valid
+};
+
+// A row of `assessments` with its placements: an individual evaluated on
+// `placements` light placements no tournament used (docs/schema.md).
+struct AssessmentRow {
+  std::int64_t ground_id = 0;
+  std::uint64_t individual = 0;   // the GA number within its ground
+  int placements = 0;
+  std::uint64_t seed = 0;         // root of the placements' environment seeds
+  int valid = 0;                  // valid placements
+  std::optional<double> mean;     // over the valid placements; none without one
+  std::optional<double> sd;       // sample standard deviation; none below 2 valid
+  std::optional<double> ci_low;   // Student-t interval of the mean at `level`; none below 2 valid
+  std::optional<double> ci_high;
+  double level = 0.95;
+  std::optional<double> tournament_fitness;  // its latest fitness in the GA, for comparison
+  std::string assessed_at;        // ISO-8601 UTC (metadata)
+  std::vector<AssessmentPlacement> by_placement;  // by placement
+};
+
 // An individual as users name it: `id` is its individuals row id, unique in
 // the file (what `status`, `export --individual` and `replay --individual`
 // print and accept); `ground_id` and `number` (the GA id within its
@@ -292,6 +319,9 @@ class Store {
   // id) when there is no such individual.
   Result<IndividualRef> individual_by_id(std::int64_t id) const;
   Result<IndividualRef> individual_ref(std::int64_t ground_id, std::uint64_t number) const;
+  // Every assessment of the experiment's grounds, by (ground_index,
+  // replica, individual, placements, seed), each with its placements.
+  Result<std::vector<AssessmentRow>> assessments(std::int64_t experiment) const;
   // ---- reads for export and replay
   // Every evaluation of one individual, by (step, item); empty when it was
   // never evaluated (or there is no such individual).
@@ -318,6 +348,10 @@ class Store {
   // them or none.
   Status commit_steps(std::span<const StepRecord> records);
   Status fail_ground(std::int64_t ground_id, std::string_view error);
+  // Stores an assessment and its placements, replacing one of the same
+  // (ground, individual, placements, seed), in one transaction. Written
+  // by `assess`, never by a coordinator; not part of the digest.
+  Status write_assessment(const AssessmentRow& row);
   Status set_experiment_status(std::int64_t id, ExperimentStage status, std::string_view error = {});
   // Marks every unfinished ground of the experiment, and the experiment, cancelled.
   Status cancel_experiment(std::int64_t id);

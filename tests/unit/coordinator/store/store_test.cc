@@ -443,6 +443,57 @@ TEST(Store, DigestCoversScienceNotMetadata) {
   EXPECT_NE((*u)->digest()->hex(), before);
 }
 
+// An assessment reads back exactly, a second one of the same (ground,
+// individual, placements, seed) replaces the first, and none changes the
+// digest.
+TEST(Store, AssessmentsReadBackReplaceTheirLikeAndStayOutOfTheDigest) {
+  Fixture f;
+  f.setup(1);
+  const std::string before = f.store->digest()->hex();
+  AssessmentRow a;
+  a.ground_id = f.ground_id;
+  a.individual = 3;
+  a.placements = 2;
+  a.seed = 0xfedcba9876543210ULL;  // above 2^63: stored by bit pattern
+  a.valid = 1;
+  a.mean = 0.25;
+  a.level = 0.9;
+  a.tournament_fitness = 0.5;
+  a.by_placement = {{0, 11, true, 0.25, "none"}, {1, 0x8000000000000001ULL, false, 0.0, "joint_explosion"}};
+  ASSERT_TRUE(f.store->write_assessment(a).is_ok());
+  auto got = f.store->assessments(f.experiment);
+  ASSERT_TRUE(got.ok()) << got.status().message();
+  ASSERT_EQ(got->size(), 1u);
+  const AssessmentRow& r = got->front();
+  EXPECT_EQ(r.ground_id, a.ground_id);
+  EXPECT_EQ(r.individual, 3u);
+  EXPECT_EQ(r.seed, a.seed);
+  EXPECT_EQ(r.valid, 1);
+  EXPECT_EQ(r.mean, std::optional<double>(0.25));
+  EXPECT_FALSE(r.sd.has_value());
+  EXPECT_FALSE(r.ci_low.has_value());
+  EXPECT_EQ(r.level, 0.9);
+  EXPECT_EQ(r.tournament_fitness, std::optional<double>(0.5));
+  ASSERT_EQ(r.by_placement.size(), 2u);
+  EXPECT_EQ(r.by_placement[1].env_seed, 0x8000000000000001ULL);
+  EXPECT_FALSE(r.by_placement[1].valid);
+  EXPECT_EQ(r.by_placement[1].failure, "joint_explosion");
+  EXPECT_FALSE(r.assessed_at.empty());
+
+  a.mean = 0.5;
+  a.by_placement.pop_back();
+  ASSERT_TRUE(f.store->write_assessment(a).is_ok());
+  a.seed = 1;  // another seed: a second assessment
+  ASSERT_TRUE(f.store->write_assessment(a).is_ok());
+  got = f.store->assessments(f.experiment);
+  ASSERT_EQ(got->size(), 2u);
+  EXPECT_EQ(got->at(1).mean, std::optional<double>(0.5));
+  EXPECT_EQ(got->at(1).by_placement.size(), 1u);
+  EXPECT_EQ(f.rows("assessment_placements"), 2);
+  EXPECT_EQ(f.store->digest()->hex(), before);
+  EXPECT_TRUE(f.store->assessments(f.experiment + 1)->empty());
+}
+
 TEST(Store, DigestOfAnUnknownExperimentIsNotFound) {
   Fixture f;
   f.setup(0);
