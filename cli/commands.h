@@ -38,6 +38,7 @@ void add_status_command(CLI::App& app, CommandList& commands);
 void add_watch_command(CLI::App& app, CommandList& commands);
 void add_export_command(CLI::App& app, CommandList& commands);
 void add_replay_command(CLI::App& app, CommandList& commands);
+void add_assess_command(CLI::App& app, CommandList& commands);
 void add_plot_command(CLI::App& app, CommandList& commands);
 void add_dds_config_command(CLI::App& app, CommandList& commands);
 

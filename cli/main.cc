@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   mg::cli::add_watch_command(app, commands);
   mg::cli::add_export_command(app, commands);
   mg::cli::add_replay_command(app, commands);
+  mg::cli::add_assess_command(app, commands);
   mg::cli::add_plot_command(app, commands);
   mg::cli::add_dds_config_command(app, commands);
 
