@@ -12,6 +12,10 @@
 //   BM_Evaluate/B          evaluate(): phenotype, world, settling, brain,
 //                          sensors, guards, fitness bookkeeping (walk task)
 //   BM_EvaluateStepper/B/S evaluate() with the stepper forced
+//   BM_EvaluateLightTrials/K  evaluate() of a 6-body light follower (the
+//                          bench creature with sva and svd in its root
+//                          feeding every leg) on the light task with
+//                          trials = K: the cost of K trials per evaluation
 //
 // items_per_second is creature-steps per second (physics steps of one
 // creature); the "contacts" counter is the mean number of ground contacts
@@ -243,6 +247,45 @@ void run_evaluate(benchmark::State& state, proto::Stepper stepper) {
   state.SetLabel(worker::stepper_name(worker::choose_stepper(physics, bodies)));
 }
 
+// bench_genome(6) (five legs, each one segment on the root) with sva and
+// svd in the root, read by every leg's effector through its parent link.
+proto::Genome light_follower() {
+  proto::Genome g = bench_genome(6);
+  proto::Subnetwork& root = g.nodes[0].brain;
+  const auto sva = static_cast<std::uint16_t>(root.neurons.size());
+  root.neurons.push_back({NeuronKind::kVisionAlpha});
+  root.neurons.push_back({NeuronKind::kVisionSignedDistance});
+  for (std::size_t node = 1; node < g.nodes.size(); ++node) {
+    proto::Subnetwork& leg = g.nodes[node].brain;
+    leg.links.push_back({{Scope::kParent, 0, sva}, 1, 1.5});
+    leg.links.push_back({{Scope::kParent, 0, static_cast<std::uint16_t>(sva + 1)}, 1, node % 2 == 0 ? 2.0 : -2.0});
+  }
+  return g;
+}
+
+void BM_EvaluateLightTrials(benchmark::State& state) {
+  const proto::PhysicsSettings physics;
+  proto::TaskSpec task;
+  task.kind = proto::TaskKind::kLight;
+  task.light.trials = static_cast<int>(state.range(0));
+  const proto::Genome g = light_follower();
+  if (const Status st = proto::validate_genome(g, bench_budget()); !st.is_ok()) {
+    state.SkipWithError(st.to_string().c_str());
+    return;
+  }
+  std::int64_t steps = 0;
+  bool valid = true;
+  for (auto _ : state) {
+    const proto::EvalResult r = worker::evaluate(g, task, physics, 1, bench_budget());
+    valid = valid && r.valid && r.bodies == 6;
+    steps += r.steps;
+    benchmark::DoNotOptimize(r.fitness);
+  }
+  if (!valid) state.SkipWithError("an evaluation was invalid or had the wrong body count");
+  state.SetItemsProcessed(steps);
+  state.counters["trials"] = static_cast<double>(task.light.trials);
+}
+
 void BM_RawOdeStep(benchmark::State& state) { run_raw(state, proto::Stepper::kAuto); }
 void BM_RawStepper(benchmark::State& state) { run_raw(state, static_cast<proto::Stepper>(state.range(1))); }
 void BM_Evaluate(benchmark::State& state) { run_evaluate(state, proto::Stepper::kAuto); }
@@ -256,6 +299,7 @@ BENCHMARK(BM_Evaluate)->Arg(3)->Arg(6)->Arg(12)->Arg(24)->Unit(benchmark::kMilli
 // The stepper comparison, with extra sizes around the crossover.
 BENCHMARK(BM_RawStepper)->ArgsProduct({{3, 4, 5, 6, 8, 12, 24}, {1, 2}});
 BENCHMARK(BM_EvaluateStepper)->ArgsProduct({{3, 4, 5, 6, 8, 12, 24}, {1, 2}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_EvaluateLightTrials)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace mg

@@ -26,7 +26,20 @@ struct EvalOptions {
   double eval_seconds = 10.0;
   bool json = false;
   proto::LightSpec light;  // --light-*: used by the light task only
+  std::string light_distance = "log";   // --light-distance
+  std::string light_alpha_range = "half";  // --light-alpha-range
 };
+
+// The named --light-* readings into `light`; a message naming the option, or "".
+std::string read_light_readings(const EvalOptions& o, proto::LightSpec& light) {
+  const auto distance = proto::parse_distance_reading(o.light_distance);
+  if (!distance) return "--light-distance: must be \"log\" or \"inverse\", got \"" + o.light_distance + "\"";
+  const auto alpha = proto::parse_alpha_range(o.light_alpha_range);
+  if (!alpha) return "--light-alpha-range: must be \"half\" or \"full\", got \"" + o.light_alpha_range + "\"";
+  light.distance = *distance;
+  light.alpha_range = *alpha;
+  return "";
+}
 
 // A --light-* value outside the range a topology's `light` table accepts
 // (topology_parse.cc read_light): the message names the option.
@@ -43,6 +56,9 @@ std::string light_problem(const proto::LightSpec& l) {
   }
   if (!(l.relocation_period_s >= 0.0 && l.relocation_period_s <= 3600.0)) {
     return outside("--light-relocation-period", l.relocation_period_s, "[0, 3600]");
+  }
+  if (!(l.trials >= 1 && l.trials <= proto::kMaxLightTrials)) {
+    return "--light-trials: must lie in 1..64, got " + std::to_string(l.trials);
   }
   return "";
 }
@@ -66,12 +82,21 @@ nlohmann::json result_json(const proto::EvalResult& r, const EvalOptions& o, pro
                   {"height", o.light.height_m},
                   {"sensing_radius", o.light.sensing_radius_m},
                   {"angles_beyond_radius", o.light.angles_beyond_radius},
-                  {"relocation_period", o.light.relocation_period_s}};
+                  {"relocation_period", o.light.relocation_period_s},
+                  {"trials", o.light.trials},
+                  {"distance", std::string(proto::distance_reading_name(o.light.distance))},
+                  {"alpha_range", std::string(proto::alpha_range_name(o.light.alpha_range))},
+                  {"beta_signed", o.light.beta_signed}};
   }
   return j;
 }
 
-int run_eval(const EvalOptions& o) {
+int run_eval(const EvalOptions& given) {
+  EvalOptions o = given;
+  if (const std::string problem = read_light_readings(given, o.light); !problem.empty()) {
+    print_error("eval", problem);
+    return kExitBadInput;
+  }
   const auto kind = proto::parse_task(o.task);
   if (!kind) {
     print_error("eval", "--task: unknown task \"" + o.task + "\" (walk, jump or light)");
@@ -142,6 +167,17 @@ void add_eval_command(CLI::App& app, CommandList& commands) {
       ->capture_default_str();
   sub->add_option("--light-relocation-period", opts->light.relocation_period_s,
                   "Light: move the light to a new bearing every this many seconds (0: never)")
+      ->capture_default_str();
+  sub->add_option("--light-trials", opts->light.trials,
+                  "Light: trials per evaluation at evenly spaced bearings, 1..64 (fitness: their mean)")
+      ->capture_default_str();
+  sub->add_option("--light-distance", opts->light_distance,
+                  "Light: svd reading, log (grows with distance) or inverse (grows as the light nears)")
+      ->capture_default_str();
+  sub->add_option("--light-alpha-range", opts->light_alpha_range, "Light: alpha in [0, 1] (half) or [0, 2] (full)")
+      ->capture_default_str();
+  sub->add_option("--light-beta-signed", opts->light.beta_signed,
+                  "Light: whether svaz carries the sign of the body's up axis (true/false)")
       ->capture_default_str();
   commands.push_back({sub, [opts]() { return run_eval(*opts); }});
 }

@@ -1,5 +1,5 @@
 // `morphogrid replay --db FILE --individual ID --out FILE.svg|.png|.json|.html
-// [--light on|off] [--seed N] [--frame-interval S]`: re-simulates a stored
+// [--light on|off] [--seed N] [--frame-interval S] [--trial N]`: re-simulates a stored
 // individual with its ground's settings (replay/replay.h) and writes a
 // time-lapse SVG or PNG, the trajectory JSON or a standalone 3-D viewer
 // page (plot/replay_file.h, docs/replay.md). Prints
@@ -28,6 +28,7 @@ struct ReplayCommandOptions {
   std::string light = "on";
   std::optional<std::uint64_t> seed;
   double frame_interval_s = 1.0 / 30.0;
+  int trial = 0;
 };
 
 int run_replay(const ReplayCommandOptions& o) {
@@ -44,6 +45,7 @@ int run_replay(const ReplayCommandOptions& o) {
   options.light = o.light == "on";
   options.seed = o.seed;
   options.frame_interval_s = o.frame_interval_s;
+  options.trial = o.trial;
   if (Status st = plot::check_replay_path(o.out); !st.is_ok()) {
     print_error("replay", st.message());
     return kExitBadInput;
@@ -67,6 +69,10 @@ int run_replay(const ReplayCommandOptions& o) {
     std::cout << "invalid (" << t->failure << ": " << t->detail << ")";
   }
   if (t->stored_fitness) std::cout << " (stored " << *t->stored_fitness << ")";
+  if (t->trials > 1) {
+    std::cout << ", trial " << t->trial << " of " << t->trials << " drawn";
+    if (t->trial_fitness) std::cout << " (its fitness " << *t->trial_fitness << ")";
+  }
   std::cout << ", " << t->frames.size() << " frames\n";
   return kExitOk;
 }
@@ -85,6 +91,9 @@ void add_replay_command(CLI::App& app, CommandList& commands) {
   sub->add_option("--seed", opts->seed,
                   "Environment seed (default: that of the individual's best stored evaluation)");
   sub->add_option("--frame-interval", opts->frame_interval_s, "Seconds between recorded frames, in (0, 10]")
+      ->capture_default_str();
+  sub->add_option("--trial", opts->trial,
+                  "Light trial to draw, from 0 (a light ground with trials = K: 0 .. K-1)")
       ->capture_default_str();
   commands.push_back({sub, [opts]() { return run_replay(*opts); }});
 }

@@ -36,6 +36,34 @@ std::optional<TaskKind> parse_task(std::string_view name) {
   return std::nullopt;
 }
 
+std::string_view distance_reading_name(DistanceReading reading) {
+  switch (reading) {
+    case DistanceReading::kLog: return "log";
+    case DistanceReading::kInverse: return "inverse";
+  }
+  return "unknown";
+}
+
+std::optional<DistanceReading> parse_distance_reading(std::string_view name) {
+  if (name == "log") return DistanceReading::kLog;
+  if (name == "inverse") return DistanceReading::kInverse;
+  return std::nullopt;
+}
+
+std::string_view alpha_range_name(AlphaRange range) {
+  switch (range) {
+    case AlphaRange::kHalf: return "half";
+    case AlphaRange::kFull: return "full";
+  }
+  return "unknown";
+}
+
+std::optional<AlphaRange> parse_alpha_range(std::string_view name) {
+  if (name == "half") return AlphaRange::kHalf;
+  if (name == "full") return AlphaRange::kFull;
+  return std::nullopt;
+}
+
 Status validate_physics_settings(const PhysicsSettings& s) {
   auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
   auto nonneg = [](double v) { return std::isfinite(v) && v >= 0.0; };

@@ -19,12 +19,38 @@ enum class TaskKind : std::uint8_t { kWalk = 0, kJump = 1, kLight = 2 };
 std::string_view task_name(TaskKind kind);
 std::optional<TaskKind> parse_task(std::string_view name);
 
+// Readings of the vision neurons (docs/model.md, "Vision"); the first
+// value of each is the default.
+enum class DistanceReading : std::uint8_t {
+  kLog = 0,      // svd from d_n = min(1, log(d + 1) / log(r)): grows with distance
+  kInverse = 1,  // svd from 1 - d_n: grows as the light gets nearer
+};
+enum class AlphaRange : std::uint8_t {
+  kHalf = 0,  // alpha = (1 - dot) / 2, in [0, 1]
+  kFull = 1,  // alpha = 1 - dot, in [0, 2]
+};
+
+// "log", "inverse" / "half", "full".
+std::string_view distance_reading_name(DistanceReading reading);
+std::optional<DistanceReading> parse_distance_reading(std::string_view name);
+std::string_view alpha_range_name(AlphaRange range);
+std::optional<AlphaRange> parse_alpha_range(std::string_view name);
+
+inline constexpr int kMaxLightTrials = 64;
+
 struct LightSpec {
   double start_distance_m = 10.0;  // D0: distance from the settled root at measurement start
   double height_m = 0.0;           // light height above the ground plane
   double sensing_radius_m = 20.0;  // r in d_n = min(1, log(d + 1) / log(r)); > 1
   bool angles_beyond_radius = true;  // whether sva/svd report direction beyond r
   double relocation_period_s = 0.0;  // > 0: move the light to a new bearing every period (off: 0)
+  // Trials per evaluation, 1..kMaxLightTrials: the light is placed at K
+  // evenly spaced bearings (offset + 2 pi k / K, the offset drawn from the
+  // environment seed) and the fitness is the mean of the K trial scores.
+  int trials = 1;
+  DistanceReading distance = DistanceReading::kLog;
+  AlphaRange alpha_range = AlphaRange::kHalf;
+  bool beta_signed = true;  // svaz = s_beta * beta; false: svaz = beta
 };
 
 struct SettleSpec {

@@ -14,13 +14,23 @@
 namespace mg::replay {
 namespace {
 
-// Records the measurement's poses; reads the world only.
+// Records the measurement's poses of one trial (out.trial); reads the world only.
 class TrajectoryRecorder final : public worker::EvalObserver {
  public:
   TrajectoryRecorder(Trajectory& out, std::int64_t stride, double physics_dt, double control_dt)
       : out_(out), stride_(stride), physics_dt_(physics_dt), control_dt_(control_dt) {}
 
+  void on_trial_start(int trial, int /*trials*/) override { recording_ = trial == out_.trial; }
+
+  void on_trial_end(int /*trial*/, const proto::EvalResult& result) override {
+    if (!recording_) return;
+    flush();
+    if (result.valid) out_.trial_fitness = result.fitness;
+    recording_ = false;
+  }
+
   void on_world_created(const worker::Phenotype& phenotype, const worker::World& /*world*/) override {
+    if (!recording_) return;
     for (const worker::PartModel& part : phenotype.parts) {
       const Eigen::Vector3d size = 2.0 * part.half_extents;
       out_.bodies.push_back(TrajectoryBody{{size.x(), size.y(), size.z()}, part.parent});
@@ -28,6 +38,7 @@ class TrajectoryRecorder final : public worker::EvalObserver {
   }
 
   void on_measurement_start(const worker::MeasurementStart& start, const worker::World& world) override {
+    if (!recording_) return;
     measuring_ = true;
     if (start.has_light) {
       const Eigen::Vector3d& l = start.light_position;
@@ -37,14 +48,14 @@ class TrajectoryRecorder final : public worker::EvalObserver {
   }
 
   void on_control_step(const worker::ControlStepView& view, const worker::World& /*world*/) override {
-    if (!view.light_relocated) return;
+    if (!recording_ || !view.light_relocated) return;
     const Eigen::Vector3d& l = view.light_position;
     out_.light_moves.push_back(
         LightMove{static_cast<double>(view.index - 1) * control_dt_, {l.x(), l.y(), l.z()}});
   }
 
   void after_physics_step(worker::EvalPhase phase, const worker::World& world) override {
-    if (phase != worker::EvalPhase::kMeasure || !measuring_) return;
+    if (!recording_ || phase != worker::EvalPhase::kMeasure || !measuring_) return;
     ++steps_;
     if (steps_ % stride_ == 0) {
       out_.frames.push_back(capture(world));
@@ -54,14 +65,17 @@ class TrajectoryRecorder final : public worker::EvalObserver {
     }
   }
 
+  // An evaluation that ends before any trial ran (bad settings or genome).
+  void on_finish(const proto::EvalResult& /*result*/, const worker::World* /*world*/) override { flush(); }
+
+ private:
   // The last good state (the final one of a valid creature) is always a
   // frame; the state after a failed step is never recorded.
-  void on_finish(const proto::EvalResult& /*result*/, const worker::World* /*world*/) override {
+  void flush() {
     if (pending_) out_.frames.push_back(std::move(*pending_));
     pending_.reset();
   }
 
- private:
   void record(const worker::World& world) { out_.frames.push_back(capture(world)); }
 
   TrajectoryFrame capture(const worker::World& world) const {
@@ -81,6 +95,7 @@ class TrajectoryRecorder final : public worker::EvalObserver {
   std::int64_t stride_;
   double physics_dt_;
   double control_dt_;
+  bool recording_ = false;
   bool measuring_ = false;
   std::int64_t steps_ = 0;
   std::optional<TrajectoryFrame> pending_;
@@ -133,6 +148,13 @@ Result<Trajectory> replay_individual(const coordinator::Store& store, std::int64
   t.light_off = !options.light && task.kind == proto::TaskKind::kLight;
   if (t.light_off) task.kind = proto::TaskKind::kWalk;
   t.fitness_task = std::string(proto::task_name(task.kind));
+  t.trials = task.kind == proto::TaskKind::kLight ? task.light.trials : 1;
+  if (!(options.trial >= 0 && options.trial < t.trials)) {
+    return Status::invalid_argument("trial: must lie in [0, " + std::to_string(t.trials - 1) + "], got " +
+                                    std::to_string(options.trial) + " (the evaluation has " +
+                                    std::to_string(t.trials) + (t.trials == 1 ? " trial)" : " trials)"));
+  }
+  t.trial = options.trial;
   if (!t.light_off) {
     if (auto e = evaluation_with_seed(ind, t.seed)) t.stored_fitness = e->fitness;
   }
@@ -174,6 +196,9 @@ std::string trajectory_json(const Trajectory& t) {
   j["failure"] = t.failure;
   j["detail"] = t.detail;
   j["stored_fitness"] = t.stored_fitness ? nlohmann::json(*t.stored_fitness) : nlohmann::json(nullptr);
+  j["trial"] = t.trial;
+  j["trials"] = t.trials;
+  j["trial_fitness"] = t.trial_fitness ? nlohmann::json(*t.trial_fitness) : nlohmann::json(nullptr);
   j["physics_dt"] = t.physics_dt;
   j["dt"] = t.dt;
   nlohmann::json bodies = nlohmann::json::array();

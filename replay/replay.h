@@ -18,6 +18,13 @@
 // (vision inputs read 0) and the fitness is the walked distance [m]
 // (`fitness_task` "walk"). On another task it changes nothing.
 //
+// Light trials (a light ground with trials = K > 1): the whole evaluation
+// is run, so `fitness` is the evaluation's (the mean over the K trials,
+// equal to the stored one), and the frames, light and relocations recorded
+// are those of trial options.trial (default 0), whose own score is
+// `trial_fitness`. A trial outside [0, K) is kInvalidArgument; a task
+// without a light (or light off) has one trial, 0.
+//
 // Frames: the measurement only (settling is not recorded). Frame 0 is
 // the settled pose at t = 0; then one frame every `stride` physics steps,
 // stride = max(1, round(frame_interval_s / physics dt)), so dt = stride *
@@ -47,6 +54,7 @@ struct ReplayOptions {
   bool light = true;                    // false: no light source (light task only)
   std::optional<std::uint64_t> seed;    // environment seed; default above
   double frame_interval_s = 1.0 / 30.0; // in (0, 10]; rounded to whole physics steps
+  int trial = 0;                        // the light trial recorded, in [0, trials)
 };
 
 struct TrajectoryBody {
@@ -88,6 +96,9 @@ struct Trajectory {
   std::string failure;           // failure_name
   std::string detail;
   std::optional<double> stored_fitness;  // the stored evaluation with this seed, if any
+  int trial = 0;                 // the light trial recorded
+  int trials = 1;                // light trials of the evaluation (1 for other tasks)
+  std::optional<double> trial_fitness;  // that trial's own score; none when it did not run or failed
   double physics_dt = 0.0;       // [s]
   double dt = 0.0;               // [s] between frames
   std::vector<TrajectoryBody> bodies;

@@ -86,14 +86,39 @@ Status read_operators(const TableReader& t, int tier, OperatorSettings& op) {
   return t.read_int("max_attempts", 1, 1000, op.max_attempts);
 }
 
+// A string key whose value must be one of two names; `parse` maps a name
+// to its value. Absent: `out` unchanged (the default).
+template <typename T, typename Parse>
+Status read_choice(const TableReader& t, std::string_view key, const char* first, const char* second, Parse parse,
+                   T& out) {
+  if (t.find(key) == nullptr) return Status::ok();
+  std::string name;
+  MG_RETURN_IF_ERROR(t.read_string(key, name));
+  const std::optional<T> v = parse(name);
+  if (!v) {
+    return t.error(key, std::string("must be \"") + first + "\" or \"" + second + "\", got \"" + name + "\"");
+  }
+  out = *v;
+  return Status::ok();
+}
+
+// The vision readings of the light (docs/model.md, "Vision").
+Status read_light_readings(const TableReader& t, proto::LightSpec& light) {
+  MG_RETURN_IF_ERROR(read_choice(t, "distance", "log", "inverse", proto::parse_distance_reading, light.distance));
+  MG_RETURN_IF_ERROR(read_choice(t, "alpha_range", "half", "full", proto::parse_alpha_range, light.alpha_range));
+  return t.read_bool("beta_signed", light.beta_signed);
+}
+
 Status read_light(const TableReader& t, proto::LightSpec& light) {
   MG_RETURN_IF_ERROR(t.only_keys({"start_distance", "height", "sensing_radius", "angles_beyond_radius",
-                                  "relocation_period"}));
+                                  "relocation_period", "trials", "distance", "alpha_range", "beta_signed"}));
   MG_RETURN_IF_ERROR(t.read_double("start_distance", 0.0, 1e4, light.start_distance_m, true));
   MG_RETURN_IF_ERROR(t.read_double("height", 0.0, 1e3, light.height_m));
   MG_RETURN_IF_ERROR(t.read_double("sensing_radius", 1.0, 1e5, light.sensing_radius_m, true));
   MG_RETURN_IF_ERROR(t.read_bool("angles_beyond_radius", light.angles_beyond_radius));
-  return t.read_double("relocation_period", 0.0, 3600.0, light.relocation_period_s);
+  MG_RETURN_IF_ERROR(t.read_double("relocation_period", 0.0, 3600.0, light.relocation_period_s));
+  MG_RETURN_IF_ERROR(t.read_int("trials", 1, proto::kMaxLightTrials, light.trials));
+  return read_light_readings(t, light);
 }
 
 Status read_settle(const TableReader& t, proto::SettleSpec& s) {

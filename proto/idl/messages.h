@@ -25,8 +25,9 @@ namespace mg::proto {
 
 // Bumped whenever a message changes meaning; a coordinator gives no work to
 // a worker of another protocol, and a worker answers a batch of another
-// protocol with an error result.
-inline constexpr std::uint32_t kRuntimeProtocol = 1;
+// protocol with an error result. 2: the light options of Batch
+// (trials and the vision readings).
+inline constexpr std::uint32_t kRuntimeProtocol = 2;
 
 inline constexpr std::uint32_t kMaxBatchCreatures = 4096;
 inline constexpr std::size_t kMaxWireGenomeBytes = 256 * 1024;

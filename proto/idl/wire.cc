@@ -13,7 +13,7 @@ namespace {
 // to one of them must be added to batch.idl and to the conversions below;
 // these checks make the build say so.
 static_assert(sizeof(SettleSpec) == 5 * sizeof(double), "SettleSpec changed: update batch.idl and wire.cc");
-static_assert(sizeof(LightSpec) == 5 * sizeof(double), "LightSpec changed: update batch.idl and wire.cc");
+static_assert(sizeof(LightSpec) == 6 * sizeof(double), "LightSpec changed: update batch.idl and wire.cc");
 static_assert(sizeof(TaskSpec) == 2 * sizeof(double) + sizeof(SettleSpec) + sizeof(LightSpec),
               "TaskSpec changed: update batch.idl and wire.cc");
 static_assert(sizeof(PhysicsSettings) == 120, "PhysicsSettings changed: update batch.idl and wire.cc");
@@ -40,6 +40,34 @@ mg_idl_TaskSpec task_to_wire(const TaskSpec& t) {
   w.light = {t.light.start_distance_m, t.light.height_m, t.light.sensing_radius_m,
              t.light.angles_beyond_radius, t.light.relocation_period_s};
   return w;
+}
+
+// The LightSpec fields past the @final LightSpec of batch.idl.
+mg_idl_LightOptions light_options_to_wire(const LightSpec& l) {
+  mg_idl_LightOptions w{};
+  w.trials = l.trials;
+  w.distance = static_cast<std::uint8_t>(l.distance);
+  w.alpha_range = static_cast<std::uint8_t>(l.alpha_range);
+  w.beta_signed = l.beta_signed;
+  return w;
+}
+
+Status light_options_from_wire(const mg_idl_LightOptions& w, LightSpec& l) {
+  if (w.trials < 1 || w.trials > kMaxLightTrials) {
+    return Status::invalid_argument("task.light.trials: must lie in [1, " + std::to_string(kMaxLightTrials) +
+                                    "], got " + std::to_string(w.trials));
+  }
+  if (w.distance > static_cast<std::uint8_t>(DistanceReading::kInverse)) {
+    return corrupt("task.light.distance", "unknown distance reading " + std::to_string(w.distance));
+  }
+  if (w.alpha_range > static_cast<std::uint8_t>(AlphaRange::kFull)) {
+    return corrupt("task.light.alpha_range", "unknown alpha range " + std::to_string(w.alpha_range));
+  }
+  l.trials = w.trials;
+  l.distance = static_cast<DistanceReading>(w.distance);
+  l.alpha_range = static_cast<AlphaRange>(w.alpha_range);
+  l.beta_signed = w.beta_signed;
+  return Status::ok();
 }
 
 mg_idl_PhysicsSettings physics_to_wire(const PhysicsSettings& p) {
@@ -69,7 +97,7 @@ mg_idl_GenomeBudget budget_to_wire(const GenomeBudget& b) {
           b.max_links_per_subnetwork, b.max_total_neurons};
 }
 
-Result<TaskSpec> task_from_wire(const mg_idl_TaskSpec& w) {
+Result<TaskSpec> task_from_wire(const mg_idl_TaskSpec& w, const mg_idl_LightOptions& options) {
   if (w.kind > static_cast<std::uint8_t>(TaskKind::kLight)) {
     return corrupt("task.kind", "unknown task " + std::to_string(w.kind));
   }
@@ -78,8 +106,12 @@ Result<TaskSpec> task_from_wire(const mg_idl_TaskSpec& w) {
   t.eval_seconds = w.eval_seconds;
   t.settle = {w.settle.min_s, w.settle.max_s, w.settle.rest_speed, w.settle.rest_angular_speed,
               w.settle.rest_time_s};
-  t.light = {w.light.start_distance_m, w.light.height_m, w.light.sensing_radius_m,
-             w.light.angles_beyond_radius, w.light.relocation_period_s};
+  t.light.start_distance_m = w.light.start_distance_m;
+  t.light.height_m = w.light.height_m;
+  t.light.sensing_radius_m = w.light.sensing_radius_m;
+  t.light.angles_beyond_radius = w.light.angles_beyond_radius;
+  t.light.relocation_period_s = w.light.relocation_period_s;
+  MG_RETURN_IF_ERROR(light_options_from_wire(options, t.light));
   return t;
 }
 
@@ -161,6 +193,7 @@ BatchView::BatchView(const BatchAssignment& b) {
   sample_.census = b.census;
   sample_.stand_in = b.stand_in;
   sample_.task = task_to_wire(b.settings.task);
+  sample_.light_options = light_options_to_wire(b.settings.task.light);
   sample_.physics = physics_to_wire(b.settings.physics);
   sample_.budget = budget_to_wire(b.settings.budget);
   creatures_.reserve(creature_count(b));
@@ -300,7 +333,7 @@ BatchAssignment batch_header(const mg_idl_Batch& w) {
 Result<BatchAssignment> from_wire(const mg_idl_Batch& w) {
   BatchAssignment b = batch_header(w);
   MG_RETURN_IF_ERROR(check_protocol(w.protocol));
-  auto task = task_from_wire(w.task);
+  auto task = task_from_wire(w.task, w.light_options);
   if (!task.ok()) return task.status();
   auto physics = physics_from_wire(w.physics);
   if (!physics.ok()) return physics.status();

@@ -49,12 +49,13 @@ EvalResult failed_before_simulation(Failure failure, std::string detail) {
 class Evaluation {
  public:
   Evaluation(const Phenotype& phenotype, World& world, const proto::TaskSpec& task,
-             const proto::PhysicsSettings& physics, std::uint64_t env_seed, EvalObserver& observer)
+             const proto::PhysicsSettings& physics, std::uint64_t env_seed, int trial, EvalObserver& observer)
       : ph_(phenotype),
         world_(world),
         task_(task),
         physics_(physics),
         env_seed_(env_seed),
+        trial_(trial),
         observer_(observer),
         brain_(phenotype.brain),
         sensors_(phenotype.parts.size(), 0.0),
@@ -129,7 +130,7 @@ class Evaluation {
     const double control_dt = physics_.dt_s * period;
     const auto control_steps = static_cast<std::int64_t>(std::llround(task_.eval_seconds / control_dt));
     const Eigen::Vector3d settled = world_.position(0);
-    TaskFitness task_fitness(task_, control_dt, env_seed_, settled);
+    TaskFitness task_fitness(task_, control_dt, env_seed_, settled, trial_);
     brain_.reset();
     {
       MeasurementStart start;
@@ -185,6 +186,7 @@ class Evaluation {
   const proto::TaskSpec& task_;
   const proto::PhysicsSettings& physics_;
   std::uint64_t env_seed_;
+  int trial_;
   EvalObserver& observer_;
   Brain brain_;
   std::vector<double> sensors_;    // per part; the root's stays 0
@@ -196,31 +198,132 @@ class Evaluation {
 
 class NullObserver final : public EvalObserver {};
 
+int trial_count(const proto::TaskSpec& task) {
+  return task.kind == proto::TaskKind::kLight ? task.light.trials : 1;
+}
+
+// The checks and the phenotype, shared by every trial; a failure here is
+// the evaluation's result (nothing is simulated).
+Result<Phenotype> prepare(const proto::Genome& genome, const proto::TaskSpec& task,
+                          const proto::PhysicsSettings& physics, const proto::GenomeBudget& budget,
+                          EvalResult& failed) {
+  if (Status st = proto::validate_physics_settings(physics); !st.is_ok()) {
+    failed = failed_before_simulation(Failure::kInvalidSettings, st.message());
+    return st;
+  }
+  if (Status ts = validate_task(task); !ts.is_ok()) {
+    failed = failed_before_simulation(Failure::kInvalidSettings, ts.message());
+    return ts;
+  }
+  Result<Phenotype> ph = build_phenotype(genome, physics, budget);
+  if (!ph.ok()) failed = failed_before_simulation(Failure::kInvalidGenome, ph.status().message());
+  return ph;
+}
+
+// One trial from scratch: its own world, dropped and settled as every
+// other trial, then measured with the light of `trial`. `world` keeps the
+// trial's world for on_finish (empty when none was built).
+EvalResult run_trial(const Phenotype& ph, const proto::TaskSpec& task, const proto::PhysicsSettings& physics,
+                     std::uint64_t env_seed, int trial, EvalObserver& observer, std::optional<World>& world) {
+  world.reset();
+  Result<World> created = World::create(ph, physics);
+  if (!created.ok()) {
+    // kInternal is ODE refusing the body; anything else is a grown body the
+    // physics cannot take, charged to the genome.
+    const bool ode = created.status().code() == Status::Code::kInternal;
+    return failed_before_simulation(ode ? Failure::kOdeError : Failure::kInvalidGenome,
+                                    created.status().message());
+  }
+  world.emplace(std::move(*created));
+  Evaluation evaluation(ph, *world, task, physics, env_seed, trial, observer);
+  return evaluation.run();
+}
+
+// Trials 0 .. K-1 and their mean (evaluate.h). K = 1 returns the single
+// trial's result untouched.
+EvalResult run_trials(const Phenotype& ph, const proto::TaskSpec& task, const proto::PhysicsSettings& physics,
+                      std::uint64_t env_seed, EvalObserver& observer, std::optional<World>& world) {
+  const int trials = trial_count(task);
+  if (trials == 1) {
+    observer.on_trial_start(0, 1);
+    EvalResult r = run_trial(ph, task, physics, env_seed, 0, observer, world);
+    observer.on_trial_end(0, r);
+    return r;
+  }
+  EvalResult total;
+  Digest digest;
+  digest.str("light_trials").i64(trials);
+  double sum = 0.0;
+  for (int k = 0; k < trials; ++k) {
+    observer.on_trial_start(k, trials);
+    EvalResult r = run_trial(ph, task, physics, env_seed, k, observer, world);
+    observer.on_trial_end(k, r);
+    total.steps += r.steps;
+    total.settle_steps += r.settle_steps;
+    total.bodies = r.bodies;
+    digest.u64(r.state_digest.high).u64(r.state_digest.low);
+    if (!r.valid) {
+      total.valid = false;
+      total.fitness = 0.0;
+      total.failure = r.failure;
+      // A body the world refused fails every trial alike: no trial to name.
+      total.detail = world ? "light trial " + std::to_string(k) + " of " + std::to_string(trials) + ": " + r.detail
+                           : r.detail;
+      total.state_digest = digest.finish();
+      return total;
+    }
+    sum += r.fitness;
+  }
+  total.valid = true;
+  total.fitness = sum / static_cast<double>(trials);
+  if (!std::isfinite(total.fitness)) {
+    total.valid = false;
+    total.fitness = 0.0;
+    total.failure = Failure::kNonFinite;
+    total.detail = "mean fitness over the light trials is not finite";
+  }
+  total.state_digest = digest.finish();
+  return total;
+}
+
 }  // namespace
 
 EvalResult evaluate_observed(const proto::Genome& genome, const proto::TaskSpec& task,
                              const proto::PhysicsSettings& physics, std::uint64_t env_seed,
                              const proto::GenomeBudget& budget, EvalObserver& observer) {
   EvalResult result;
-  if (Status st = proto::validate_physics_settings(physics); !st.is_ok()) {
-    result = failed_before_simulation(Failure::kInvalidSettings, st.message());
-  } else if (Status ts = validate_task(task); !ts.is_ok()) {
-    result = failed_before_simulation(Failure::kInvalidSettings, ts.message());
-  } else if (Result<Phenotype> ph = build_phenotype(genome, physics, budget); !ph.ok()) {
-    result = failed_before_simulation(Failure::kInvalidGenome, ph.status().message());
-  } else if (Result<World> world = World::create(*ph, physics); !world.ok()) {
-    // kInternal is ODE refusing the body; anything else is a grown body the
-    // physics cannot take, charged to the genome.
-    const bool ode = world.status().code() == Status::Code::kInternal;
-    result = failed_before_simulation(ode ? Failure::kOdeError : Failure::kInvalidGenome,
-                                      world.status().message());
-  } else {
-    Evaluation evaluation(*ph, *world, task, physics, env_seed, observer);
-    result = evaluation.run();
-    observer.on_finish(result, &*world);
+  Result<Phenotype> ph = prepare(genome, task, physics, budget, result);
+  if (!ph.ok()) {
+    observer.on_finish(result, nullptr);
     return result;
   }
-  observer.on_finish(result, nullptr);
+  std::optional<World> world;
+  result = run_trials(*ph, task, physics, env_seed, observer, world);
+  observer.on_finish(result, world ? &*world : nullptr);
+  return result;
+}
+
+EvalResult evaluate_light_trial_observed(const proto::Genome& genome, const proto::TaskSpec& task,
+                                         const proto::PhysicsSettings& physics, std::uint64_t env_seed, int trial,
+                                         const proto::GenomeBudget& budget, EvalObserver& observer) {
+  EvalResult result;
+  Result<Phenotype> ph = prepare(genome, task, physics, budget, result);
+  if (!ph.ok()) {
+    observer.on_finish(result, nullptr);
+    return result;
+  }
+  if (!(trial >= 0 && trial < trial_count(task))) {
+    result = failed_before_simulation(Failure::kInvalidSettings,
+                                      "trial: must lie in [0, " + std::to_string(trial_count(task) - 1) +
+                                          "], got " + std::to_string(trial));
+    observer.on_finish(result, nullptr);
+    return result;
+  }
+  std::optional<World> world;
+  observer.on_trial_start(trial, trial_count(task));
+  result = run_trial(*ph, task, physics, env_seed, trial, observer, world);
+  observer.on_trial_end(trial, result);
+  observer.on_finish(result, world ? &*world : nullptr);
   return result;
 }
 
@@ -229,6 +332,13 @@ EvalResult evaluate(const proto::Genome& genome, const proto::TaskSpec& task,
                     const proto::GenomeBudget& budget) {
   NullObserver none;
   return evaluate_observed(genome, task, physics, env_seed, budget, none);
+}
+
+EvalResult evaluate_light_trial(const proto::Genome& genome, const proto::TaskSpec& task,
+                                const proto::PhysicsSettings& physics, std::uint64_t env_seed, int trial,
+                                const proto::GenomeBudget& budget) {
+  NullObserver none;
+  return evaluate_light_trial_observed(genome, task, physics, env_seed, trial, budget, none);
 }
 
 EvalResult evaluate_encoded(std::span<const std::uint8_t> genome_bytes, const proto::TaskSpec& task,

@@ -20,6 +20,17 @@
 // guards) while the task's fitness is accumulated. evaluate_observed()
 // (observer.h) runs the same evaluation with per-step callbacks.
 //
+// Light trials (task.light.trials = K > 1, docs/model.md, "Tasks and
+// fitness"): the sequence from "create its own ODE world" on runs K times,
+// each trial from scratch (a new world, the same drop and settling, so every
+// trial starts from the same settled pose bit for bit), trial k with the
+// light at bearing offset + 2 pi k / K. The result: fitness the mean of the
+// K trial scores (summed in trial order, then divided by K); steps and
+// settle_steps summed over the trials (every simulated step counts);
+// state_digest a digest of the K trials' digests. The first trial that
+// fails ends the evaluation with its failure, its detail prefixed
+// "light trial k of K: ". K = 1 is the single evaluation, bit for bit.
+//
 // Thread rules: with a QuickStep world ODE's process-global random seed is
 // reset before each evaluation, so evaluate one creature at a time per
 // process (parallelism comes from processes, docs/architecture.md,
@@ -39,6 +50,15 @@ namespace mg::worker {
 proto::EvalResult evaluate(const proto::Genome& genome, const proto::TaskSpec& task,
                            const proto::PhysicsSettings& physics, std::uint64_t env_seed,
                            const proto::GenomeBudget& budget = {});
+
+// Only trial `trial` (0-based, < task.light.trials) of a light task: its
+// own score as the fitness, its own steps and state digest. A trial's result
+// is exactly the one evaluate() averages; with trials = 1, trial 0 is
+// evaluate(). REQUIRES: task.kind is kLight (another task has one trial, 0).
+// A trial out of range gives an invalid result (kInvalidSettings).
+proto::EvalResult evaluate_light_trial(const proto::Genome& genome, const proto::TaskSpec& task,
+                                       const proto::PhysicsSettings& physics, std::uint64_t env_seed, int trial,
+                                       const proto::GenomeBudget& budget = {});
 
 // Decodes the binary genome first; a genome that does not decode or validate
 // gives an invalid result with Failure::kInvalidGenome and the decoder's

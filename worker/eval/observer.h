@@ -5,15 +5,24 @@
 // evaluate_observed() runs exactly the evaluation of evaluate() (same
 // result, bit for bit, for an observer that does not touch the world) and
 // calls the observer at these points, in this order:
-//   on_world_created       once, before the first physics step
+//   on_trial_start         before each light trial (trial 0 .. K-1; once,
+//                          trial 0 of 1, for every other task); each trial
+//                          builds its own world, so the calls below up to
+//                          on_trial_end repeat per trial
+//   on_world_created       once per trial, before its first physics step
 //   before_physics_step    before every physics step (settling and measurement)
 //   after_physics_step     after every physics step that succeeded and passed
 //                          the guards
 //   on_measurement_start   once, when settling has ended (not when it failed)
 //   on_control_step        after each control step's brain update, before its
 //                          physics steps
-//   on_finish              once, with the result (also for a failed creature;
-//                          `world` is null when no world was built)
+//   on_trial_end           after each trial that was simulated, with that
+//                          trial's own result (fitness: the trial's score)
+//   on_finish              once, with the evaluation's result (the mean over
+//                          the trials; also for a failed creature; `world`
+//                          is the last trial's, null when no world was built)
+//
+// A trial that fails ends the evaluation: later trials are not run.
 //
 // before_physics_step receives the world mutably: a test may overwrite
 // body velocities or provoke an ODE error there. An observer that does so
@@ -61,11 +70,13 @@ struct ControlStepView {
 class EvalObserver {
  public:
   virtual ~EvalObserver() = default;
+  virtual void on_trial_start(int /*trial*/, int /*trials*/) {}
   virtual void on_world_created(const Phenotype& /*phenotype*/, const World& /*world*/) {}
   virtual void before_physics_step(EvalPhase /*phase*/, World& /*world*/) {}
   virtual void after_physics_step(EvalPhase /*phase*/, const World& /*world*/) {}
   virtual void on_measurement_start(const MeasurementStart& /*start*/, const World& /*world*/) {}
   virtual void on_control_step(const ControlStepView& /*view*/, const World& /*world*/) {}
+  virtual void on_trial_end(int /*trial*/, const proto::EvalResult& /*trial_result*/) {}
   virtual void on_finish(const proto::EvalResult& /*result*/, const World* /*world*/) {}
 };
 
@@ -73,5 +84,12 @@ class EvalObserver {
 proto::EvalResult evaluate_observed(const proto::Genome& genome, const proto::TaskSpec& task,
                                     const proto::PhysicsSettings& physics, std::uint64_t env_seed,
                                     const proto::GenomeBudget& budget, EvalObserver& observer);
+
+// Only trial `trial` of a light task's task.light.trials (evaluate.h,
+// evaluate_light_trial), observed.
+proto::EvalResult evaluate_light_trial_observed(const proto::Genome& genome, const proto::TaskSpec& task,
+                                                const proto::PhysicsSettings& physics, std::uint64_t env_seed,
+                                                int trial, const proto::GenomeBudget& budget,
+                                                EvalObserver& observer);
 
 }  // namespace mg::worker

@@ -51,13 +51,18 @@ Status validate_task(const proto::TaskSpec& t) {
                  "must be finite and > 1", l.sensing_radius_m);
   MG_CHECK_FIELD(in(l.relocation_period_s, 0.0, HUGE_VAL), "light.relocation_period_s", "must be finite and >= 0",
                  l.relocation_period_s);
+  MG_CHECK_FIELD(l.trials >= 1 && l.trials <= proto::kMaxLightTrials, "light.trials", "must lie in [1, 64]", l.trials);
+  MG_CHECK_FIELD(static_cast<int>(l.distance) <= static_cast<int>(proto::DistanceReading::kInverse), "light.distance",
+                 "must be log or inverse", static_cast<int>(l.distance));
+  MG_CHECK_FIELD(static_cast<int>(l.alpha_range) <= static_cast<int>(proto::AlphaRange::kFull), "light.alpha_range",
+                 "must be half or full", static_cast<int>(l.alpha_range));
   return Status::ok();
 }
 
 #undef MG_CHECK_FIELD
 
 TaskFitness::TaskFitness(const proto::TaskSpec& task, double control_dt, std::uint64_t env_seed,
-                         const Eigen::Vector3d& settled_root)
+                         const Eigen::Vector3d& settled_root, int trial)
     : kind_(task.kind),
       light_spec_(task.light),
       control_dt_(control_dt),
@@ -65,6 +70,9 @@ TaskFitness::TaskFitness(const proto::TaskSpec& task, double control_dt, std::ui
       bearings_(Rng::derive(env_seed, "light_bearing")) {
   MG_ASSERT(control_dt > 0.0, "control_dt must be positive");
   if (kind_ != proto::TaskKind::kLight) return;
+  MG_ASSERT(trial >= 0 && trial < light_spec_.trials, "light trial out of range");
+  // Trial 0 adds exactly 0, so a one-trial evaluation keeps its bearings bit for bit.
+  trial_rotation_ = kTwoPi * static_cast<double>(trial) / static_cast<double>(light_spec_.trials);
   has_light_ = true;
   if (light_spec_.relocation_period_s > 0.0) {
     relocation_period_steps_ = std::max<std::int64_t>(1, std::llround(light_spec_.relocation_period_s / control_dt_));
@@ -74,7 +82,7 @@ TaskFitness::TaskFitness(const proto::TaskSpec& task, double control_dt, std::ui
 }
 
 void TaskFitness::place_light(const Eigen::Vector3d& root) {
-  const double bearing = bearings_.uniform(0.0, kTwoPi);
+  const double bearing = bearings_.uniform(0.0, kTwoPi) + trial_rotation_;
   const double d = light_spec_.start_distance_m;
   light_ = Eigen::Vector3d(root.x() + d * std::cos(bearing), root.y() + d * std::sin(bearing), light_spec_.height_m);
 }

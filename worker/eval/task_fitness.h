@@ -20,6 +20,11 @@
 // it moves every period (at control steps 1 + k * period_steps, k >= 1,
 // period_steps = max(1, round(period / control_dt))) to the next bearing of
 // that stream, at the same distance from the root's position then.
+//
+// Trials (light.trials = K > 1): trial k in [0, K) adds 2 pi k / K to every
+// bearing it draws, so the K trials place the first light at evenly spaced
+// bearings offset + 2 pi k / K (offset the stream's first draw, today's
+// single bearing) and rotate any relocation bearings the same way.
 #pragma once
 
 #include <cstdint>
@@ -38,8 +43,9 @@ Status validate_task(const proto::TaskSpec& task);
 class TaskFitness {
  public:
   // At measurement start. REQUIRES: validate_task(task) is ok, control_dt > 0.
+  // `trial` in [0, task.light.trials) for the light task (ignored otherwise).
   TaskFitness(const proto::TaskSpec& task, double control_dt, std::uint64_t env_seed,
-              const Eigen::Vector3d& settled_root);
+              const Eigen::Vector3d& settled_root, int trial = 0);
 
   bool has_light() const { return has_light_; }
   // REQUIRES: has_light().
@@ -65,6 +71,7 @@ class TaskFitness {
   double control_dt_;
   Eigen::Vector3d settled_;
   Rng bearings_;
+  double trial_rotation_ = 0.0;  // [rad] added to every bearing of this trial
   bool has_light_ = false;
   Eigen::Vector3d light_ = Eigen::Vector3d::Zero();
   std::int64_t relocation_period_steps_ = 0;  // 0: never

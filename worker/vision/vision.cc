@@ -40,10 +40,13 @@ VisionReading sense_light(const Eigen::Vector3d& sensor_position,
   const double x_p_norm = x_p.norm();
   if (v_p_norm > kTiny && x_p_norm > kTiny) {
     const double c = std::clamp(v_p.dot(x_p) / (v_p_norm * x_p_norm), -1.0, 1.0);
-    r.alpha = (1.0 - c) / 2.0;
+    r.alpha = 1.0 - c;
   } else {
-    r.alpha = 0.5;
+    r.alpha = 1.0;  // no heading information: the middle of [0, 2]
   }
+  // Halved (the default) keeps alpha in [0, 1]; x / 2 is exact, so the
+  // default reading is bit for bit (1 - c) / 2.
+  if (spec.alpha_range == proto::AlphaRange::kHalf) r.alpha /= 2.0;
   r.s_alpha = sign_or_plus(v.cross(x).dot(n));
 
   const Eigen::Vector3d z_p = project(z);
@@ -56,10 +59,11 @@ VisionReading sense_light(const Eigen::Vector3d& sensor_position,
   }
   r.s_beta = sign_or_plus(z.dot(n));
 
+  r.distance_reading = spec.distance == proto::DistanceReading::kInverse ? 1.0 - r.d_n : r.d_n;
   const bool sees_direction = r.in_range || spec.angles_beyond_radius;
   r.sva = sees_direction ? r.alpha : 0.0;
-  r.svd = sees_direction ? r.s_alpha * r.d_n : r.d_n;
-  r.svaz = r.s_beta * r.beta;
+  r.svd = sees_direction ? r.s_alpha * r.distance_reading : r.distance_reading;
+  r.svaz = spec.beta_signed ? r.s_beta * r.beta : r.beta;
   return r;
 }
 

@@ -206,6 +206,65 @@ TEST(Topology, RejectsALightOutsideTheLightTask) {
   EXPECT_EQ(error_of(text), "t.toml:17:9: grounds[0].light: only a light task has a light (task is \"walk\")");
 }
 
+// The base example's light line (line 28) with `extra` keys appended.
+std::string with_light_keys(const std::string& extra) {
+  return replace_once(base(), "light = { start_distance = 5.0, sensing_radius = 10.0 }",
+                      "light = { start_distance = 5.0, sensing_radius = 10.0, " + extra + " }");
+}
+
+TEST(Topology, LightTrialsAndReadingsDefaultToTheSingleTrialReadings) {
+  auto t = parse_topology(base(), "t.toml");
+  ASSERT_TRUE(t.ok()) << t.status().message();
+  const proto::LightSpec& l = t->grounds[1].spec.task.light;
+  EXPECT_EQ(l.trials, 1);
+  EXPECT_EQ(l.distance, proto::DistanceReading::kLog);
+  EXPECT_EQ(l.alpha_range, proto::AlphaRange::kHalf);
+  EXPECT_TRUE(l.beta_signed);
+  EXPECT_TRUE(l.angles_beyond_radius);
+}
+
+TEST(Topology, LightTrialsAndReadingsAreRead) {
+  auto t = parse_topology(
+      with_light_keys("trials = 4, distance = \"inverse\", alpha_range = \"full\", beta_signed = false"), "t.toml");
+  ASSERT_TRUE(t.ok()) << t.status().message();
+  const proto::LightSpec& l = t->grounds[1].spec.task.light;
+  EXPECT_EQ(l.trials, 4);
+  EXPECT_EQ(l.distance, proto::DistanceReading::kInverse);
+  EXPECT_EQ(l.alpha_range, proto::AlphaRange::kFull);
+  EXPECT_FALSE(l.beta_signed);
+  // The first values, written out, are the defaults.
+  auto d = parse_topology(with_light_keys("trials = 1, distance = \"log\", alpha_range = \"half\", beta_signed = true"),
+                          "t.toml");
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  EXPECT_EQ(d->grounds[1].spec.task.light.trials, 1);
+  EXPECT_EQ(d->grounds[1].spec.task.light.distance, proto::DistanceReading::kLog);
+  EXPECT_EQ(d->grounds[1].spec.task.light.alpha_range, proto::AlphaRange::kHalf);
+  EXPECT_TRUE(d->grounds[1].spec.task.light.beta_signed);
+  auto most = parse_topology(with_light_keys("trials = 64"), "t.toml");
+  ASSERT_TRUE(most.ok()) << most.status().message();
+  EXPECT_EQ(most->grounds[1].spec.task.light.trials, 64);
+}
+
+TEST(Topology, BadLightTrialsAndReadingsAreNamedAtTheValue) {
+  // Columns: "light = { start_distance = 5.0, sensing_radius = 10.0, " is 56
+  // characters, so the appended key starts at column 57; its value follows
+  // "key = ".
+  EXPECT_EQ(error_of(with_light_keys("distance = \"near\"")),
+            "t.toml:28:67: grounds[1].light.distance: must be \"log\" or \"inverse\", got \"near\"");
+  EXPECT_EQ(error_of(with_light_keys("distance = 1")),
+            "t.toml:28:67: grounds[1].light.distance: must be a string, got an integer");
+  EXPECT_EQ(error_of(with_light_keys("alpha_range = \"all\"")),
+            "t.toml:28:71: grounds[1].light.alpha_range: must be \"half\" or \"full\", got \"all\"");
+  EXPECT_EQ(error_of(with_light_keys("beta_signed = \"yes\"")),
+            "t.toml:28:71: grounds[1].light.beta_signed: must be true or false, got a string");
+  EXPECT_EQ(error_of(with_light_keys("trials = 65")), "t.toml:28:66: grounds[1].light.trials: must be in [1, 64], got 65");
+  EXPECT_EQ(error_of(with_light_keys("trials = 0")), "t.toml:28:66: grounds[1].light.trials: must be in [1, 64], got 0");
+  EXPECT_EQ(error_of(with_light_keys("trials = 2.5")),
+            "t.toml:28:66: grounds[1].light.trials: must be an integer, got a float");
+  EXPECT_EQ(error_of(with_light_keys("trails = 2")).substr(0, 49),
+            "t.toml:28:57: grounds[1].light.trails: unknown key");
+}
+
 TEST(Topology, Tier2OperatorsAreWeightsOnly) {
   EXPECT_EQ(error_of(replace_once(base(), "vision = [\"svd\", \"sva\"]", "vision = [\"svd\"]\noperators = { crossover = 0.5 }")).substr(0, 45),
             "t.toml:25:15: grounds[1].operators.crossover:");

@@ -200,6 +200,114 @@ TEST(Vision, DegenerateGeometryIsDefined) {
   EXPECT_NEAR(r.beta, 0.0, kTol);
 }
 
+// The readings of LightSpec (distance, alpha_range, beta_signed); each test
+// takes a pose computed above and changes one reading.
+
+TEST(VisionReadings, InverseDistanceGrowsAsTheLightNears) {
+  // Light 10 m to the left, v = (0, 10, 0): d_n = ln 11 / ln 20 = 0.800437,
+  // s_alpha = -1 (LightToTheLeftGivesNegativeSign). Inverse reading:
+  // 1 - 0.800437 = 0.199563, svd = -0.199563.
+  proto::LightSpec spec = spec_r20();
+  spec.distance = proto::DistanceReading::kInverse;
+  const VisionReading far = sense_light(Vector3d::Zero(), Matrix3d::Identity(), Vector3d(0, 10, 0), spec);
+  EXPECT_NEAR(far.d_n, 0.800437, kTol);  // d_n itself is unchanged
+  EXPECT_NEAR(far.distance_reading, 0.199563, kTol);
+  EXPECT_NEAR(far.svd, -0.199563, kTol);
+  // 2 m to the left: d_n = ln 3 / ln 20 = 1.098612 / 2.995732 = 0.366726;
+  // 1 - 0.366726 = 0.633274: nearer reads larger (the log reading reads smaller).
+  const VisionReading near = sense_light(Vector3d::Zero(), Matrix3d::Identity(), Vector3d(0, 2, 0), spec);
+  EXPECT_NEAR(near.svd, -0.633274, kTol);
+  EXPECT_GT(std::abs(near.svd), std::abs(far.svd));
+  // Light at the sensor: d_n = 0, so the inverse reading is 1 (s_alpha +1).
+  const VisionReading at = sense_light(Vector3d(1, 2, 3), Matrix3d::Identity(), Vector3d(1, 2, 3), spec);
+  EXPECT_EQ(at.svd, 1.0);
+  // The other neurons do not depend on the distance reading.
+  EXPECT_NEAR(far.sva, 0.5, kTol);
+  EXPECT_NEAR(far.svaz, 1.0, kTol);
+}
+
+TEST(VisionReadings, InverseDistanceBeyondTheRadius) {
+  // v = (0, 30, 0) beyond r = 20: d_n = 1, so the inverse reading is 0;
+  // with angles: svd = s_alpha * 0 = -0 (compares equal to 0); without
+  // angles: svd = the reading unsigned, 0, and sva = 0.
+  proto::LightSpec spec = spec_r20();
+  spec.distance = proto::DistanceReading::kInverse;
+  VisionReading r = sense_light(Vector3d::Zero(), Matrix3d::Identity(), Vector3d(0, 30, 0), spec);
+  EXPECT_EQ(r.svd, 0.0);
+  EXPECT_NEAR(r.sva, 0.5, kTol);
+  spec.angles_beyond_radius = false;
+  r = sense_light(Vector3d::Zero(), Matrix3d::Identity(), Vector3d(0, 30, 0), spec);
+  EXPECT_EQ(r.svd, 0.0);
+  EXPECT_EQ(r.sva, 0.0);
+}
+
+TEST(VisionReadings, FullAlphaRangeIsTheUnhalvedHeadingError) {
+  proto::LightSpec spec = spec_r20();
+  spec.alpha_range = proto::AlphaRange::kFull;
+  // 45 deg to the left (LightFortyFiveDegreesLeftAndRaised): 1 - cos 45 =
+  // 1 - 0.707107 = 0.292893 (half: 0.146447).
+  VisionReading r = sense_light(Vector3d(3, 4, 0.5), Matrix3d::Identity(), Vector3d(13, 14, 0.5), spec);
+  EXPECT_NEAR(r.alpha, 0.292893, kTol);
+  EXPECT_NEAR(r.sva, 0.292893, kTol);
+  // Light behind: 1 - (-1) = 2; to the side: 1 - 0 = 1.
+  r = sense_light(Vector3d::Zero(), Matrix3d::Identity(), Vector3d(-10, 0, 0), spec);
+  EXPECT_NEAR(r.sva, 2.0, kTol);
+  r = sense_light(Vector3d::Zero(), Matrix3d::Identity(), Vector3d(0, -10, 0), spec);
+  EXPECT_NEAR(r.sva, 1.0, kTol);
+  // Degenerate (light straight above): the middle of [0, 2], 1.
+  r = sense_light(Vector3d::Zero(), Matrix3d::Identity(), Vector3d(0, 0, 5), spec);
+  EXPECT_EQ(r.alpha, 1.0);
+  // The signed distance does not depend on alpha's range: -d_n = -0.907118.
+  r = sense_light(Vector3d(3, 4, 0.5), Matrix3d::Identity(), Vector3d(13, 14, 0.5), spec);
+  EXPECT_NEAR(r.svd, -0.907118, kTol);
+}
+
+TEST(VisionReadings, UnsignedBetaDropsTheFlipSign) {
+  // Flipped body (FlippedBodyGivesNegativeBetaSign): beta = 1, s_beta = -1;
+  // signed svaz = -1, unsigned svaz = beta = 1.
+  proto::LightSpec spec = spec_r20();
+  spec.beta_signed = false;
+  VisionReading r = sense_light(Vector3d::Zero(), rot(std::numbers::pi, Vector3d::UnitX()), Vector3d(10, 0, 0), spec);
+  EXPECT_EQ(r.s_beta, -1.0);
+  EXPECT_NEAR(r.svaz, 1.0, kTol);
+  // Pitched 120 deg about y: z = (sin 120, 0, cos 120) = (0.866025, 0, -0.5):
+  // beta = 1 - 0.866025 = 0.133975, s_beta = -1. Signed: -0.133975; unsigned: 0.133975.
+  r = sense_light(Vector3d::Zero(), rot(2 * std::numbers::pi / 3, Vector3d::UnitY()), Vector3d(10, 0, 0), spec);
+  EXPECT_EQ(r.s_beta, -1.0);
+  EXPECT_NEAR(r.svaz, 0.133975, kTol);
+  spec.beta_signed = true;
+  r = sense_light(Vector3d::Zero(), rot(2 * std::numbers::pi / 3, Vector3d::UnitY()), Vector3d(10, 0, 0), spec);
+  EXPECT_NEAR(r.svaz, -0.133975, kTol);
+}
+
+TEST(VisionReadings, DefaultsAreTheFirstReadingBitForBit) {
+  // The defaults are log / half / signed; the explicit same values give the
+  // same bits as a default-constructed spec over random poses.
+  Rng rng(11);
+  proto::LightSpec defaults = spec_r20();
+  proto::LightSpec explicit_spec = spec_r20();
+  explicit_spec.distance = proto::DistanceReading::kLog;
+  explicit_spec.alpha_range = proto::AlphaRange::kHalf;
+  explicit_spec.beta_signed = true;
+  EXPECT_EQ(defaults.distance, proto::DistanceReading::kLog);
+  EXPECT_EQ(defaults.alpha_range, proto::AlphaRange::kHalf);
+  EXPECT_TRUE(defaults.beta_signed);
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Quaterniond q =
+        Eigen::Quaterniond(rng.normal(), rng.normal(), rng.normal(), rng.normal()).normalized();
+    const Vector3d light(rng.uniform(-30, 30), rng.uniform(-30, 30), rng.uniform(0, 3));
+    const VisionReading a = sense_light(Vector3d::Zero(), q.toRotationMatrix(), light, defaults);
+    const VisionReading b = sense_light(Vector3d::Zero(), q.toRotationMatrix(), light, explicit_spec);
+    ASSERT_EQ(a.sva, b.sva);
+    ASSERT_EQ(a.svd, b.svd);
+    ASSERT_EQ(a.svaz, b.svaz);
+    // The half range is the full one halved, bit for bit.
+    proto::LightSpec full = defaults;
+    full.alpha_range = proto::AlphaRange::kFull;
+    ASSERT_EQ(sense_light(Vector3d::Zero(), q.toRotationMatrix(), light, full).alpha / 2.0, a.alpha);
+  }
+}
+
 TEST(Vision, OutputsAlwaysInRange) {
   Rng rng(7);
   proto::LightSpec spec = spec_r20();
