@@ -246,23 +246,25 @@ TEST(Topology, LightTrialsAndReadingsAreRead) {
 }
 
 TEST(Topology, BadLightTrialsAndReadingsAreNamedAtTheValue) {
-  // Columns: "light = { start_distance = 5.0, sensing_radius = 10.0, " is 56
-  // characters, so the appended key starts at column 57; its value follows
-  // "key = ".
+  // Columns: "light = { start_distance = 5.0, sensing_radius = 10.0, " is 55
+  // characters, so the appended key starts at column 56 and its value after
+  // "key = ": column 56 + length(key) + 3 (distance 67, alpha_range and
+  // beta_signed 70, trials 65).
   EXPECT_EQ(error_of(with_light_keys("distance = \"near\"")),
             "t.toml:28:67: grounds[1].light.distance: must be \"log\" or \"inverse\", got \"near\"");
   EXPECT_EQ(error_of(with_light_keys("distance = 1")),
             "t.toml:28:67: grounds[1].light.distance: must be a string, got an integer");
   EXPECT_EQ(error_of(with_light_keys("alpha_range = \"all\"")),
-            "t.toml:28:71: grounds[1].light.alpha_range: must be \"half\" or \"full\", got \"all\"");
+            "t.toml:28:70: grounds[1].light.alpha_range: must be \"half\" or \"full\", got \"all\"");
   EXPECT_EQ(error_of(with_light_keys("beta_signed = \"yes\"")),
-            "t.toml:28:71: grounds[1].light.beta_signed: must be true or false, got a string");
-  EXPECT_EQ(error_of(with_light_keys("trials = 65")), "t.toml:28:66: grounds[1].light.trials: must be in [1, 64], got 65");
-  EXPECT_EQ(error_of(with_light_keys("trials = 0")), "t.toml:28:66: grounds[1].light.trials: must be in [1, 64], got 0");
+            "t.toml:28:70: grounds[1].light.beta_signed: must be true or false, got a string");
+  EXPECT_EQ(error_of(with_light_keys("trials = 65")), "t.toml:28:65: grounds[1].light.trials: must be in [1, 64], got 65");
+  EXPECT_EQ(error_of(with_light_keys("trials = 0")), "t.toml:28:65: grounds[1].light.trials: must be in [1, 64], got 0");
   EXPECT_EQ(error_of(with_light_keys("trials = 2.5")),
-            "t.toml:28:66: grounds[1].light.trials: must be an integer, got a float");
-  EXPECT_EQ(error_of(with_light_keys("trails = 2")).substr(0, 49),
-            "t.toml:28:57: grounds[1].light.trails: unknown key");
+            "t.toml:28:65: grounds[1].light.trials: must be an integer, got a float");
+  EXPECT_EQ(error_of(with_light_keys("trails = 2")),
+            "t.toml:28:56: grounds[1].light.trails: unknown key (allowed here: start_distance, height, "
+            "sensing_radius, angles_beyond_radius, relocation_period, trials, distance, alpha_range, beta_signed)");
 }
 
 TEST(Topology, Tier2OperatorsAreWeightsOnly) {
