@@ -19,3 +19,6 @@ mg_add_test(replay_cli_test SOURCES replay_cli_test.cc DEPS mg_test_replay SQLit
 add_dependencies(replay_cli_test morphogrid)
 # One headless Chromium at a time (see tests/integration/dashboard).
 set_tests_properties(replay_browser_test PROPERTIES RESOURCE_LOCK chromium)
+# Light trials: a second small experiment with trials = 3 (a few seconds).
+mg_add_test(replay_trials_test SOURCES replay_trials_test.cc DEPS mg_test_replay LABELS integration TIMEOUT 120)
+add_dependencies(replay_trials_test morphogrid)

@@ -18,8 +18,8 @@ namespace {
 
 // tests/data/two_tier.toml: a walking ground promotes into a pool; a
 // light-following ground with svd+sva vision and a light that relocates
-// every second starts from it.
-std::string topology_text() {
+// every second starts from it; `extra_light` adds keys to its light table.
+std::string topology_text(const std::string& extra_light) {
   return fill_test_data("two_tier.toml",
                         {{"name", "replay-test"},
                          {"seed", "7"},
@@ -27,21 +27,22 @@ std::string topology_text() {
                          {"more_grounds", ""},
                          {"vision", "\"svd\", \"sva\""},
                          {"follow", "population = 6\ntournaments = 4\neval_seconds = 2.0"},
-                         {"light", "start_distance = 3.0, sensing_radius = 10.0, relocation_period = 1.0"}});
+                         {"light", "start_distance = 3.0, sensing_radius = 10.0, relocation_period = 1.0" +
+                                       extra_light}});
 }
 
-// The directory of the database, for the whole test process.
-std::unique_ptr<TestDir>& dir_storage() {
-  static std::unique_ptr<TestDir> dir;
-  return dir;
+// The directories of the databases, for the whole test process.
+std::unique_ptr<TestDir>& dir_storage(int which) {
+  static std::unique_ptr<TestDir> dirs[2];
+  return dirs[which];
 }
 
-ReplayDb build() {
+ReplayDb build(int which, const std::string& extra_light) {
   ReplayDb db;
-  dir_storage() = std::make_unique<TestDir>("replay-db");
-  db.dir = dir_storage()->path();
+  dir_storage(which) = std::make_unique<TestDir>(which == 0 ? "replay-db" : "replay-db-trials");
+  db.dir = dir_storage(which)->path();
   const std::string path = db.dir + "/replay.db";
-  auto topology = coordinator::parse_topology(topology_text(), "replay-test.toml");
+  auto topology = coordinator::parse_topology(topology_text(extra_light), "replay-test.toml");
   if (!topology.ok()) {
     ADD_FAILURE() << topology.status().message();
     return db;
@@ -81,16 +82,21 @@ ReplayDb build() {
   return db;
 }
 
-std::optional<ReplayDb>& storage() {
-  static std::optional<ReplayDb> db;
-  return db;
+std::optional<ReplayDb>& storage(int which) {
+  static std::optional<ReplayDb> dbs[2];
+  return dbs[which];
 }
 
 }  // namespace
 
 const ReplayDb& replay_db() {
-  if (!storage()) storage() = build();
-  return *storage();
+  if (!storage(0)) storage(0) = build(0, "");
+  return *storage(0);
+}
+
+const ReplayDb& replay_db_with_light_trials() {
+  if (!storage(1)) storage(1) = build(1, ", trials = " + std::to_string(kLightTrials));
+  return *storage(1);
 }
 
 BestIndividual best_individual(const coordinator::Store& store, std::int64_t ground_id) {

@@ -23,6 +23,10 @@ struct ReplayDb {
 // Builds it on first use; fails the calling test (empty path) if it cannot.
 const ReplayDb& replay_db();
 
+// The same experiment with the light ground's `trials = kLightTrials`.
+inline constexpr int kLightTrials = 3;
+const ReplayDb& replay_db_with_light_trials();
+
 // The user-facing id of a ground's best evaluated individual and that evaluation's seed and fitness.
 struct BestIndividual {
   std::int64_t id = 0;
