@@ -308,6 +308,32 @@ TEST(VisionReadings, DefaultsAreTheFirstReadingBitForBit) {
   }
 }
 
+TEST(VisionReadings, OutputsStayInEachReadingsRange) {
+  // svd in [-1, 1] either way; sva in [0, 1] ("half") or [0, 2] ("full");
+  // svaz in [-1, 1] signed, [0, 1] unsigned.
+  Rng rng(13);
+  for (int i = 0; i < 1000; ++i) {
+    proto::LightSpec spec = spec_r20();
+    spec.distance = i % 2 == 0 ? proto::DistanceReading::kLog : proto::DistanceReading::kInverse;
+    spec.alpha_range = (i / 2) % 2 == 0 ? proto::AlphaRange::kHalf : proto::AlphaRange::kFull;
+    spec.beta_signed = (i / 4) % 2 == 0;
+    spec.angles_beyond_radius = (i / 8) % 2 == 0;
+    const Eigen::Quaterniond q =
+        Eigen::Quaterniond(rng.normal(), rng.normal(), rng.normal(), rng.normal()).normalized();
+    const Vector3d light(rng.uniform(-40, 40), rng.uniform(-40, 40), rng.uniform(-2, 5));
+    const VisionReading r = sense_light(Vector3d::Zero(), q.toRotationMatrix(), light, spec);
+    const double alpha_max = spec.alpha_range == proto::AlphaRange::kFull ? 2.0 : 1.0;
+    ASSERT_GE(r.sva, 0.0);
+    ASSERT_LE(r.sva, alpha_max);
+    ASSERT_GE(r.svd, -1.0);
+    ASSERT_LE(r.svd, 1.0);
+    ASSERT_GE(r.svaz, spec.beta_signed ? -1.0 : 0.0);
+    ASSERT_LE(r.svaz, 1.0);
+    ASSERT_NEAR(std::abs(r.svd) + (spec.distance == proto::DistanceReading::kInverse ? r.d_n : -r.d_n),
+                spec.distance == proto::DistanceReading::kInverse ? 1.0 : 0.0, 1e-15);
+  }
+}
+
 TEST(Vision, OutputsAlwaysInRange) {
   Rng rng(7);
   proto::LightSpec spec = spec_r20();
