@@ -29,8 +29,10 @@ class TrajectoryRecorder final : public worker::EvalObserver {
     recording_ = false;
   }
 
+  // Every trial grows the same body: recorded once, also when the trial
+  // drawn never runs (an earlier one failed).
   void on_world_created(const worker::Phenotype& phenotype, const worker::World& /*world*/) override {
-    if (!recording_) return;
+    if (!out_.bodies.empty()) return;
     for (const worker::PartModel& part : phenotype.parts) {
       const Eigen::Vector3d size = 2.0 * part.half_extents;
       out_.bodies.push_back(TrajectoryBody{{size.x(), size.y(), size.z()}, part.parent});

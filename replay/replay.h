@@ -23,7 +23,8 @@
 // equal to the stored one), and the frames, light and relocations recorded
 // are those of trial options.trial (default 0), whose own score is
 // `trial_fitness`. A trial outside [0, K) is kInvalidArgument; a task
-// without a light (or light off) has one trial, 0.
+// without a light (or light off) has one trial, 0. When an earlier trial
+// failed, the trial drawn never ran: no frames, no trial_fitness.
 //
 // Frames: the measurement only (settling is not recorded). Frame 0 is
 // the settled pose at t = 0; then one frame every `stride` physics steps,

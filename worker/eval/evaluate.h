@@ -54,8 +54,8 @@ proto::EvalResult evaluate(const proto::Genome& genome, const proto::TaskSpec& t
 // Only trial `trial` (0-based, < task.light.trials) of a light task: its
 // own score as the fitness, its own steps and state digest. A trial's result
 // is exactly the one evaluate() averages; with trials = 1, trial 0 is
-// evaluate(). REQUIRES: task.kind is kLight (another task has one trial, 0).
-// A trial out of range gives an invalid result (kInvalidSettings).
+// evaluate(); another task has the one trial 0. A trial out of range gives
+// an invalid result (kInvalidSettings, "trial: must lie in [0, 2], got 3").
 proto::EvalResult evaluate_light_trial(const proto::Genome& genome, const proto::TaskSpec& task,
                                        const proto::PhysicsSettings& physics, std::uint64_t env_seed, int trial,
                                        const proto::GenomeBudget& budget = {});
