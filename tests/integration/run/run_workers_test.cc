@@ -217,6 +217,23 @@ TEST(RunWorkers, SameDigestWithZeroOneAndTwoWorkersAndPromotionsOnDds) {
   }
 }
 
+// The light options travel in the batch (batch.idl LightOptions): the
+// smoke topology with `trials = 3` gives the same digest on two DDS workers
+// as in this process, and another one than the single-trial smoke run.
+TEST(RunWorkers, LightTrialsReachTheWorkersAndGiveTheInProcessDigest) {
+  const TestDir tmp("trials");
+  const std::string topology = tmp.path() + "/trials.toml";
+  write_file(topology, replace_once(read_file(smoke_path()), "light = { start_distance = 5.0, sensing_radius = 10.0 }",
+                                    "light = { start_distance = 5.0, sensing_radius = 10.0, trials = 3 }"));
+  const std::string reference = undisturbed_digest(topology);
+  ASSERT_EQ(reference.size(), 32u) << reference;
+  EXPECT_NE(reference, undisturbed_digest(smoke_path()));
+  const std::string db = tmp.path() + "/run.db";
+  Child run({"run", topology, "--db", db, "--workers", "2", "--no-figures"}, tmp.path(), "run");
+  ASSERT_EQ(run.wait(kRunTimeout), std::optional<int>(0)) << run.err();
+  EXPECT_EQ(digest_of(db, tmp.path()), reference);
+}
+
 TEST(RunWorkers, SigintStopsWorkersAndTheRerunReachesTheUndisturbedDigest) {
   const std::string reference = undisturbed_digest(smoke_path());
   const TestDir tmp("sigint");
