@@ -87,7 +87,11 @@ Result<coordinator::AssessmentRow> assess_individual(const coordinator::Store& s
   const std::vector<std::uint64_t> seeds = assessment_env_seeds(seed, options.placements);
   std::vector<worker::EvalJob> jobs;
   const std::vector<std::uint8_t> genome = proto::encode_genome(ind->genome);
-  for (std::uint64_t s : seeds) jobs.push_back({{ind->spec.task, ind->spec.physics, ind->spec.budget}, s, genome});
+  // One placement is one trial, whatever the ground's own `trials`: every
+  // setting is assessed the same way.
+  proto::TaskSpec task = ind->spec.task;
+  task.light.trials = 1;
+  for (std::uint64_t s : seeds) jobs.push_back({{task, ind->spec.physics, ind->spec.budget}, s, genome});
   auto results = evaluate_all(pool, jobs);
   if (!results.ok()) return results.status().with_context("individual " + std::to_string(id));
 

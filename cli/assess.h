@@ -6,7 +6,9 @@
 // Placements: an assessment of `placements` K with seed S evaluates the
 // individual with environment seeds Rng::derive(S, "assess-placement", {k}),
 // k = 0 .. K-1, each placing the light as a tournament's evaluation does
-// from its seed (a bearing drawn from it). The default S derives from the
+// from its seed (a bearing drawn from it), as one trial (a ground's
+// `trials` does not apply: every setting is assessed alike). The default S
+// derives from the
 // experiment's seed, Rng::derive(experiment seed, "assess"), so every
 // individual of an experiment meets the same K placements (comparisons
 // between settings are paired by placement) and a tournament's seeds,

@@ -99,6 +99,11 @@ int run_assess(const AssessCommandOptions& o) {
     print_error("assess", pool.status().message());
     return kExitFailure;
   }
+  // A missing file is an error, not a new database.
+  if (auto probe = coordinator::Store::open(o.db, coordinator::Store::Mode::kReadOnly); !probe.ok()) {
+    print_error("assess", probe.status().message());
+    return exit_for(probe.status());
+  }
   auto store = coordinator::Store::open(o.db, coordinator::Store::Mode::kReadWrite);
   if (!store.ok()) {
     print_error("assess", store.status().message());

@@ -22,3 +22,6 @@ set_tests_properties(replay_browser_test PROPERTIES RESOURCE_LOCK chromium)
 # Light trials: a second small experiment with trials = 3 (a few seconds).
 mg_add_test(replay_trials_test SOURCES replay_trials_test.cc DEPS mg_test_replay LABELS integration TIMEOUT 120)
 add_dependencies(replay_trials_test morphogrid)
+# assess: held-out placements of the trials experiment's final best.
+mg_add_test(assess_cli_test SOURCES assess_cli_test.cc DEPS mg_test_replay mg_test_db_query mg_analysis LABELS integration TIMEOUT 180)
+add_dependencies(assess_cli_test morphogrid)
