@@ -1,1 +1,2 @@
 mg_add_test(topology_test SOURCES topology_test.cc DEPS mg_coordinator_topology mg_test_support LABELS unit)
+mg_add_test(topology_study_files_test SOURCES study_files_test.cc DEPS mg_coordinator_topology mg_test_support LABELS unit)
