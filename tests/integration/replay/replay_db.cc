@@ -123,4 +123,10 @@ BestIndividual best_individual(const coordinator::Store& store, std::int64_t gro
   return out;
 }
 
+std::unique_ptr<coordinator::Store> open_read_only(const ReplayDb& db) {
+  auto store = coordinator::Store::open(db.path, coordinator::Store::Mode::kReadOnly);
+  EXPECT_TRUE(store.ok()) << (store.ok() ? "" : store.status().message());
+  return store.ok() ? std::move(store).value() : nullptr;
+}
+
 }  // namespace mg::testing

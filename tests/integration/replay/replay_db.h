@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "coordinator/store/store.h"
@@ -26,6 +27,9 @@ const ReplayDb& replay_db();
 // The same experiment with the light ground's `trials = kLightTrials`.
 inline constexpr int kLightTrials = 3;
 const ReplayDb& replay_db_with_light_trials();
+
+// `db` opened read-only; null (the calling test has failed) if it cannot be.
+std::unique_ptr<coordinator::Store> open_read_only(const ReplayDb& db);
 
 // The user-facing id of a ground's best evaluated individual and that evaluation's seed and fitness.
 struct BestIndividual {

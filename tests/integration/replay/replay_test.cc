@@ -24,12 +24,7 @@ namespace {
 
 using coordinator::Store;
 
-std::unique_ptr<Store> open_db() {
-  const ReplayDb& db = replay_db();
-  auto store = Store::open(db.path, Store::Mode::kReadOnly);
-  EXPECT_TRUE(store.ok()) << (store.ok() ? "" : store.status().message());
-  return store.ok() ? std::move(store).value() : nullptr;
-}
+std::unique_ptr<Store> open_db() { return open_read_only(replay_db()); }
 
 void save_artifact(const std::string& name, const std::string& text) {
   std::ofstream(artifact_path(name), std::ios::binary) << text;

@@ -22,12 +22,7 @@ namespace {
 
 using coordinator::Store;
 
-std::unique_ptr<Store> open_db() {
-  const ReplayDb& db = replay_db_with_light_trials();
-  auto store = Store::open(db.path, Store::Mode::kReadOnly);
-  EXPECT_TRUE(store.ok()) << (store.ok() ? "" : store.status().message());
-  return store.ok() ? std::move(store).value() : nullptr;
-}
+std::unique_ptr<Store> open_db() { return open_read_only(replay_db_with_light_trials()); }
 
 // The light's bearing seen from the settled root (frame 0).
 double bearing(const replay::Trajectory& t) {
