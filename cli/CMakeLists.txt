@@ -4,7 +4,7 @@
 file(GLOB MG_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 list(REMOVE_ITEM MG_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
 mg_library(mg_cli SOURCES ${MG_CLI_SOURCES}
-           DEPS mg_service mg_plot mg_replay mg_coordinator mg_worker mg_proto mg_web CLI11::CLI11
+           DEPS mg_service mg_plot mg_analysis mg_replay mg_coordinator mg_worker mg_proto mg_web CLI11::CLI11
                 nlohmann_json::nlohmann_json)
 
 add_executable(morphogrid main.cc)

@@ -39,6 +39,7 @@ void add_watch_command(CLI::App& app, CommandList& commands);
 void add_export_command(CLI::App& app, CommandList& commands);
 void add_replay_command(CLI::App& app, CommandList& commands);
 void add_plot_command(CLI::App& app, CommandList& commands);
+void add_report_command(CLI::App& app, CommandList& commands);
 void add_dds_config_command(CLI::App& app, CommandList& commands);
 
 }  // namespace mg::cli

@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   mg::cli::add_export_command(app, commands);
   mg::cli::add_replay_command(app, commands);
   mg::cli::add_plot_command(app, commands);
+  mg::cli::add_report_command(app, commands);
   mg::cli::add_dds_config_command(app, commands);
 
   try {

@@ -81,7 +81,7 @@ Status write_png(const FitnessFigure& figure, const std::string& path, const Plo
   }, path);
 }
 
-Status write_svg(const FitnessFigure& figure, const std::string& path, const PlotSize& size) {
+Result<std::string> svg_text(const FitnessFigure& figure, const PlotSize& size) {
   const double w = size.width;
   const double h = size.height;
   std::string doc = svg_document_head(size.width, size.height,
@@ -108,7 +108,13 @@ Status write_svg(const FitnessFigure& figure, const std::string& path, const Plo
            web::xml_escape(panel_heading(figure.panels[i])) + "</title>" + *body + "</g>\n";
   }
   doc += "</svg>\n";
-  return write_text_file(path, doc);
+  return doc;
+}
+
+Status write_svg(const FitnessFigure& figure, const std::string& path, const PlotSize& size) {
+  auto doc = svg_text(figure, size);
+  MG_RETURN_IF_ERROR(doc);
+  return write_text_file(path, *doc);
 }
 
 }  // namespace
@@ -149,6 +155,15 @@ Status draw_fitness_figure(const FitnessFigure& figure, const std::string& out_p
   size = resolved_plot_size(size, panels);
   MG_RETURN_IF_ERROR(check_size(size, panels));
   return *format == PlotFormat::kSvg ? write_svg(figure, out_path, size) : write_png(figure, out_path, size);
+}
+
+Result<std::string> fitness_figure_svg(const FitnessFigure& figure, PlotSize size) {
+  MG_ASSERT(figure.grouping != coordinator::PlotGrouping::kAuto, "fitness_figure_svg: unresolved grouping");
+  if (figure.panels.empty()) return Status::invalid_argument("the figure has no panels");
+  const int panels = static_cast<int>(figure.panels.size());
+  size = resolved_plot_size(size, panels);
+  MG_RETURN_IF_ERROR(check_size(size, panels));
+  return svg_text(figure, size);
 }
 
 Status write_fitness_plot(const coordinator::Store& store, std::optional<std::int64_t> experiment,

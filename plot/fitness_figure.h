@@ -45,6 +45,11 @@ PlotSize resolved_plot_size(PlotSize requested, int panels);
 Status draw_fitness_figure(const coordinator::FitnessFigure& figure, const std::string& out_path,
                            PlotSize size = {});
 
+// The SVG document draw_fitness_figure writes for a .svg name, as text
+// (for pages that inline it, e.g. `report --html`).
+// REQUIRES: figure.grouping is resolved (not kAuto).
+Result<std::string> fitness_figure_svg(const coordinator::FitnessFigure& figure, PlotSize size = {});
+
 // The library entry for `plot`, `run`'s summary and demo.sh: loads the
 // experiment's figure from the store (load_fitness_figure: experiment
 // empty = the latest experiment; by kAuto = vision when there is a Tier-2
