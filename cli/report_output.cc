@@ -138,9 +138,9 @@ Table interval_table(const Report& r, const std::vector<Comparison>& family, con
   Table t{title + ": effect sizes and bootstrap percentile intervals",
           {"#", "A12", "effect", "A12 interval", "mean difference", "interval"},
           {},
-          {"A12: P(a > b), ties half; intervals: " + std::to_string(r.options.resamples) + " resamples, " +
-           percent(r.options.level) + ", seed " + std::to_string(r.options.seed) +
-           "; mean difference: a - b over runs with a value"}};
+          {"A12: P(a > b), ties half, losses included; mean difference: a - b over the runs with a value",
+           "intervals: bootstrap percentile, " + std::to_string(r.options.resamples) + " resamples, " +
+               percent(r.options.level) + ", seed " + std::to_string(r.options.seed)}};
   for (std::size_t k = 0; k < family.size(); ++k) {
     const auto& ind = family[k].independent;
     t.rows.push_back({std::to_string(k + 1), ind.a12 ? num(*ind.a12, 3) : "-", ind.magnitude.empty() ? "-" : ind.magnitude,
