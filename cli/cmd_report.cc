@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "cli/commands.h"
@@ -37,13 +38,12 @@ struct ReportCliOptions {
 
 Result<std::optional<std::uint64_t>> parse_seed(const std::string& text) {
   if (text.empty()) return std::optional<std::uint64_t>();
+  const Status bad = Status::invalid_argument("--seed: must be an integer in [0, 2^64), got \"" + text + "\"");
+  if (text.find_first_not_of("0123456789") != std::string::npos) return bad;
   try {
-    std::size_t used = 0;
-    if (text.find_first_not_of("0123456789") != std::string::npos) throw std::invalid_argument(text);
-    const unsigned long long v = std::stoull(text, &used);
-    return std::optional<std::uint64_t>(static_cast<std::uint64_t>(v));
-  } catch (const std::exception&) {
-    return Status::invalid_argument("--seed: must be an integer in [0, 2^64), got \"" + text + "\"");
+    return std::optional<std::uint64_t>(static_cast<std::uint64_t>(std::stoull(text)));
+  } catch (const std::out_of_range&) {
+    return bad;
   }
 }
 
@@ -56,7 +56,8 @@ plot::AssessmentFigure assessment_figure(const report::Report& r) {
     const report::Group& g = r.groups[i];
     plot::AssessmentColumn c;
     c.name = g.name;
-    c.subtitle = g.kind == report::GroupKind::kBaseline ? "tier 1" : coordinator::format_vision_list(g.vision);
+    const std::string vision = g.vision.empty() ? "no vision" : coordinator::format_vision_list(g.vision);
+    c.subtitle = g.kind == report::GroupKind::kBaseline ? "tier 1, " + vision : vision;
     const report::RankSample s = report::rank_sample(g, report::Measure::kAssessment);
     c.values = s.values;
     c.missing = r.stats[i].counts.runs - static_cast<int>(s.values.size());

@@ -48,8 +48,8 @@ std::string percent(double level) {
   return buf;
 }
 
+// A Tier-1 baseline may be infused with vision too, so every group shows its list.
 std::string vision_text(const Group& g) {
-  if (g.kind == GroupKind::kBaseline) return "-";
   return g.vision.empty() ? "none" : coordinator::format_vision_list(g.vision);
 }
 
@@ -95,7 +95,8 @@ std::string pair_name(const Report& r, const Comparison& c) {
 
 std::string measure_word(Measure m) { return m == Measure::kAssessment ? "assessment" : "final best"; }
 
-void comparison_notes(const Report& r, const std::vector<Comparison>& family, Table& t) {
+void comparison_notes(const std::vector<Comparison>& family, Table& t) {
+  t.notes.push_back("n: ended runs of a and b, losses included; p: two-sided, exact or normal approximation");
   for (std::size_t k = 0; k < family.size(); ++k) {
     const Comparison& c = family[k];
     const std::string id = std::to_string(k + 1) + ": ";
@@ -107,7 +108,6 @@ void comparison_notes(const Report& r, const std::vector<Comparison>& family, Ta
                         pval(ind.min_possible_p) + " is possible");
     }
     for (const std::string& n : ind.notes) t.notes.push_back(id + n);
-    (void)r;
   }
 }
 
@@ -130,7 +130,7 @@ Table independent_table(const Report& r, const std::vector<Comparison>& family, 
                                        : "-",
                       pval(ind.p_holm)});
   }
-  comparison_notes(r, family, t);
+  comparison_notes(family, t);
   return t;
 }
 
@@ -150,7 +150,7 @@ Table interval_table(const Report& r, const std::vector<Comparison>& family, con
   return t;
 }
 
-Table paired_table(const Report& r, const std::vector<Comparison>& family) {
+Table paired_table(const std::vector<Comparison>& family) {
   Table t{"paired settings: Wilcoxon signed-rank by replica (one seed creature per pair), Holm across them",
           {"#", "pairs", "dropped", "W+", "W-", "p", "Holm p", "rank-biserial", "mean diff", "interval"},
           {},
@@ -170,7 +170,6 @@ Table paired_table(const Report& r, const std::vector<Comparison>& family) {
     }
     for (const std::string& n : p.notes) t.notes.push_back(std::to_string(k + 1) + ": " + n);
   }
-  (void)r;
   return t;
 }
 
@@ -185,7 +184,7 @@ std::vector<Table> report_tables(const Report& r) {
     tables.push_back(independent_table(r, r.setting_pairs, "settings compared"));
     tables.push_back(interval_table(r, r.setting_pairs, "settings compared"));
     if (std::any_of(r.setting_pairs.begin(), r.setting_pairs.end(), [](const Comparison& c) { return c.paired; })) {
-      tables.push_back(paired_table(r, r.setting_pairs));
+      tables.push_back(paired_table(r.setting_pairs));
     }
   }
   if (r.baseline_comparisons.empty()) {

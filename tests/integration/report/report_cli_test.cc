@@ -157,7 +157,7 @@ TEST_F(ReportCli, TableNamesEveryGroupWithItsCounts) {
       {"follow-sva-svaz", {"setting", "2", "sva,svaz", "yes", "4", "3", "1", "0", "3"}},
       {"follow-svd", {"setting", "2", "svd", "no", "3", "3", "0", "0", "2"}},
       {"follow-svaz", {"setting", "2", "svaz", "no", "2", "0", "2", "0", "0"}},
-      {"light-direct", {"baseline", "1", "-", "-", "3", "3", "0", "0", "3"}},
+      {"light-direct", {"baseline", "1", "none", "-", "3", "3", "0", "0", "3"}},
   };
   for (const auto& [name, cells] : expected) {
     std::vector<std::string> row = row_of(r.out, name);
@@ -372,6 +372,8 @@ TEST_F(ReportCli, HtmlPageIsWellFormedWithBothFigures) {
 
 TEST_F(ReportCli, SameDatabaseAndOptionsGiveTheSameBytes) {
   const std::string a = tmp_->file("a.html"), b = tmp_->file("b.html");
+  const std::string db_before = read_file(*db_);
+  ASSERT_FALSE(db_before.empty());
   const CliResult t1 = run_cli({"report", "--db", *db_, "--resamples", "2000", "--html", a});
   const CliResult t2 = run_cli({"report", "--db", *db_, "--resamples", "2000", "--html", b});
   ASSERT_EQ(t1.status, 0) << t1.err;
@@ -385,6 +387,7 @@ TEST_F(ReportCli, SameDatabaseAndOptionsGiveTheSameBytes) {
   EXPECT_EQ(j["options"]["seed"], 5);
   EXPECT_EQ(j["options"]["level"], 0.9);
   EXPECT_EQ(j["options"]["resamples"], 10000);
+  EXPECT_EQ(read_file(*db_), db_before) << "report changed the database";
 }
 
 TEST_F(ReportCli, BadInputExitsTwoNamingTheProblem) {
@@ -397,6 +400,7 @@ TEST_F(ReportCli, BadInputExitsTwoNamingTheProblem) {
   expect_bad({"report", "--db", *db_, "--level", "1.5"}, "--level");
   expect_bad({"report", "--db", *db_, "--resamples", "0"}, "--resamples");
   expect_bad({"report", "--db", *db_, "--seed", "x1"}, "--seed");
+  expect_bad({"report", "--db", *db_, "--seed", "99999999999999999999"}, "--seed");
   expect_bad({"report", "--db", tmp_->file("missing.db")}, "no such database file");
   // A second experiment, without light grounds, in a copy.
   const std::string copy = tmp_->file("two.db");
