@@ -3,9 +3,11 @@
 // --workers 0`): four Tier-2 settings (two paired, one unpaired, one whose
 // runs fail because its pool stays empty) and a Tier-1 light baseline.
 // After the run one replica of a paired setting is marked cancelled in the
-// database, and assessments are written with Store::write_assessment for
-// every light run but one (so some comparisons use the assessment means
-// and the others the final best). The tests check the table, that the
+// database, `morphogrid assess` evaluates every finished light run's final
+// best on 3 held-out placements, one run's assessment is deleted again (so
+// some comparisons use the assessment means and the others the final
+// best), and two more are written with Store::write_assessment to exercise
+// the choice among several. The tests check the table, that the
 // JSON's statistics are the library's on the per-run values it lists, the
 // pairs, Holm, the paired analysis, failed-run counts, the page, byte
 // determinism and the errors.
@@ -42,22 +44,18 @@ using Json = nlohmann::json;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-AssessmentRow assessment(std::int64_t ground, std::uint64_t individual, double centre, int placements,
-                         std::uint64_t seed, const std::string& at) {
-  AssessmentRow a;
-  a.ground_id = ground;
-  a.individual = individual;
+// A copy of `base` on other placements: `placements` values around
+// `centre`, with its own seed (the store stamps the time of writing).
+AssessmentRow variant(const AssessmentRow& base, double centre, int placements, std::uint64_t seed) {
+  AssessmentRow a = base;
   a.placements = placements;
-  a.seed = seed;
   a.valid = placements;
-  a.level = 0.95;
-  a.tournament_fitness = centre;
-  a.assessed_at = at;
+  a.seed = seed;
+  a.by_placement.clear();
   std::vector<double> f;
   for (int i = 0; i < placements; ++i) {
-    const double v = centre * (0.6 + 0.1 * i) + 0.001 * static_cast<double>(ground);
-    f.push_back(v);
-    a.by_placement.push_back({i, seed + static_cast<std::uint64_t>(i), true, v, "none"});
+    f.push_back(centre * (0.6 + 0.1 * i));
+    a.by_placement.push_back({i, seed + static_cast<std::uint64_t>(i), true, f.back(), "none"});
   }
   a.mean = *analysis::mean(f);
   a.sd = *analysis::sample_sd(f);
@@ -67,27 +65,29 @@ AssessmentRow assessment(std::int64_t ground, std::uint64_t individual, double c
   return a;
 }
 
-// Every finished light run gets an assessment of its best individual,
-// except follow-svd#2; two runs get a second one to exercise the choice.
-void write_assessments(const std::string& db) {
+// Beside `assess`'s rows, two more for the runs of follow-svd-sva: #0 gets
+// one on fewer placements, later (never chosen), #1 one on as many, later
+// (chosen).
+void write_more_assessments(const std::string& db) {
   auto store = Store::open(db, Store::Mode::kReadWrite, Store::Sync::kNormal);
   ASSERT_TRUE(store.ok()) << store.status().message();
   auto grounds = (*store)->grounds(1);
-  ASSERT_TRUE(grounds.ok());
-  for (const auto& g : *grounds) {
-    if (g.task != "light" || g.status != coordinator::GroundStage::kFinished || g.label == "follow-svd#2") continue;
-    auto best = (*store)->best_evaluation(g.id);
-    ASSERT_TRUE(best.ok() && best->has_value()) << g.label;
-    const auto ind = (*best)->individual;
-    const double f = (*best)->fitness;
-    ASSERT_TRUE((*store)->write_assessment(assessment(g.id, ind, f, 5, 7, "2026-12-17T10:00:00.000Z")).is_ok());
-    if (g.label == "follow-svd-sva#0") {  // fewer placements: never chosen
-      ASSERT_TRUE((*store)->write_assessment(assessment(g.id, ind, 99.0, 3, 8, "2026-12-17T12:00:00.000Z")).is_ok());
+  auto rows = (*store)->assessments(1);
+  ASSERT_TRUE(grounds.ok() && rows.ok());
+  const auto row_of_ground = [&](const std::string& label) -> const AssessmentRow* {
+    for (const auto& g : *grounds) {
+      if (g.label != label) continue;
+      for (const auto& r : *rows) {
+        if (r.ground_id == g.id) return &r;
+      }
     }
-    if (g.label == "follow-svd-sva#1") {  // as many placements, later: chosen
-      ASSERT_TRUE((*store)->write_assessment(assessment(g.id, ind, f * 2.0, 5, 9, "2026-12-17T11:00:00.000Z")).is_ok());
-    }
-  }
+    return nullptr;
+  };
+  const AssessmentRow* first = row_of_ground("follow-svd-sva#0");
+  const AssessmentRow* second = row_of_ground("follow-svd-sva#1");
+  ASSERT_TRUE(first != nullptr && second != nullptr) << "assess left out follow-svd-sva";
+  ASSERT_TRUE((*store)->write_assessment(variant(*first, 99.0, 2, 8)).is_ok());
+  ASSERT_TRUE((*store)->write_assessment(variant(*second, 0.5, 3, 9)).is_ok());
 }
 
 int count(const std::string& text, const std::string& what) {
@@ -121,7 +121,19 @@ class ReportCli : public ::testing::Test {
     run_log_ = new std::string(r.err + r.out);
     if (!run_ok_) return;
     exec_sql(*db_, "UPDATE grounds SET status = 'cancelled' WHERE label = 'follow-sva-svaz#3'");
-    write_assessments(*db_);
+    // Every finished light run's final best, on 3 held-out placements.
+    const CliResult a = run_cli({"assess", "--db", *db_, "--placements", "3", "--procs", "1"});
+    *run_log_ += a.err + a.out;
+    run_ok_ = a.status == 0 && count(a.out, "held-out mean") == 13;
+    if (!run_ok_) return;
+    // follow-svd#2 stays unassessed, so follow-svd's comparisons use the final best.
+    exec_sql(*db_,
+             "DELETE FROM assessment_placements WHERE assessment_id IN (SELECT a.id FROM assessments a JOIN grounds g "
+             "ON g.id = a.ground_id WHERE g.label = 'follow-svd#2'); DELETE FROM assessments WHERE ground_id = "
+             "(SELECT id FROM grounds WHERE label = 'follow-svd#2')");
+    write_more_assessments(*db_);
+    // Later than assess's row whatever the clock did (the store stamps the time of writing).
+    exec_sql(*db_, "UPDATE assessments SET assessed_at = '2099-01-01T00:00:00.000Z' WHERE seed IN (8, 9)");
   }
   static void TearDownTestSuite() {
     delete db_;
@@ -338,10 +350,11 @@ TEST_F(ReportCli, FailedRunsAreCountedAsLosses) {
 TEST_F(ReportCli, AssessmentOfARunIsTheOneWithMostPlacementsThenTheLatest) {
   const Json j = report_json();
   const Json& runs = group_named(j, "follow-svd-sva")["runs"];
-  EXPECT_EQ(runs[0]["assessment"]["placements"], 5);
-  EXPECT_EQ(runs[0]["assessment"]["seed"], 7);
+  EXPECT_EQ(runs[0]["assessment"]["placements"], 3);
+  EXPECT_NE(runs[0]["assessment"]["seed"], 8);
   EXPECT_EQ(runs[0]["assessment"]["candidates"], 2);
   EXPECT_EQ(runs[1]["assessment"]["seed"], 9);
+  EXPECT_EQ(runs[1]["assessment"]["assessed_at"].get<std::string>(), "2099-01-01T00:00:00.000Z");
   EXPECT_TRUE(group_named(j, "follow-svd")["runs"][2]["assessment"].is_null());
 }
 
