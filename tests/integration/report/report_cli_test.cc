@@ -374,6 +374,12 @@ TEST_F(ReportCli, HtmlPageIsWellFormedWithBothFigures) {
   EXPECT_NE(html.find("id=\"fitness-figure\""), std::string::npos);
   EXPECT_EQ(count(html, "<g class=\"panel\""), 4);
   EXPECT_NE(html.find("<title>signed distance + alpha \u00b7 4 runs</title>"), std::string::npos);
+  // Byte for byte the figure `plot --by vision` writes (less its XML declaration).
+  const std::string svg_file = tmp_->file("fitness.svg");
+  ASSERT_EQ(run_cli({"plot", "--db", *db_, "--by", "vision", "--out", svg_file}).status, 0);
+  const std::string svg = read_file(svg_file);
+  ASSERT_EQ(svg.rfind("<?xml", 0), 0u);
+  EXPECT_NE(html.find(svg.substr(svg.find("?>") + 2)), std::string::npos);
   // The assessment figure: a column per group.
   EXPECT_NE(html.find("id=\"assessment-plot\""), std::string::npos);
   EXPECT_EQ(count(html, "<g class=\"assessment-column\">"), 5);
