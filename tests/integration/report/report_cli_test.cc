@@ -117,7 +117,9 @@ class ReportCli : public ::testing::Test {
     const std::string topology = source_dir() + "/tests/integration/report/report_study.toml";
     const CliResult r = run_cli({"run", topology, "--db", *db_, "--quiet", "--no-figures", "--workers", "0"});
     // follow-svaz fails by design, so the experiment ends failed (exit 1).
-    run_ok_ = r.status == 1 && r.out.find("follow-svaz#0      failed") != std::string::npos;
+    run_ok_ = r.status == 1 &&
+              query_int(*db_, "SELECT count(*) FROM grounds WHERE status = 'failed' AND name = 'follow-svaz'") == 2 &&
+              query_int(*db_, "SELECT count(*) FROM grounds WHERE status = 'finished'") == 17;
     run_log_ = new std::string(r.err + r.out);
     if (!run_ok_) return;
     exec_sql(*db_, "UPDATE grounds SET status = 'cancelled' WHERE label = 'follow-sva-svaz#3'");
