@@ -53,6 +53,26 @@ std::string vision_text(const Group& g) {
   return g.vision.empty() ? "none" : coordinator::format_vision_list(g.vision);
 }
 
+// Group names longer than this make the tables name groups by key (G1,
+// G2, ...) with a legend, so that every line stays within 100 columns.
+constexpr std::size_t kLongestInlineName = 16;
+
+bool keyed(const Report& r) {
+  return std::any_of(r.groups.begin(), r.groups.end(),
+                     [](const Group& g) { return g.name.size() > kLongestInlineName; });
+}
+
+// How the tables name group i: its name, or its key when keyed(r).
+std::string shown_name(const Report& r, std::size_t i) {
+  return keyed(r) ? "G" + std::to_string(i + 1) : r.groups[i].name;
+}
+
+Table legend_table(const Report& r) {
+  Table t{"groups by key (the names are long)", {"key", "group"}, {}, {}};
+  for (std::size_t i = 0; i < r.groups.size(); ++i) t.rows.push_back({shown_name(r, i), r.groups[i].name});
+  return t;
+}
+
 Table groups_table(const Report& r) {
   Table t{"groups: light following, one run per replica",
           {"group", "kind", "tier", "vision", "paired", "runs", "finished", "failed", "unfinished", "assessed"},
@@ -62,7 +82,7 @@ Table groups_table(const Report& r) {
   for (std::size_t i = 0; i < r.groups.size(); ++i) {
     const Group& g = r.groups[i];
     const Counts& c = r.stats[i].counts;
-    t.rows.push_back({g.name, std::string(group_kind_name(g.kind)), std::to_string(g.tier), vision_text(g),
+    t.rows.push_back({shown_name(r, i), std::string(group_kind_name(g.kind)), std::to_string(g.tier), vision_text(g),
                       g.kind == GroupKind::kSetting ? (g.paired ? "yes" : "no") : "-", std::to_string(c.runs),
                       std::to_string(c.finished), std::to_string(c.failed), std::to_string(c.unfinished),
                       std::to_string(c.assessed)});
@@ -78,11 +98,11 @@ Table summary_table(const Report& r, const std::string& what, const MeasureSumma
   for (std::size_t i = 0; i < r.groups.size(); ++i) {
     const MeasureSummary& m = r.stats[i].*member;
     if (!m.summary) {
-      t.rows.push_back({r.groups[i].name, "0", "-", "-", "-", "-"});
+      t.rows.push_back({shown_name(r, i), "0", "-", "-", "-", "-"});
       continue;
     }
     const analysis::Summary& s = *m.summary;
-    t.rows.push_back({r.groups[i].name, std::to_string(s.n), num(s.mean),
+    t.rows.push_back({shown_name(r, i), std::to_string(s.n), num(s.mean),
                       s.mean_ci ? range(s.mean_ci->lower, s.mean_ci->upper) : "-", num(s.median),
                       num(s.min) + ".." + num(s.max)});
   }
@@ -90,7 +110,7 @@ Table summary_table(const Report& r, const std::string& what, const MeasureSumma
 }
 
 std::string pair_name(const Report& r, const Comparison& c) {
-  return r.groups[c.a].name + " vs " + r.groups[c.b].name;
+  return shown_name(r, c.a) + " vs " + shown_name(r, c.b);
 }
 
 std::string measure_word(Measure m) { return m == Measure::kAssessment ? "assessment" : "final best"; }
@@ -174,10 +194,12 @@ Table paired_table(const std::vector<Comparison>& family) {
 }
 
 std::vector<Table> report_tables(const Report& r) {
-  std::vector<Table> tables = {groups_table(r),
-                               summary_table(r, "final best of population", &GroupStats::final_best),
-                               summary_table(r, "final mean of population", &GroupStats::final_mean),
-                               summary_table(r, "held-out assessment mean", &GroupStats::assessment)};
+  std::vector<Table> tables;
+  if (keyed(r)) tables.push_back(legend_table(r));
+  tables.push_back(groups_table(r));
+  tables.push_back(summary_table(r, "final best of population", &GroupStats::final_best));
+  tables.push_back(summary_table(r, "final mean of population", &GroupStats::final_mean));
+  tables.push_back(summary_table(r, "held-out assessment mean", &GroupStats::assessment));
   if (r.setting_pairs.empty()) {
     tables.push_back({"settings compared: none (fewer than two Tier-2 settings)", {}, {}, {}});
   } else {

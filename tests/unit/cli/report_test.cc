@@ -4,6 +4,10 @@
 // the families of comparisons and Holm across them.
 #include "cli/report.h"
 
+#include <sstream>
+
+#include "cli/report_output.h"
+
 #include <cmath>
 #include <limits>
 
@@ -187,6 +191,32 @@ TEST(ReportCompute, FamiliesOfPairsAndBaselinesEachHolmAdjusted) {
   EXPECT_EQ(r->baseline_comparisons[0].b, 3u);
   o.level = 1.0;
   EXPECT_FALSE(compute_report({}, "x.db", groups, o).ok());
+}
+
+TEST(ReportText, LongGroupNamesAreKeyedSoEveryLineFitsHundredColumns) {
+  std::vector<Group> groups = {
+      group("follow-d-svd-sva-svaz-no-angles-beyond", GroupKind::kSetting, true, "p", {1, 2, 3}),
+      group("follow-c-svd-svaz-no-angles-beyond", GroupKind::kSetting, true, "p", {2, 3, 4}),
+      group("direct-with-a-long-name", GroupKind::kBaseline, false, "", {0, 1, std::nullopt},
+            {GroundStage::kFinished, GroundStage::kFinished, GroundStage::kFailed})};
+  for (Group& g : groups) g.vision = {VisionNeuron::kSva, VisionNeuron::kSvd, VisionNeuron::kSvaz};
+  ReportOptions o;
+  o.resamples = 200;
+  auto r = compute_report({}, "x.db", groups, o);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  const std::string text = report_text(*r);
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) EXPECT_LE(line.size(), 100u) << line;
+  EXPECT_NE(text.find("  G1   follow-d-svd-sva-svaz-no-angles-beyond\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("G1 vs G2"), std::string::npos);
+  EXPECT_NE(text.find("G2 vs G3"), std::string::npos);
+  // Short names are shown as they are.
+  groups.resize(2);
+  groups[0].name = "a";
+  groups[1].name = "b";
+  const std::string short_text = report_text(*compute_report({}, "x.db", groups, o));
+  EXPECT_NE(short_text.find("a vs b"), std::string::npos);
+  EXPECT_EQ(short_text.find("G1"), std::string::npos);
 }
 
 }  // namespace
