@@ -40,6 +40,7 @@ void add_export_command(CLI::App& app, CommandList& commands);
 void add_replay_command(CLI::App& app, CommandList& commands);
 void add_assess_command(CLI::App& app, CommandList& commands);
 void add_plot_command(CLI::App& app, CommandList& commands);
+void add_report_command(CLI::App& app, CommandList& commands);
 void add_dds_config_command(CLI::App& app, CommandList& commands);
 
 }  // namespace mg::cli

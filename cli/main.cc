@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   mg::cli::add_replay_command(app, commands);
   mg::cli::add_assess_command(app, commands);
   mg::cli::add_plot_command(app, commands);
+  mg::cli::add_report_command(app, commands);
   mg::cli::add_dds_config_command(app, commands);
 
   try {
