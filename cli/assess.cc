@@ -5,6 +5,7 @@
 #include <string>
 
 #include "analysis/statistics.h"
+#include "coordinator/experiment/pools.h"
 #include "proto/genome/binary_codec.h"
 #include "proto/rng.h"
 #include "replay/stored_individual.h"
@@ -12,17 +13,14 @@
 namespace mg::cli {
 namespace {
 
-// The final population's best valid individual (ties: the lower number).
+// The final population's best valid individual: rank 0 of the promotion
+// ranking (fitness, then the older), what a `best = 1` promotion takes.
 std::optional<std::uint64_t> best_of(const coordinator::GaState& state) {
-  const coordinator::Individual* best = nullptr;
-  for (const coordinator::Individual& ind : state.population) {
-    if (!ind.evaluated || !ind.valid) continue;
-    if (best == nullptr || ind.fitness > best->fitness || (ind.fitness == best->fitness && ind.id < best->id)) {
-      best = &ind;
-    }
-  }
-  if (best == nullptr) return std::nullopt;
-  return best->id;
+  coordinator::PromotionRule first;
+  first.best = 1;
+  const std::vector<coordinator::NewPromotion> top = coordinator::select_promotions(state, first, 0);
+  if (top.empty()) return std::nullopt;
+  return top.front().individual;
 }
 
 // Runs `jobs` on the pool's processes, each on the first idle one; the
