@@ -1,5 +1,5 @@
 // `morphogrid coordinator --db FILE [TOPOLOGY...] [--domain ID]
-//  [--batch-creatures N] [--lease-base S] [--min-workers N] [--timeout S]
+//  [--batch-creatures N] [--lease-base S] [--min-workers N] [--max-running-grounds N] [--timeout S]
 //  [--sync full|normal] [--serve] [--http ADDR:PORT] [--bench-stand-in] [--json] [--quiet]`:
 // the coordinator of the distributed runtime (docs/runtime.md). It runs every experiment of the
 // database that is still running (resuming after a crash), plus the given
@@ -58,6 +58,7 @@ struct CoordinatorOptions {
   std::vector<std::string> topologies;
   std::int64_t domain = -1;
   std::size_t batch_creatures = 24;
+  std::size_t max_running_grounds = coordinator::kDefaultMaxRunningGrounds;
   double lease_base_s = 10.0;
   std::size_t min_workers = 0;
   double timeout_s = 0.0;
@@ -185,6 +186,7 @@ Result<std::unique_ptr<coordinator::CoordinatorService>> start_service(
   settings.sync = o.sync == "full" ? coordinator::Store::Sync::kFull : coordinator::Store::Sync::kNormal;
   settings.http = o.http;
   settings.security = o.security;
+  settings.max_running_grounds = o.max_running_grounds;
   settings.replay = [](const coordinator::Store& store, std::int64_t id) {
     return replay::replay_trajectory_json(store, id, replay::ReplayOptions{});
   };
@@ -265,6 +267,8 @@ void add_coordinator_command(CLI::App& app, CommandList& commands) {
   sub->add_option("--lease-base", opts->lease_base_s, "Batch lease: seconds on top of 1 ms per simulated step")
       ->capture_default_str();
   sub->add_option("--min-workers", opts->min_workers, "Wait for this many workers before the first batch")
+      ->capture_default_str();
+  sub->add_option("--max-running-grounds", opts->max_running_grounds, "Grounds running at once (each keeps its population in memory; 0: no bound)")
       ->capture_default_str();
   sub->add_option("--timeout", opts->timeout_s, "Give up after this many seconds (0: never)")->capture_default_str();
   sub->add_option("--sync", opts->sync,

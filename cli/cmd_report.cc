@@ -1,11 +1,12 @@
-// `morphogrid report --db FILE [--experiment ID] [--json] [--html FILE]
-// [--level L] [--resamples N] [--seed S]`: the vision study's report
+// `morphogrid report --db FILE [--experiment ID] [--groups NAME,...] [--json]
+// [--html FILE] [--level L] [--resamples N] [--seed S]`: the vision study's report
 // (docs/cli.md "report"): per light-following ground name a group of runs
 // with their counts and summaries, every pair of Tier-2 settings and every
 // setting against every Tier-1 baseline compared (cli/report.h). Opens the
 // database read-only. Exit 2: a bad option, no such database file, not a
 // morphogrid database, an unknown experiment, several experiments without
-// --experiment, an experiment without light grounds. Exit 1: a read
+// --experiment, an experiment without light grounds, a --groups name that
+// is none of them. Exit 1: a read
 // failure, or the page cannot be written.
 #include <cmath>
 #include <filesystem>
@@ -34,6 +35,7 @@ struct ReportCliOptions {
   double level = 0.95;
   std::int64_t resamples = 10000;
   std::string seed;  // empty: the experiment's seed
+  std::vector<std::string> groups;
 };
 
 Result<std::optional<std::uint64_t>> parse_seed(const std::string& text) {
@@ -110,6 +112,7 @@ int run_report(const ReportCliOptions& o) {
   report::ReportOptions options;
   options.level = o.level;
   options.resamples = static_cast<std::size_t>(o.resamples);
+  options.groups = o.groups;
   const auto experiment = o.experiment > 0 ? std::optional(o.experiment) : std::nullopt;
   auto r = report::load_report(**store, experiment, o.db, *seed, options);
   if (!r.ok()) {
@@ -144,6 +147,10 @@ void add_report_command(CLI::App& app, CommandList& commands) {
   sub->add_option("--level", opts->level, "Confidence level of every interval")->capture_default_str();
   sub->add_option("--resamples", opts->resamples, "Bootstrap resamples per interval")->capture_default_str();
   sub->add_option("--seed", opts->seed, "Bootstrap seed (default: the experiment's seed)");
+  sub->add_option("--groups", opts->groups,
+                  "Only these light-following ground names, comma separated (default: all); the comparisons "
+                  "and Holm's families are among them")
+      ->delimiter(',');
   commands.push_back({sub, [opts]() { return run_report(*opts); }});
 }
 

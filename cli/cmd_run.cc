@@ -1,5 +1,5 @@
 // `morphogrid run TOPOLOGY... [--db FILE] [--workers N] [--max-restarts N]
-//  [--http ADDR:PORT] [--quiet] [--no-figures]`: runs experiments to the end on this machine, keeping
+//  [--max-running-grounds N] [--http ADDR:PORT] [--quiet] [--no-figures]`: runs experiments to the end on this machine, keeping
 // everything in a SQLite database (docs/cli.md "run", docs/topology.md,
 // docs/schema.md).
 //
@@ -91,6 +91,7 @@ struct RunOptions {
   std::string http;
   bool quiet = false;
   bool no_figures = false;
+  std::size_t max_running_grounds = coordinator::kDefaultMaxRunningGrounds;
   std::string security;  // --security DIR; in run_run: the checked absolute path or ""
 };
 
@@ -116,6 +117,7 @@ Result<std::unique_ptr<coordinator::CoordinatorService>> start_service(const Run
   settings.db_path = db_path;
   settings.http = o.http;
   settings.dashboard_live_workers = workers > 0;
+  settings.max_running_grounds = o.max_running_grounds;
   settings.security = o.security;
   settings.replay = [](const coordinator::Store& store, std::int64_t id) {
     return replay::replay_trajectory_json(store, id, replay::ReplayOptions{});
@@ -295,6 +297,8 @@ void add_run_command(CLI::App& app, CommandList& commands) {
                   "Restarts of the coordinator process after a crash (a signal), each resuming from the database "
                   "(default: " + std::to_string(coordinator::SupervisorOptions{}.max_restarts) + ")");
   sub->add_option("--http", opts->http, "Serve the dashboard on ADDR:PORT (loopback only, e.g. 127.0.0.1:8080)");
+  sub->add_option("--max-running-grounds", opts->max_running_grounds, "Grounds running at once (each keeps its population in memory; 0: no bound)")
+      ->capture_default_str();
   sub->add_flag("--quiet", opts->quiet, "No progress; print only the summary");
   add_security_option(sub, opts->security);
   sub->add_flag("--no-figures", opts->no_figures,

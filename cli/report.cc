@@ -387,6 +387,28 @@ Result<coordinator::ExperimentRow> pick_experiment(const coordinator::Store& sto
 
 }  // namespace
 
+Result<std::vector<Group>> select_groups(std::vector<Group> groups, const std::vector<std::string>& names) {
+  if (names.empty()) return groups;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (std::find(names.begin(), names.begin() + static_cast<std::ptrdiff_t>(i), names[i]) !=
+        names.begin() + static_cast<std::ptrdiff_t>(i)) {
+      return Status::invalid_argument("--groups: \"" + names[i] + "\" is given twice");
+    }
+    const bool known = std::any_of(groups.begin(), groups.end(), [&](const Group& g) { return g.name == names[i]; });
+    if (!known) {
+      std::string all;
+      for (const Group& g : groups) all += (all.empty() ? "" : ", ") + g.name;
+      return Status::invalid_argument("--groups: no light-following ground named \"" + names[i] + "\" (there are: " +
+                                      all + ")");
+    }
+  }
+  std::vector<Group> kept;
+  for (Group& g : groups) {
+    if (std::find(names.begin(), names.end(), g.name) != names.end()) kept.push_back(std::move(g));
+  }
+  return kept;
+}
+
 Result<Report> load_report(const coordinator::Store& store, std::optional<std::int64_t> experiment,
                            const std::string& database, std::optional<std::uint64_t> seed,
                            const ReportOptions& options) {
@@ -398,6 +420,8 @@ Result<Report> load_report(const coordinator::Store& store, std::optional<std::i
   auto grounds = store.grounds(row->id);
   MG_RETURN_IF_ERROR(grounds);
   auto groups = group_light_grounds(*grounds, *topology);
+  if (!groups.ok()) return groups.status().with_context(context);
+  groups = select_groups(std::move(groups).value(), options.groups);
   if (!groups.ok()) return groups.status().with_context(context);
   auto assessments = store.assessments(row->id);
   MG_RETURN_IF_ERROR(assessments);

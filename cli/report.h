@@ -85,6 +85,14 @@ std::string group_label(const Group& g);
 Result<std::vector<Group>> group_light_grounds(const std::vector<coordinator::GroundRow>& grounds,
                                                const coordinator::Topology& topology);
 
+// The groups named in `names` (ground names, any order), kept in file
+// order; every group when `names` is empty. So the families the report
+// adjusts with Holm are the comparisons asked about (a study file's main
+// settings without its ablations, or one ablation with its setting).
+// Errors: a name that is no light-following ground of the experiment
+// (kInvalidArgument naming it and the experiment's), a name given twice.
+Result<std::vector<Group>> select_groups(std::vector<Group> groups, const std::vector<std::string>& names);
+
 // The assessment that represents a ground's run, from all of the
 // experiment's assessments: of the ground's assessed individuals the one
 // with the highest tournament fitness (the final best `assess` evaluates;
@@ -175,6 +183,7 @@ struct ReportOptions {
   double level = 0.95;
   std::size_t resamples = 10000;
   std::uint64_t seed = 0;  // the bootstrap seed of every interval
+  std::vector<std::string> groups;  // select_groups(); empty: every light-following ground
 };
 
 struct Report {

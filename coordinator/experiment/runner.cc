@@ -72,6 +72,7 @@ struct Runner::Experiment {
   std::int64_t assigned = 0;
   std::int64_t committed_here = 0;
   bool dirty = true;            // a ground ended or the experiment was loaded: look for ready grounds
+  bool capped = false;          // a ground could not start for max_running_grounds
   bool running() const { return row.status == ExperimentStage::kRunning; }
 };
 
@@ -233,35 +234,80 @@ Result<std::optional<Runner::Made>> Runner::make_tier2(Experiment& e, Active& g)
   return std::optional<Made>(Made{&g, std::move(made).value(), member.id, std::move(how)});
 }
 
+std::size_t Runner::running_grounds() const {
+  std::size_t n = 0;
+  for (const auto& e : experiments_) {
+    for (const Active& g : e->grounds) n += g.ground ? 1 : 0;
+  }
+  return n;
+}
+
+std::size_t Runner::start_room() const {
+  const std::size_t cap = options_.max_running_grounds;
+  if (cap == 0) return std::numeric_limits<std::size_t>::max();
+  const std::size_t running = running_grounds();
+  return running < cap ? cap - running : 0;
+}
+
+bool Runner::wants_start(const Experiment& e) const {
+  return e.running() && (e.dirty || (e.capped && start_room() > 0));
+}
+
+std::vector<Runner::Active*> Runner::start_order(Experiment& e, std::size_t room) const {
+  std::vector<Active*> waiting;
+  for (Active& g : e.grounds) {
+    if (g.row.status == GroundStage::kWaiting) waiting.push_back(&g);
+  }
+  if (waiting.size() > room) {
+    std::stable_partition(waiting.begin(), waiting.end(),
+                          [&](const Active* g) { return !g->def(e.topology).promotion.pool.empty(); });
+  }
+  return waiting;
+}
+
 Status Runner::start_waiting(Experiment& e) {
   e.dirty = false;
+  e.capped = false;
+  std::size_t room = start_room();
+  const std::vector<Active*> waiting = start_order(e, room);
   // Tier-1 grounds depend on their spec alone: they are made together, on
   // the machine's cores (each the same as when made alone).
   std::vector<Active*> tier1;
   std::vector<GroundSpec> specs;
-  for (Active& g : e.grounds) {
-    if (g.row.status == GroundStage::kWaiting && g.def(e.topology).tier == 1) {
-      tier1.push_back(&g);
-      specs.push_back(instance_spec(e.topology, g.inst));
+  for (Active* g : waiting) {
+    if (g->def(e.topology).tier == 1 && tier1.size() < room) {
+      tier1.push_back(g);
+      specs.push_back(instance_spec(e.topology, g->inst));
     }
   }
   std::vector<Result<Ground>> tier1_made = create_grounds(specs);
+  room -= tier1.size();
   std::vector<Made> made;
-  for (Active& g : e.grounds) {
+  for (Active* w : waiting) {
+    Active& g = *w;
     if (!e.running()) break;
     if (g.row.status != GroundStage::kWaiting) continue;
     if (g.def(e.topology).tier == 1) {
       const auto at = static_cast<std::size_t>(std::find(tier1.begin(), tier1.end(), &g) - tier1.begin());
+      if (at == tier1.size()) {
+        e.capped = true;
+        continue;
+      }
       Result<Ground>& r = tier1_made[at];
       if (!r.ok()) {
         MG_RETURN_IF_ERROR(fail(e, g, r.status().message()));
         continue;
       }
       made.push_back(Made{&g, std::move(r).value(), std::nullopt, "tier 1, random genotypes"});
+    } else if (room == 0) {
+      e.capped = true;
     } else {
       auto m = make_tier2(e, g);
       MG_RETURN_IF_ERROR(m);
-      if (*m) made.push_back(std::move(**m));
+      if (*m) {
+        made.push_back(std::move(**m));
+        --room;
+      }
     }
   }
   if (made.empty()) return Status::ok();
@@ -512,7 +558,7 @@ Result<bool> Runner::poll() {
   MG_RETURN_IF_ERROR(settle());
   for (std::size_t i = 0; i < experiments_.size(); ++i) {
     Experiment& e = *experiments_[i];
-    if (e.running() && e.dirty) MG_RETURN_IF_ERROR(start_waiting(e));
+    if (wants_start(e)) MG_RETURN_IF_ERROR(start_waiting(e));
   }
   MG_RETURN_IF_ERROR(fill_backend());
   if (in_flight_.empty()) {
@@ -524,7 +570,7 @@ Result<bool> Runner::poll() {
     }
     bool runnable = false;  // but the backend has no free slot yet: wait in collect()
     for (const auto& e : experiments_) {
-      if (e->dirty) return true;  // something ended just now: look again next pass
+      if (e->dirty || wants_start(*e)) return true;  // something ended just now: look again next pass
       for (const Active& g : e->grounds) runnable = runnable || (e->running() && g.runnable());
     }
     if (!runnable) return Status::internal("runner: experiments are running but no ground can advance");

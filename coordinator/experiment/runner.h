@@ -45,6 +45,13 @@
 // several experiments advance round by round, interleaved, and none waits
 // for another to finish. Which ground goes first never changes any result.
 //
+// Memory: a running ground keeps its population in memory, a waiting or
+// ended one nothing. RunnerOptions::max_running_grounds bounds the grounds
+// running at once over all experiments; a ground that could start waits
+// until one ends. With that bound in force, grounds that fill a pool start
+// before the others (their pools gate the Tier-2 grounds), then instance
+// order. When and in which order grounds start never changes any result.
+//
 // Thread rules: one thread drives a Runner and receives its events; it
 // owns neither the store nor the backend, and its writer thread uses the
 // store (whose methods are serialized) while it runs. Tier-1 grounds that
@@ -90,6 +97,12 @@ struct RunnerEvent {
   std::string message;
 };
 
+// The default of RunnerOptions::max_running_grounds and of the commands'
+// --max-running-grounds: enough grounds to keep about a thousand
+// evaluations in flight at rounds of three tournaments (docs/runtime.md,
+// "Memory").
+inline constexpr std::size_t kDefaultMaxRunningGrounds = 128;
+
 struct RunnerOptions {
   std::function<void(const RunnerEvent&)> on_event;  // may be empty
   int max_batch_retries = 3;                         // failed batches of one step before the ground fails
@@ -97,6 +110,9 @@ struct RunnerOptions {
   // Steps that may wait for the writer thread; 0: no thread, each step is
   // committed inside poll() before it returns.
   std::size_t commit_queue = StepWriter::kDefaultQueued;
+  // Grounds running at once, over all experiments (0: no bound). Grounds
+  // resumed by attach() count, and are never stopped for it.
+  std::size_t max_running_grounds = kDefaultMaxRunningGrounds;
 };
 
 class Runner {
@@ -144,6 +160,13 @@ class Runner {
   // Starts the experiment's waiting grounds that can start (Tier 2: when
   // their source pool is ready), all in one transaction.
   Status start_waiting(Experiment& e);
+  // The experiment's waiting grounds in the order they start.
+  std::vector<Active*> start_order(Experiment& e, std::size_t room) const;
+  // Grounds with a population in memory, over all experiments.
+  std::size_t running_grounds() const;
+  // Grounds that may start now under max_running_grounds.
+  std::size_t start_room() const;
+  bool wants_start(const Experiment& e) const;
   // A Tier-2 ground made from its pool's seed; none when the pool is not
   // ready, or when the ground failed (then marked so).
   Result<std::optional<Made>> make_tier2(Experiment& e, Active& g);

@@ -51,6 +51,7 @@ void install_test_commit_hooks(Store& store) {
 Result<std::unique_ptr<CoordinatorService>> CoordinatorService::open(ServiceSettings settings) {
   std::unique_ptr<CoordinatorService> service(new CoordinatorService());
   service->security_ = settings.security;
+  service->max_running_grounds_ = settings.max_running_grounds;
   if (!settings.http.empty()) {
     std::function<nlohmann::json()> live;
     if (settings.dashboard_live_workers) live = service->live_.getter();
@@ -110,6 +111,7 @@ Result<std::vector<std::int64_t>> CoordinatorService::attach(
     PublishFailure on_publish_failure) {
   MG_ASSERT(backend_ != nullptr && runner_ == nullptr, "CoordinatorService::attach: once, after the evaluation side");
   RunnerOptions options;
+  options.max_running_grounds = max_running_grounds_;
   options.on_event = [this, observer = std::move(observer),
                       on_failure = std::move(on_publish_failure)](const RunnerEvent& ev) {
     if (observer) observer(ev);

@@ -48,6 +48,7 @@ struct ServiceSettings {
   std::string db_path;                      // created if new
   Store::Sync sync = Store::Sync::kFull;
   std::string http;                         // "ADDR:PORT": serve the dashboard; empty: none
+  std::size_t max_running_grounds = kDefaultMaxRunningGrounds;  // RunnerOptions::max_running_grounds
   bool dashboard_live_workers = true;       // false: the dashboard shows the store's workers rows
   ReplayJsonFunction replay;                // the dashboard's replay panel; may be empty
   // DDS Security: an identity directory (proto/security_identity.h) for
@@ -156,6 +157,7 @@ class CoordinatorService {
   Status publish_coordinator_status();
 
   std::string security_;  // ServiceSettings::security
+  std::size_t max_running_grounds_ = kDefaultMaxRunningGrounds;
   std::uint64_t dds_session_ = 0;
   std::optional<proto::CoordinatorStatus> published_;
   std::chrono::steady_clock::time_point published_at_{};

@@ -423,6 +423,12 @@ TEST_F(ReportCli, BadInputExitsTwoNamingTheProblem) {
   expect_bad({"report", "--db", *db_, "--seed", "x1"}, "--seed");
   expect_bad({"report", "--db", *db_, "--seed", "99999999999999999999"}, "--seed");
   expect_bad({"report", "--db", tmp_->file("missing.db")}, "no such database file");
+  expect_bad({"report", "--db", *db_, "--groups", "follow-svaz,walk"},
+             "--groups: no light-following ground named \"walk\"");
+  const CliResult one = run_cli({"report", "--db", *db_, "--json", "--resamples", "100", "--groups", "follow-svaz"});
+  ASSERT_EQ(one.status, 0) << one.err;
+  ASSERT_EQ(Json::parse(one.out)["groups"].size(), 1u);
+  EXPECT_EQ(Json::parse(one.out)["groups"][0]["name"], "follow-svaz");
   // A second experiment, without light grounds, in a copy.
   const std::string copy = tmp_->file("two.db");
   fs::copy_file(*db_, copy, fs::copy_options::overwrite_existing);

@@ -75,6 +75,27 @@ TEST(ReportGrouping, AnExperimentWithoutLightGroundsIsRefused) {
   EXPECT_NE(groups.status().message().find("no light-following grounds"), std::string::npos);
 }
 
+TEST(ReportGrouping, GroupsSelectsByNameInFileOrderAndNamesWhatIsUnknown) {
+  const std::vector<GroundRow> rows = {ground(1, "a", 2, "light", 0), ground(2, "b", 2, "light", 0),
+                                       ground(3, "c", 2, "light", 0), ground(4, "direct", 1, "light", 0)};
+  const auto topo = topology_of({{"a", true, "p"}, {"b", true, "p"}, {"c", true, "p"}, {"direct", false, ""}});
+  auto all = group_light_grounds(rows, topo);
+  ASSERT_TRUE(all.ok()) << all.status().message();
+  auto some = select_groups(*all, {"direct", "a"});
+  ASSERT_TRUE(some.ok()) << some.status().message();
+  ASSERT_EQ(some->size(), 2u);
+  EXPECT_EQ((*some)[0].name, "a");
+  EXPECT_EQ((*some)[1].name, "direct");
+  EXPECT_EQ(select_groups(*all, {})->size(), 4u);
+  auto unknown = select_groups(*all, {"a", "walk"});
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_EQ(unknown.status().message(),
+            "--groups: no light-following ground named \"walk\" (there are: a, b, c, direct)");
+  auto twice = select_groups(*all, {"b", "b"});
+  ASSERT_FALSE(twice.ok());
+  EXPECT_EQ(twice.status().message(), "--groups: \"b\" is given twice");
+}
+
 AssessmentRow row(std::int64_t ground, std::uint64_t individual, double tournament, int placements,
                   const std::string& at, std::uint64_t seed, double mean) {
   AssessmentRow a;

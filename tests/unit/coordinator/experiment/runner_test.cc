@@ -539,6 +539,47 @@ TEST(Runner, TwoExperimentsShareTheBackendFairlyAndMatchTheirSoloDigests) {
   EXPECT_LE(worst_gap, 9);
 }
 
+// A Tier-1 ground that fills no pool, declared before the one that does,
+// and two Tier-2 replicas.
+std::string capped_text(const std::string& name, int seed) {
+  const std::string t = text(name, seed, "[[grounds]]\nname = \"walk\"",
+                             "[[grounds]]\nname = \"solo\"\ntier = 1\ntask = \"walk\"\nreplicas = 2\n"
+                             "population = 9\ntournaments = 12\neval_seconds = 1\n\n[[grounds]]\nname = \"walk\"");
+  return mg::testing::replace_once(t, "population = 9\ntournaments = 9\n", "replicas = 2\npopulation = 9\ntournaments = 9\n");
+}
+
+TEST(Runner, AtMostMaxRunningGroundsRunAtOncePoolFillersFirstWithTheSameDigests) {
+  const std::string ta = capped_text("a", 5);
+  const std::string tb = capped_text("b", 77);
+  Env env;
+  std::size_t running = 0;
+  std::size_t most = 0;
+  std::vector<std::string> started;
+  RunnerOptions options;
+  options.max_running_grounds = 2;
+  options.on_event = [&](const RunnerEvent& e) {
+    if (e.kind == RunnerEvent::Kind::kGroundStarted) {
+      started.push_back(e.experiment_name + ":" + e.ground);
+      most = std::max(most, ++running);
+    }
+    if (e.kind == RunnerEvent::Kind::kGroundFinished || e.kind == RunnerEvent::Kind::kGroundFailed) --running;
+  };
+  Runner runner(*env.store, env.backend, options);
+  const std::int64_t a = *runner.submit(topo(ta));
+  const std::int64_t b = *runner.submit(topo(tb));
+  ASSERT_TRUE(runner.run().is_ok());
+  EXPECT_EQ(env.store->experiment(a)->status, ExperimentStage::kFinished);
+  EXPECT_EQ(env.store->experiment(b)->status, ExperimentStage::kFinished);
+  EXPECT_EQ(most, 2u);
+  ASSERT_EQ(started.size(), 14u);  // 2 x (2 solo + 3 walk + 2 follow)
+  // The pool's fillers before the ground declared ahead of them.
+  EXPECT_EQ(started[0], "a:walk#0");
+  EXPECT_EQ(started[1], "a:walk#1");
+  // The same results as with the default bound (not in force here).
+  EXPECT_EQ(env.digest(a), run_alone(ta));
+  EXPECT_EQ(env.digest(b), run_alone(tb));
+}
+
 TEST(Runner, CancelStopsOneExperimentAndTheOtherFinishes) {
   Env env;
   Runner runner(*env.store, env.backend, env.options());
