@@ -38,11 +38,15 @@
 //              and 500 it has a node of its own. The compute bound is the
 //              physics CPU seconds over the cores.
 //
+//   BM_CoordinatorMemory/E  E experiments of 50 grounds each (1, 10, 100),
+//              the same stand-in run: the coordinator's peak resident
+//              memory as grounds grow (docs/runtime.md, "Memory").
+//
 // Run: bench_study --benchmark_format=json (about 2-4 minutes for the full
 // study; the stand-in run is most of it). The projection's table also goes
 // to standard error. Internal modes (not for people):
 //   bench_study --as-worker DOMAIN PROCS|stand-in
-//   bench_study --as-coordinator TOPOLOGY_FILE DOMAIN
+//   bench_study --as-coordinator TOPOLOGY_FILE DOMAIN COPIES
 #include <benchmark/benchmark.h>
 
 #include <unistd.h>
@@ -53,6 +57,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -250,12 +255,28 @@ struct CoordinatorRun {
   double peak_bytes = 0.0;
 };
 
-int coordinator_main(const std::string& topology_file, std::uint32_t domain) {
+// `copies` experiments of the topology, the i-th named "<name>-<i>" (one
+// copy: the topology as it is).
+std::vector<std::string> experiment_copies(const std::string& text, int copies) {
+  if (copies <= 1) return {text};
+  const std::string key = "name = \"";
+  const std::size_t at = text.find(key);
+  const std::size_t end = at == std::string::npos ? at : text.find('"', at + key.size());
+  std::vector<std::string> out;
+  for (int i = 0; i < copies; ++i) {
+    std::string t = text;
+    if (end != std::string::npos) t.insert(end, "-" + std::to_string(i));
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+int coordinator_main(const std::string& topology_file, std::uint32_t domain, int copies) {
   std::ifstream in(topology_file);
   std::stringstream text;
   text << in.rdbuf();
-  const RunStats run =
-      run_distributed(text.str(), domain, 2, "stand-in", true, 24, false, coordinator::Store::Sync::kFull);
+  const RunStats run = run_distributed(experiment_copies(text.str(), copies), domain, 2, "stand-in", true, 24, false,
+                                       coordinator::Store::Sync::kFull);
   if (!run.ok) {
     std::fprintf(stderr, "bench_study coordinator: %s\n", run.error.c_str());
     return 1;
@@ -265,9 +286,9 @@ int coordinator_main(const std::string& topology_file, std::uint32_t domain) {
   return 0;
 }
 
-Result<CoordinatorRun> run_coordinator(const std::string& topology_file, std::uint32_t domain) {
-  const std::string cmd =
-      "/proc/" + std::to_string(getpid()) + "/exe --as-coordinator '" + topology_file + "' " + std::to_string(domain);
+Result<CoordinatorRun> run_coordinator(const std::string& topology_file, std::uint32_t domain, int copies = 1) {
+  const std::string cmd = "/proc/" + std::to_string(getpid()) + "/exe --as-coordinator '" + topology_file + "' " +
+                          std::to_string(domain) + " " + std::to_string(copies);
   FILE* p = popen(cmd.c_str(), "r");
   if (p == nullptr) return Status::io_error("cannot start " + cmd);
   CoordinatorRun r;
@@ -402,6 +423,30 @@ void BM_StudyProjection(benchmark::State& state) {
 }
 BENCHMARK(BM_StudyProjection)->Iterations(1)->Unit(benchmark::kSecond);
 
+// E experiments of 50 Tier-1 grounds of 60 over 100 tournaments, run by
+// the coordinator in a child process on 2 stand-in workers, as
+// BM_StudyProjection's stand-in run: its peak resident memory as the
+// number of grounds grows, at the default bound of running grounds.
+void BM_CoordinatorMemory(benchmark::State& state) {
+  const int experiments = static_cast<int>(state.range(0));
+  const std::string file = (std::filesystem::temp_directory_path() / ("mg-bench-memory-" + std::to_string(getpid()) +
+                                                                      ".toml")).string();
+  std::ofstream(file) << "[experiment]\nname = \"memory\"\nseed = 3\n\n[[grounds]]\nname = \"walk\"\ntier = 1\n"
+                         "task = \"walk\"\nsource = \"random\"\nreplicas = 50\npopulation = 60\ntournaments = 100\n";
+  for (auto _ : state) {
+    auto c = run_coordinator(file, 212, experiments);
+    if (!c.ok()) return state.SkipWithError(c.status().message().c_str());
+    state.SetIterationTime(c->seconds);
+    state.counters["grounds"] = 50.0 * experiments;
+    state.counters["evaluations"] = c->evaluations;
+    state.counters["coordinator_peak_mb"] = c->peak_bytes / 1e6;
+    state.counters["evaluations_per_s"] = c->evaluations / c->seconds;
+    state.counters["db_bytes_per_evaluation"] = c->db_bytes / c->evaluations;
+  }
+  std::filesystem::remove(file);
+}
+BENCHMARK(BM_CoordinatorMemory)->Arg(1)->Arg(10)->Arg(100)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
+
 }  // namespace
 }  // namespace mg
 
@@ -409,8 +454,8 @@ int main(int argc, char** argv) {
   if (argc == 4 && std::strcmp(argv[1], "--as-worker") == 0) {
     return mg::worker_main(static_cast<std::uint32_t>(std::atoi(argv[2])), argv[3], "");
   }
-  if (argc == 4 && std::strcmp(argv[1], "--as-coordinator") == 0) {
-    return mg::coordinator_main(argv[2], static_cast<std::uint32_t>(std::atoi(argv[3])));
+  if (argc == 5 && std::strcmp(argv[1], "--as-coordinator") == 0) {
+    return mg::coordinator_main(argv[2], static_cast<std::uint32_t>(std::atoi(argv[3])), std::atoi(argv[4]));
   }
   return mg::run_benchmarks_on_loopback(argc, argv, "mg-bench-study");
 }

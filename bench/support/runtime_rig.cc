@@ -183,6 +183,13 @@ int standalone_main(const std::string& file, int index, int count) {
 RunStats run_distributed(const std::string& topology_text, std::uint32_t domain, int workers,
                          const std::string& procs, bool stand_in, std::size_t batch_creatures, bool record,
                          coordinator::Store::Sync sync, const BenchSecurity* security) {
+  return run_distributed(std::vector<std::string>{topology_text}, domain, workers, procs, stand_in, batch_creatures,
+                         record, sync, security);
+}
+
+RunStats run_distributed(const std::vector<std::string>& topology_texts, std::uint32_t domain, int workers,
+                         const std::string& procs, bool stand_in, std::size_t batch_creatures, bool record,
+                         coordinator::Store::Sync sync, const BenchSecurity* security) {
   RunStats out;
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("mg-bench-runtime-" + std::to_string(getpid()));
@@ -195,12 +202,20 @@ RunStats run_distributed(const std::string& topology_text, std::uint32_t domain,
     children.push_back(std::make_unique<Spawned>(args));
   }
   {
-    auto topo = coordinator::parse_topology(topology_text, "bench.toml");
+    std::vector<coordinator::Topology> topos;
+    for (const std::string& text : topology_texts) {
+      auto topo = coordinator::parse_topology(text, "bench.toml");
+      if (!topo.ok()) {
+        out.error = topo.status().message();
+        return out;
+      }
+      topos.push_back(std::move(topo).value());
+    }
     auto store = coordinator::Store::open((dir / "bench.db").string(), coordinator::Store::Mode::kReadWrite, sync);
     auto transport =
         coordinator::DdsCoordinatorTransport::create(domain, {}, security != nullptr ? security->coordinator : "");
-    if (!topo.ok() || !store.ok() || !transport.ok()) {
-      out.error = !topo.ok() ? topo.status().message() : !store.ok() ? store.status().message() : transport.status().message();
+    if (!store.ok() || !transport.ok()) {
+      out.error = !store.ok() ? store.status().message() : transport.status().message();
       return out;
     }
     coordinator::SchedulerSettings settings;
@@ -211,11 +226,19 @@ RunStats run_distributed(const std::string& topology_text, std::uint32_t domain,
     coordinator::RuntimeBackend backend(runtime);
     RecordingBackend recorder(backend);
     coordinator::Runner runner(**store, record ? static_cast<coordinator::EvalBackend&>(recorder) : backend);
-    auto id = runner.submit(*topo);
+    std::vector<std::int64_t> ids;
+    for (const coordinator::Topology& topo : topos) {
+      auto id = runner.submit(topo);
+      if (!id.ok()) {
+        out.error = id.status().message();
+        return out;
+      }
+      ids.push_back(*id);
+    }
     const Status ready = runtime.run_until(
         [&] { return runtime.scheduler().usable_workers() >= static_cast<std::size_t>(workers); }, {-1, 60.0});
-    if (!id.ok() || !ready.is_ok()) {
-      out.error = !id.ok() ? id.status().message() : "workers: " + ready.message();
+    if (!ready.is_ok()) {
+      out.error = "workers: " + ready.message();
       return out;
     }
     const auto t0 = Clock::now();
@@ -231,11 +254,17 @@ RunStats run_distributed(const std::string& topology_text, std::uint32_t domain,
       if (!ec) out.db_bytes += static_cast<double>(size);
     }
     out.counters = runtime.scheduler().counters();
-    if (id.ok()) out.evaluations = static_cast<double>(runner.evaluations_committed(*id));
+    for (const std::int64_t id : ids) out.evaluations += static_cast<double>(runner.evaluations_committed(id));
     out.evaluated = std::move(recorder.evaluated);
-    auto e = (*store)->experiment(*id);
-    out.ok = s.is_ok() && e.ok() && e->status == coordinator::ExperimentStage::kFinished;
-    if (!out.ok) out.error = !s.is_ok() ? s.message() : e.ok() ? e->error : e.status().message();
+    out.ok = s.is_ok();
+    if (!out.ok) out.error = s.message();
+    for (const std::int64_t id : ids) {
+      auto e = (*store)->experiment(id);
+      if (out.ok && !(e.ok() && e->status == coordinator::ExperimentStage::kFinished)) {
+        out.ok = false;
+        out.error = e.ok() ? e->error : e.status().message();
+      }
+    }
   }
   for (auto& c : children) c->stop();
   std::filesystem::remove_all(dir);

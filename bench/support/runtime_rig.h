@@ -83,6 +83,11 @@ struct BenchSecurity {
 RunStats run_distributed(const std::string& topology_text, std::uint32_t domain, int workers,
                          const std::string& procs, bool stand_in, std::size_t batch_creatures, bool record,
                          coordinator::Store::Sync sync, const BenchSecurity* security = nullptr);
+// The same with several topologies, each submitted as an experiment; ok
+// when every one finished.
+RunStats run_distributed(const std::vector<std::string>& topology_texts, std::uint32_t domain, int workers,
+                         const std::string& procs, bool stand_in, std::size_t batch_creatures, bool record,
+                         coordinator::Store::Sync sync, const BenchSecurity* security = nullptr);
 
 struct Standalone {
   double steps_per_s = 0.0;
