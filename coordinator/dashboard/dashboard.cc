@@ -6,6 +6,7 @@
 #include <httplib.h>
 #include <sys/socket.h>
 
+#include <algorithm>
 #include <charconv>
 #include <chrono>
 #include <exception>
@@ -19,8 +20,15 @@
 namespace mg::coordinator {
 namespace {
 
-constexpr std::size_t kServerThreads = 4;
+// httplib serves a keep-alive connection on one thread until it closes:
+// more threads than a browser's connections to one host (6 in Chromium),
+// so that a page's parallel requests (its assets, one curve per ground
+// name) never wait for an idle connection to time out, and a short idle
+// timeout for when more clients than that are connected.
+constexpr std::size_t kServerThreads = 8;
+constexpr time_t kKeepAliveIdleSeconds = 1;
 constexpr std::size_t kMaxPayload = 64 * 1024;  // requests carry no bodies
+constexpr std::size_t kMaxGroundName = 64;      // coordinator/topology/topology.h kMaxNameLength
 
 std::string dump(const nlohmann::json& j) {
   // Labels come from user topologies: never throw on invalid UTF-8.
@@ -74,6 +82,25 @@ Result<std::int64_t> id_param(const httplib::Request& req, const std::string& ke
   return value;
 }
 
+// A query parameter that must be a ground name as topologies spell them
+// ([A-Za-z0-9_-], 1 to 64 characters; docs/topology.md).
+Result<std::string> name_param(const httplib::Request& req, const std::string& key) {
+  if (!req.has_param(key)) return Status::invalid_argument("missing query parameter \"" + key + "\"");
+  if (req.get_param_value_count(key) != 1) {
+    return Status::invalid_argument("query parameter \"" + key + "\" given more than once");
+  }
+  const std::string text = req.get_param_value(key);
+  const bool valid_chars = std::all_of(text.begin(), text.end(), [](char c) {
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+  });
+  if (text.empty() || text.size() > kMaxGroundName || !valid_chars) {
+    const std::string shown = text.size() > 80 ? text.substr(0, 80) + "..." : text;
+    return Status::invalid_argument(key + ": must be a ground name ([A-Za-z0-9_-], 1 to " +
+                                    std::to_string(kMaxGroundName) + " characters), got \"" + shown + "\"");
+  }
+  return text;
+}
+
 Result<std::unique_ptr<Store>> open_store(const std::string& path) {
   return Store::open(path, Store::Mode::kReadOnly);
 }
@@ -89,7 +116,9 @@ void guarded(httplib::Response& res, Body&& body) {
   }
 }
 
-void add_routes(httplib::Server& server, const std::shared_ptr<const DashboardSources>& sources) {
+using Sources = std::shared_ptr<const DashboardSources>;
+
+void add_page_routes(httplib::Server& server) {
   server.Get("/", [](const httplib::Request&, httplib::Response& res) {
     const auto page = web::asset("dashboard.html");
     if (!page) return send_error(res, 500, "dashboard.html is not built in");
@@ -102,7 +131,14 @@ void add_routes(httplib::Server& server, const std::shared_ptr<const DashboardSo
     if (!bytes) return send_error(res, 404, "no asset \"" + name + "\"");
     res.set_content(std::string(*bytes), std::string(content_type(name)));
   });
-  server.Get("/api/status", [sources](const httplib::Request& req, httplib::Response& res) {
+}
+
+// A document of every experiment or of ?experiment=ID, whose "workers"
+// are the live ones when the server has them (/api/status, /api/groups).
+using ExperimentsDocument = Result<nlohmann::json> (*)(const Store&, std::optional<std::int64_t>);
+
+httplib::Server::Handler experiments_route(const Sources& sources, ExperimentsDocument document) {
+  return [sources, document](const httplib::Request& req, httplib::Response& res) {
     guarded(res, [&] {
       std::optional<std::int64_t> experiment;
       if (req.has_param("experiment")) {
@@ -112,12 +148,39 @@ void add_routes(httplib::Server& server, const std::shared_ptr<const DashboardSo
       }
       auto store = open_store(sources->db_path);
       if (!store.ok()) return send_error(res, 500, store.status().message());
-      auto j = dashboard_status_json(**store, experiment);
+      auto j = document(**store, experiment);
       if (!j.ok()) return send_error(res, http_status(j.status()), j.status().message());
       if (sources->live_workers) (*j)["workers"] = sources->live_workers();
       send_json(res, 200, *j);
     });
-  });
+  };
+}
+
+// A document of one ground name, ?experiment=ID&name=NAME (/api/group,
+// /api/group-curve).
+using GroupDocument = Result<nlohmann::json> (*)(const Store&, std::int64_t, const std::string&);
+
+httplib::Server::Handler group_route(const Sources& sources, GroupDocument document) {
+  return [sources, document](const httplib::Request& req, httplib::Response& res) {
+    guarded(res, [&] {
+      auto experiment = id_param(req, "experiment");
+      if (!experiment.ok()) return send_error(res, 400, experiment.status().message());
+      auto name = name_param(req, "name");
+      if (!name.ok()) return send_error(res, 400, name.status().message());
+      auto store = open_store(sources->db_path);
+      if (!store.ok()) return send_error(res, 500, store.status().message());
+      auto j = document(**store, *experiment, *name);
+      if (!j.ok()) return send_error(res, http_status(j.status()), j.status().message());
+      send_json(res, 200, *j);
+    });
+  };
+}
+
+void add_api_routes(httplib::Server& server, const Sources& sources) {
+  server.Get("/api/status", experiments_route(sources, &dashboard_status_json));
+  server.Get("/api/groups", experiments_route(sources, &dashboard_groups_json));
+  server.Get("/api/group", group_route(sources, &dashboard_group_json));
+  server.Get("/api/group-curve", group_route(sources, &dashboard_group_curve_json));
   server.Get("/api/curve", [sources](const httplib::Request& req, httplib::Response& res) {
     guarded(res, [&] {
       auto id = id_param(req, "ground");
@@ -140,6 +203,11 @@ void add_routes(httplib::Server& server, const std::shared_ptr<const DashboardSo
       res.set_content(std::move(text).value(), "application/json");
     });
   });
+}
+
+// Other methods are refused; unrouted paths and httplib's own errors
+// (malformed requests) get a JSON body too.
+void add_error_routes(httplib::Server& server) {
   auto not_allowed = [](const httplib::Request& req, httplib::Response& res) {
     send_error(res, 405, "method " + req.method + " not allowed (the dashboard is read-only)");
   };
@@ -147,12 +215,17 @@ void add_routes(httplib::Server& server, const std::shared_ptr<const DashboardSo
   server.Put(".*", not_allowed);
   server.Delete(".*", not_allowed);
   server.Patch(".*", not_allowed);
-  // Unrouted paths and httplib's own errors (malformed requests) get a JSON body too.
   server.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
     if (!res.body.empty()) return;
     const std::string what = res.status == 404 ? "no such path: " + req.path : "bad request";
     res.set_content(dump({{"error", what}}), "application/json");
   });
+}
+
+void add_routes(httplib::Server& server, const Sources& sources) {
+  add_page_routes(server);
+  add_api_routes(server, sources);
+  add_error_routes(server);
 }
 
 }  // namespace
@@ -169,6 +242,7 @@ Result<std::unique_ptr<Dashboard>> Dashboard::start(const std::string& host, int
   server->new_task_queue = [] { return new httplib::ThreadPool(kServerThreads); };
   server->set_payload_max_length(kMaxPayload);
   server->set_keep_alive_max_count(100);
+  server->set_keep_alive_timeout(kKeepAliveIdleSeconds);
   // httplib's default is SO_REUSEPORT, which lets a second server share a
   // port that is in use; SO_REUSEADDR only allows rebinding a port whose
   // old connections are in TIME_WAIT (a restarted coordinator).

@@ -1,6 +1,7 @@
 // The dashboard's HTTP server (docs/cli.md "Dashboard"): one web page with
-// the topology as a graph of tiers and pools, live fitness curves per
-// ground, the workers and a 3-D replay panel, plus the JSON it reads.
+// the topology as a graph of tiers, pools and ground groups (the instances
+// of one ground name), live fitness curves per group, a group's replicas
+// on demand, the workers and a 3-D replay panel, plus the JSON it reads.
 //
 // Endpoints (GET only):
 //   /                       the page (web/dashboard.html)
@@ -11,9 +12,17 @@
 //   /api/curve?ground=ID    a ground's fitness curve:
 //                           {"ground": ID, "points": [{"tournaments", "evaluated",
 //                           "valid", "best", "mean"}]} (best/mean null when none valid)
+//   /api/groups[?experiment=ID]  the grouped view: grounds grouped by
+//                           ground name, one summary per name
+//                           (dashboard_data.h); "workers" as /api/status's
+//   /api/group?experiment=ID&name=NAME        one group's replicas
+//   /api/group-curve?experiment=ID&name=NAME  its summary fitness curve
 //   /api/replay?individual=ID  replay_json(ID) as it is (application/json)
+// The page reads /api/groups, and one group's documents only while that
+// group is open, so what it fetches grows with the number of ground names,
+// not of instances.
 // Errors are JSON {"error": "..."}: 400 for a malformed or missing query
-// parameter, 404 for an unknown id, path or asset, 405 for other methods,
+// parameter, 404 for an unknown id, name, path or asset, 405 for other methods,
 // 500 when the database cannot be read (e.g. it is being created).
 //
 // Every request opens its own read-only Store on db_path (the Store is

@@ -220,44 +220,67 @@ bool all_ended(const StatusReport& report) {
   return true;
 }
 
+nlohmann::json ground_status_json(const GroundStatusRow& g) {
+  using nlohmann::json;
+  json seed = nullptr;
+  if (g.seed_individual) {
+    seed = {{"individual", g.seed_individual->individual},
+            {"ground", g.seed_individual->ground},
+            {"pool", g.seed_individual->pool}};
+  }
+  return {{"id", or_null(g.id)},
+          {"name", g.name},
+          {"label", g.label},
+          {"replica", g.replica},
+          {"tier", or_null(g.tier)},
+          {"task", or_null(g.task)},
+          {"vision", vision_json(g.vision)},
+          {"state", g.state},
+          {"message", g.message},
+          {"tournaments_done", g.tournaments_done},
+          {"tournaments_total", g.tournaments_total},
+          {"evaluations", or_null(g.evaluations)},
+          {"best", or_null(g.best)},
+          {"mean", or_null(g.mean)},
+          {"seed_individual", seed},
+          {"source_pool", or_null(g.source_pool)},
+          {"promotion_pool", or_null(g.promotion_pool)}};
+}
+
+nlohmann::json pool_status_json(const PoolStatus& p) {
+  using nlohmann::json;
+  json members = json::array();
+  for (const PoolMember& m : p.members) {
+    members.push_back({{"individual", m.individual}, {"ground", m.ground}, {"rank", m.rank}, {"fitness", m.fitness}});
+  }
+  return {{"name", p.name}, {"members", members}};
+}
+
+nlohmann::json workers_status_json(const std::vector<WorkerStatusRow>& workers) {
+  using nlohmann::json;
+  json out = json::array();
+  for (const WorkerStatusRow& w : workers) {
+    out.push_back({{"name", w.name},
+                   {"id", or_null(w.id)},
+                   {"alive", or_null(w.alive)},
+                   {"busy", or_null(w.busy)},
+                   {"evaluations", w.evaluations},
+                   {"evaluations_per_s", or_null(w.evaluations_per_s)},
+                   {"last_seen", w.last_seen}});
+  }
+  return out;
+}
+
+nlohmann::json vision_status_json(const std::optional<VisionList>& vision) { return vision_json(vision); }
+
 nlohmann::json status_json(const StatusReport& report) {
   using nlohmann::json;
   json experiments = json::array();
   for (const ExperimentStatus& e : report.experiments) {
     json grounds = json::array();
-    for (const GroundStatusRow& g : e.grounds) {
-      json seed = nullptr;
-      if (g.seed_individual) {
-        seed = {{"individual", g.seed_individual->individual},
-                {"ground", g.seed_individual->ground},
-                {"pool", g.seed_individual->pool}};
-      }
-      grounds.push_back({{"id", or_null(g.id)},
-                         {"name", g.name},
-                         {"label", g.label},
-                         {"replica", g.replica},
-                         {"tier", or_null(g.tier)},
-                         {"task", or_null(g.task)},
-                         {"vision", vision_json(g.vision)},
-                         {"state", g.state},
-                         {"message", g.message},
-                         {"tournaments_done", g.tournaments_done},
-                         {"tournaments_total", g.tournaments_total},
-                         {"evaluations", or_null(g.evaluations)},
-                         {"best", or_null(g.best)},
-                         {"mean", or_null(g.mean)},
-                         {"seed_individual", seed},
-                         {"source_pool", or_null(g.source_pool)},
-                         {"promotion_pool", or_null(g.promotion_pool)}});
-    }
+    for (const GroundStatusRow& g : e.grounds) grounds.push_back(ground_status_json(g));
     json pools = json::array();
-    for (const PoolStatus& p : e.pools) {
-      json members = json::array();
-      for (const PoolMember& m : p.members) {
-        members.push_back({{"individual", m.individual}, {"ground", m.ground}, {"rank", m.rank}, {"fitness", m.fitness}});
-      }
-      pools.push_back({{"name", p.name}, {"members", members}});
-    }
+    for (const PoolStatus& p : e.pools) pools.push_back(pool_status_json(p));
     json promotions = json::array();
     for (const PromotionStatus& p : e.promotions) {
       promotions.push_back({{"individual", p.individual},
@@ -276,16 +299,7 @@ nlohmann::json status_json(const StatusReport& report) {
                            {"pools", pools},
                            {"promotions", promotions}});
   }
-  json workers = json::array();
-  for (const WorkerStatusRow& w : report.workers) {
-    workers.push_back({{"name", w.name},
-                       {"id", or_null(w.id)},
-                       {"alive", or_null(w.alive)},
-                       {"busy", or_null(w.busy)},
-                       {"evaluations", w.evaluations},
-                       {"evaluations_per_s", or_null(w.evaluations_per_s)},
-                       {"last_seen", w.last_seen}});
-  }
+  json workers = workers_status_json(report.workers);
   json coordinators = json::array();
   for (const CoordinatorStatusRow& c : report.coordinators) {
     coordinators.push_back({{"host", c.host},

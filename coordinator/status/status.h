@@ -134,6 +134,15 @@ Result<StatusReport> status_from_store(const Store& store, std::optional<std::in
 
 nlohmann::json status_json(const StatusReport& report);
 
+// The parts of status_json(), for documents that show some of the model
+// in the same form (the dashboard's grouped view): one element of an
+// experiment's "grounds", of its "pools", the "workers" array, and a
+// vision list as "vision" has it (null when unknown).
+nlohmann::json ground_status_json(const GroundStatusRow& ground);
+nlohmann::json pool_status_json(const PoolStatus& pool);
+nlohmann::json workers_status_json(const std::vector<WorkerStatusRow>& workers);
+nlohmann::json vision_status_json(const std::optional<VisionList>& vision);
+
 // What `morphogrid digest` says on standard error about the experiments it
 // hashes (`experiment`, or every one in the file): one line per experiment
 // evaluated in stand-in mode, 'experiment 2 "smoke": ' followed by

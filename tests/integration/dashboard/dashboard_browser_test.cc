@@ -2,8 +2,8 @@
 // against a real `morphogrid coordinator --http 127.0.0.1:0 --serve` with
 // one `morphogrid worker` on the loopback DDS configuration (domain 171):
 // once the two-tier experiment has finished, the page loads without
-// console errors, draws one graph node per ground and pool and a curve
-// with points; then the page opened with ?replay=ID plays that
+// console errors, draws one graph node per ground name and pool and a
+// curve with points for each name; then the page opened with ?replay=ID plays that
 // individual's replay (its frame advances). Every check waits for the
 // page's own markers (data-drawn, data-replay-frame-changes), never for a
 // time. Screenshots dashboard.png (the finished experiment) and
@@ -104,20 +104,25 @@ std::string errors_of(const std::string& dom) {
 }
 
 // The page drawn for the finished experiment `e`: graph, curves, pools.
+// The graph has a node per ground name (the two walking replicas are one
+// group, the Tier-2 ground a box of its own) and per pool.
 void expect_finished_dashboard(const std::string& dom, const json& e, std::int64_t replay_id) {
-  const std::size_t nodes = e["grounds"].size() + e["pools"].size();
   EXPECT_EQ(attr_values(dom, "data-ready"), std::vector<long>{1}) << dom;
   EXPECT_EQ(attr_values(dom, "data-errors"), std::vector<long>{0}) << errors_of(dom);
   EXPECT_NE(dom.find("class=\"mg-badge mg-state-finished\">finished<"), std::string::npos)
       << "the page shows the experiment finished";
-  EXPECT_EQ(attr_values(dom, "data-grounds"), std::vector<long>{3});
+  EXPECT_EQ(attr_values(dom, "data-grounds"), std::vector<long>{static_cast<long>(e["grounds"].size())});
+  EXPECT_EQ(attr_values(dom, "data-groups"), std::vector<long>{2});
   EXPECT_EQ(attr_values(dom, "data-pools"), std::vector<long>{1});
-  EXPECT_EQ(attr_values(dom, "data-nodes"), std::vector<long>{static_cast<long>(nodes)});
-  // ground -> pool twice, pool -> Tier-2 ground once.
-  EXPECT_EQ(attr_values(dom, "data-edges"), std::vector<long>{3});
+  EXPECT_EQ(attr_values(dom, "data-nodes"), std::vector<long>{2 + static_cast<long>(e["pools"].size())});
+  EXPECT_NE(dom.find("data-kind=\"group\" data-state=\"finished\" data-name=\"walk\" data-instances=\"2\""),
+            std::string::npos);
+  // walk group -> pool, pool -> Tier-2 ground.
+  EXPECT_EQ(attr_values(dom, "data-edges"), std::vector<long>{2});
   const std::vector<long> points = attr_values(dom, "data-curve-points");
-  ASSERT_EQ(points.size(), 3u) << "one chart per ground";
-  EXPECT_GT(points[0], 1) << "the first walking ground has finished, so its curve has points";
+  ASSERT_EQ(points.size(), 2u) << "one chart per ground name";
+  EXPECT_GT(points[0], 1) << "the walking group has finished, so its summary curve has points";
+  EXPECT_GT(points[1], 1) << "the Tier-2 ground's own curve";
   EXPECT_NE(dom.find("data-individual=\"" + std::to_string(replay_id) + "\""), std::string::npos)
       << "the promoted individual is listed for replay";
 }

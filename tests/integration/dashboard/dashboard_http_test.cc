@@ -1,6 +1,7 @@
 // The dashboard's HTTP endpoints (coordinator/dashboard/dashboard.h) on a
 // database from a finished `morphogrid run` of the two-tier smoke
-// topology: the page and its assets, the status model, curves, replays
+// topology: the page and its assets, the status model, the grouped view
+// (groups, a group's replicas, its curve), curves, replays
 // (through a replay source that this test supplies), workers replaced by
 // a live snapshot, and JSON 4xx errors for every kind of bad request.
 #include <arpa/inet.h>
@@ -9,6 +10,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -186,6 +188,69 @@ TEST_F(DashboardHttp, CurveIsTheStoredFitnessCurve) {
     ASSERT_TRUE(curve->back().best.has_value());
     EXPECT_DOUBLE_EQ(j["points"].back()["best"].get<double>(), *curve->back().best);
   }
+}
+
+TEST_F(DashboardHttp, GroupsOfTheSmokeRunAgreeWithItsStatus) {
+  auto d = start([] { return json::array({{{"name", "w1"}, {"alive", true}}}); });
+  ASSERT_NE(d, nullptr);
+  httplib::Client c("127.0.0.1", d->port());
+  const json status = body_json(c.Get("/api/status"));
+  auto r = c.Get("/api/groups");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(r->get_header_value("Cache-Control"), "no-store");
+  const json j = body_json(r);
+  ASSERT_EQ(j["experiments"].size(), 1u) << r->body;
+  EXPECT_EQ(j["workers"], status["workers"]) << "the live workers, as in /api/status";
+  const json& e = j["experiments"][0];
+  const json& full = status["experiments"][0];
+  for (const char* key : {"id", "name", "status", "seed", "evaluation", "note", "pools"}) {
+    EXPECT_EQ(e[key], full[key]) << key;
+  }
+  EXPECT_EQ(e["grounds"], 3);
+  ASSERT_EQ(e["groups"].size(), 2u);
+
+  const json& walk = e["groups"][0];
+  EXPECT_EQ(walk["name"], "walk");
+  EXPECT_EQ(walk["instances"], 2);
+  EXPECT_EQ(walk["states"]["finished"], 2);
+  EXPECT_EQ(walk["state"], "finished");
+  EXPECT_EQ(walk["promotion_pool"], "walkers");
+  EXPECT_EQ(walk["promotions"], 4);
+  EXPECT_EQ(walk["tournaments_done"], 48);
+  EXPECT_TRUE(walk["ground"].is_null());
+  const double best0 = full["grounds"][0]["best"].get<double>(), best1 = full["grounds"][1]["best"].get<double>();
+  EXPECT_DOUBLE_EQ(walk["best"].get<double>(), std::max(best0, best1));
+  EXPECT_DOUBLE_EQ(walk["median"].get<double>(), (best0 + best1) / 2.0);
+  EXPECT_EQ(walk["best_label"], best0 >= best1 ? "walk#0" : "walk#1");
+
+  // A ground name with one instance carries that ground as /api/status has it.
+  const json& follow = e["groups"][1];
+  EXPECT_EQ(follow["instances"], 1);
+  EXPECT_EQ(follow["source_pool"], "walkers");
+  EXPECT_EQ(follow["seeded"], 1);
+  EXPECT_EQ(follow["ground"], full["grounds"][2]);
+
+  const std::string id = std::to_string(e["id"].get<std::int64_t>());
+  const json group = body_json(c.Get(("/api/group?experiment=" + id + "&name=walk").c_str()));
+  EXPECT_EQ(group["group"], walk);
+  ASSERT_EQ(group["replicas"].size(), 2u);
+  EXPECT_EQ(group["replicas"][0], full["grounds"][0]);
+  EXPECT_EQ(group["replicas"][1], full["grounds"][1]);
+
+  // The group curve of one replica is that replica's curve.
+  const json one = body_json(c.Get(("/api/group-curve?experiment=" + id + "&name=follow").c_str()));
+  const json curve = body_json(c.Get(("/api/curve?ground=" + std::to_string(full["grounds"][2]["id"].get<int>())).c_str()));
+  ASSERT_EQ(one["points"].size(), curve["points"].size());
+  ASSERT_FALSE(curve["points"].empty());
+  for (std::size_t i = 0; i < curve["points"].size(); ++i) {
+    EXPECT_EQ(one["points"][i]["tournaments"], curve["points"][i]["tournaments"]);
+    EXPECT_EQ(one["points"][i]["best_median"], curve["points"][i]["best"]);
+    EXPECT_EQ(one["points"][i]["best_min"], curve["points"][i]["best"]);
+    EXPECT_EQ(one["points"][i]["mean_median"], curve["points"][i]["mean"]);
+    EXPECT_EQ(one["points"][i]["replicas"], 1);
+  }
+  EXPECT_EQ(one["tournaments_total"], 24);
 }
 
 TEST_F(DashboardHttp, BadQueriesAreJsonErrorsNotCrashes) {

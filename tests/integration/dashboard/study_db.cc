@@ -1,0 +1,59 @@
+// The study-scale database of the dashboard tests (study_db.h).
+#include "tests/integration/dashboard/study_db.h"
+
+#include <gtest/gtest.h>
+
+#include "coordinator/experiment/backend.h"
+#include "coordinator/experiment/runner.h"
+#include "coordinator/store/store.h"
+#include "coordinator/topology/topology.h"
+#include "tests/integration/store/db_query.h"
+#include "tests/support/test_data.h"
+#include "tests/unit/coordinator/test_util.h"
+
+namespace mg::testing {
+
+StudyDb make_study_db(const std::string& path, int tier2_finished) {
+  StudyDb out;
+  const std::string file = source_dir() + "/tests/integration/dashboard/study_scale.toml";
+  auto topology = coordinator::load_topology_file(file);
+  EXPECT_TRUE(topology.ok()) << topology.status().message();
+  if (!topology.ok()) return out;
+  out.instances = static_cast<int>(coordinator::expand_instances(*topology).size());
+
+  auto store = coordinator::Store::open(path, coordinator::Store::Mode::kReadWrite, coordinator::Store::Sync::kNormal);
+  EXPECT_TRUE(store.ok()) << store.status().message();
+  if (!store.ok()) return out;
+  coordinator::testing::FakeEvaluator evaluator;
+  coordinator::InProcessBackend backend(evaluator, "fake");
+  coordinator::RunnerOptions options;
+  // Each step committed (and its events sent) inside the poll that made
+  // it, so the run stops at exactly the same step every time.
+  options.commit_queue = 0;
+  int finished = 0;
+  options.on_event = [&](const coordinator::RunnerEvent& e) {
+    // Every Tier-2 setting's name starts with "follow-".
+    if (e.kind == coordinator::RunnerEvent::Kind::kGroundFinished && e.ground.rfind("follow-", 0) == 0) ++finished;
+  };
+  coordinator::Runner runner(**store, backend, options);
+  auto id = runner.submit(*topology);
+  EXPECT_TRUE(id.ok()) << id.status().message();
+  if (!id.ok()) return out;
+  const Status run = runner.run([&] { return tier2_finished > 0 && finished >= tier2_finished; });
+  EXPECT_TRUE(run.is_ok()) << run.to_string();
+  if (!run.is_ok()) return out;
+  out.experiment = *id;
+  out.tier2_finished = finished;
+  return out;
+}
+
+std::int64_t count_grounds(const std::string& path, std::int64_t experiment, const std::string& name,
+                           const std::string& state) {
+  // The names and states are the tests' own literals ([A-Za-z0-9_-]).
+  std::string sql = "SELECT count(*) FROM grounds WHERE experiment_id = " + std::to_string(experiment);
+  if (!name.empty()) sql += " AND name = '" + name + "'";
+  if (!state.empty()) sql += " AND status = '" + state + "'";
+  return query_int(path, sql).value_or(-1);
+}
+
+}  // namespace mg::testing
