@@ -30,6 +30,16 @@ mg_add_test(dashboard_study_browser_test SOURCES dashboard_study_browser_test.cc
                  nlohmann_json::nlohmann_json
             LABELS integration TIMEOUT 300)
 
+# The slow forms: the same tests on curves of about the study's length
+# (101 points a ground: tournaments = 100), for the payload sizes and
+# render times docs/dashboard.md reports.
+foreach(test IN ITEMS dashboard_study_test dashboard_study_browser_test)
+  add_test(NAME ${test}_long_curves COMMAND ${test} --gtest_color=no)
+  set_tests_properties(${test}_long_curves PROPERTIES LABELS slow TIMEOUT 600
+    ENVIRONMENT "MG_STUDY_TOURNAMENTS=100;MG_CLI=$<TARGET_FILE:morphogrid>;MG_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endforeach()
+
 # One headless Chromium at a time (on 2 cores, two at once only slow each
 # other down).
-set_tests_properties(dashboard_browser_test dashboard_study_browser_test PROPERTIES RESOURCE_LOCK chromium)
+set_tests_properties(dashboard_browser_test dashboard_study_browser_test dashboard_study_browser_test_long_curves
+                     PROPERTIES RESOURCE_LOCK chromium)

@@ -61,6 +61,13 @@ std::unique_ptr<coordinator::Dashboard> start_dashboard(const std::string& db) {
   return d.ok() ? std::move(d).value() : nullptr;
 }
 
+// dashboard-study<what>.png; the slow form's (study_tournaments() != 4)
+// are dashboard-study-t<N><what>.png.
+std::string screenshot_path(const std::string& what) {
+  const int t = study_tournaments();
+  return artifact_path("dashboard-study" + (t == 4 ? std::string() : "-t" + std::to_string(t)) + what + ".png");
+}
+
 void expect_no_console_errors(Browser& browser, const std::string& when) {
   for (const std::string& m : console_errors(browser.console())) ADD_FAILURE() << "console error (" << when << "): " << m;
 }
@@ -98,7 +105,7 @@ TEST(DashboardStudyBrowser, DrawsGroupsOpensOneAndShowsAReplicasCurveAndReplay) 
   MG_REQUIRE_BROWSER();
   const TestDir tmp("dashboard-study-browser");
   const std::string db = tmp.file("study.db");
-  const StudyDb study = make_study_db(db, /*tier2_finished=*/100);
+  const StudyDb study = make_study_db(db, /*tier2_finished=*/100, study_tournaments());
   ASSERT_GT(study.experiment, 0);
   auto dashboard = start_dashboard(db);
   ASSERT_NE(dashboard, nullptr);
@@ -107,7 +114,7 @@ TEST(DashboardStudyBrowser, DrawsGroupsOpensOneAndShowsAReplicasCurveAndReplay) 
   Browser browser;
   browser.open(url);
   const std::string dom = browser.dom_when("Number(document.body.dataset.drawn) >= 1");
-  browser.screenshot(artifact_path("dashboard-study.png"));
+  browser.screenshot(screenshot_path(""));
   expect_no_console_errors(browser, "overview");
   expect_grouped_overview(dom);
   std::cout << "first complete draw " << attr_values(dom, "data-first-draw-ms").at(0)
@@ -117,7 +124,7 @@ TEST(DashboardStudyBrowser, DrawsGroupsOpensOneAndShowsAReplicasCurveAndReplay) 
   const std::string group = browser.dom_when(
       "document.getElementById('mg-group').dataset.replicas === '115' && !!document.getElementById('mg-replica-chart')"
       " && Number(document.getElementById('mg-replica-chart').dataset.curvePoints) > 0");
-  browser.screenshot(artifact_path("dashboard-study-group.png"));
+  browser.screenshot(screenshot_path("-group"));
   expect_no_console_errors(browser, "group");
   EXPECT_EQ(occurrences(group, "class=\"mg-replica-row"), 115u);
   EXPECT_NE(group.find("data-group=\"follow-a-svd-sva\""), std::string::npos);
@@ -144,7 +151,7 @@ TEST(DashboardStudyBrowser, DrawsGroupsOpensOneAndShowsAReplicasCurveAndReplay) 
   click(browser, "tr.mg-replica-row[data-ground=\"" + id + "\"] a.mg-individual");
   const std::string replay = browser.dom_when(
       "Number(document.body.dataset.replayFrameChanges) >= 2 || Number(document.body.dataset.errors) > 0");
-  browser.screenshot(artifact_path("dashboard-study-replay.png"));
+  browser.screenshot(screenshot_path("-replay"));
   expect_no_console_errors(browser, "replay");
   EXPECT_EQ(attr_values(replay, "data-errors"), std::vector<long>{0});
   EXPECT_NE(replay.find("data-replay-state=\"playing\""), std::string::npos);

@@ -41,7 +41,7 @@ class DashboardStudy : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new TestDir("dashboard-study");
     const auto start = std::chrono::steady_clock::now();
-    study_ = make_study_db(db(), /*tier2_finished=*/100);
+    study_ = make_study_db(db(), /*tier2_finished=*/100, study_tournaments());
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::cout << "study-scale database: " << study_.instances << " instances, " << study_.tier2_finished
               << " Tier-2 finished, made in " << seconds << " s\n";
@@ -185,7 +185,7 @@ TEST_F(DashboardStudy, GroupCurveIsTheMedianAndRangeOfTheReplicasStoredCurves) {
   }
   const json curve = get(group_query("group-curve", name));
   EXPECT_EQ(curve["instances"], 115);
-  EXPECT_EQ(curve["tournaments_total"], 4);
+  EXPECT_EQ(curve["tournaments_total"], study_tournaments());
   ASSERT_EQ(curve["points"].size(), replicas_at.size());
   for (const json& p : curve["points"]) {
     const std::int64_t t = p["tournaments"].get<std::int64_t>();

@@ -1,6 +1,9 @@
 // The study-scale database of the dashboard tests (study_db.h).
 #include "tests/integration/dashboard/study_db.h"
 
+#include <algorithm>
+#include <cstdlib>
+
 #include <gtest/gtest.h>
 
 #include "coordinator/experiment/backend.h"
@@ -13,10 +16,18 @@
 
 namespace mg::testing {
 
-StudyDb make_study_db(const std::string& path, int tier2_finished) {
+int study_tournaments() {
+  const char* text = std::getenv("MG_STUDY_TOURNAMENTS");
+  if (text == nullptr || *text == '\0') return 4;
+  const int n = std::atoi(text);
+  EXPECT_TRUE(n >= 1 && n <= 1000) << "MG_STUDY_TOURNAMENTS=" << text << ": must be in 1 .. 1000";
+  return std::clamp(n, 1, 1000);
+}
+
+StudyDb make_study_db(const std::string& path, int tier2_finished, int tournaments) {
   StudyDb out;
-  const std::string file = source_dir() + "/tests/integration/dashboard/study_scale.toml";
-  auto topology = coordinator::load_topology_file(file);
+  const std::string text = fill_test_data("study_scale.toml", {{"tournaments", std::to_string(tournaments)}});
+  auto topology = coordinator::parse_topology(text, "study_scale.toml");
   EXPECT_TRUE(topology.ok()) << topology.status().message();
   if (!topology.ok()) return out;
   out.instances = static_cast<int>(coordinator::expand_instances(*topology).size());
