@@ -41,6 +41,10 @@ StudyDb make_study_db(const std::string& path, int tier2_finished, int tournamen
   // Each step committed (and its events sent) inside the poll that made
   // it, so the run stops at exactly the same step every time.
   options.commit_queue = 0;
+  // Every ground starts as soon as it can, so at the stop every Tier-2
+  // replica has started (seeded) whatever the default bound of running
+  // grounds.
+  options.max_running_grounds = 0;
   int finished = 0;
   options.on_event = [&](const coordinator::RunnerEvent& e) {
     // Every Tier-2 setting's name starts with "follow-".
