@@ -238,12 +238,15 @@ int run_coordinator(CoordinatorOptions o) {
   }
   const coordinator::ServeOutcome outcome = (*service)->serve({o.min_workers, o.timeout_s, o.serve, signals.fd()});
   bool any_failed = false;
-  if (!print_report(**service, o, outcome, any_failed)) return kExitFailure;
-  const coordinator::Runtime& runtime = *(*service)->runtime();
   if (!outcome.status.is_ok()) {
+    // First the failure (a database that cannot be written any more, DDS),
+    // then what the database holds, if it can still be read.
     print_error("coordinator", outcome.status.message());
+    print_report(**service, o, outcome, any_failed);
     return exit_for(outcome.status);
   }
+  if (!print_report(**service, o, outcome, any_failed)) return kExitFailure;
+  const coordinator::Runtime& runtime = *(*service)->runtime();
   if (runtime.stopped() && (*service)->runner().has_work()) return kExitStopped;
   if (outcome.timed_out) {
     print_error("coordinator", "timed out after " + std::to_string(o.timeout_s) + " s with work left");

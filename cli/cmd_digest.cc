@@ -4,7 +4,8 @@
 // timings; docs/schema.md "Digest"), of one experiment or of all of them.
 // A stand-in experiment among them gets a note on standard error.
 // Opens the database read-only. Exit 2: no such file, not a morphogrid
-// database, another schema version, an unknown experiment id.
+// database, another schema version, a damaged file, an unknown experiment
+// id; 1: the file could not be read.
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -27,13 +28,12 @@ int run_digest(const DigestOptions& o) {
   auto store = coordinator::Store::open(o.db, coordinator::Store::Mode::kReadOnly);
   if (!store.ok()) {
     print_error("digest", store.status().message());
-    const auto code = store.status().code();
-    return code == Status::Code::kInternal || code == Status::Code::kIoError ? kExitFailure : kExitBadInput;
+    return exit_for(store.status());
   }
   auto digest = o.experiment > 0 ? (*store)->experiment_digest(o.experiment) : (*store)->digest();
   if (!digest.ok()) {
     print_error("digest", digest.status().message());
-    return digest.status().code() == Status::Code::kNotFound ? kExitBadInput : kExitFailure;
+    return exit_for(digest.status());
   }
   // Standard output stays the hash alone; a stand-in run says so here.
   auto notes = coordinator::digest_notes(**store, o.experiment > 0 ? std::optional(o.experiment) : std::nullopt);

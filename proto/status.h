@@ -46,6 +46,12 @@ class Status {
     return Status(code_, context + ": " + message_);
   }
 
+  // The same code with another message (ok stays ok).
+  Status with_message(std::string message) const {
+    if (is_ok()) return *this;
+    return Status(code_, std::move(message));
+  }
+
   static const char* code_name(Code code);
   std::string to_string() const;
 

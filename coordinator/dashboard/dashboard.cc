@@ -74,8 +74,11 @@ Result<std::int64_t> id_param(const httplib::Request& req, const std::string& ke
   return value;
 }
 
+// Per request, so without the checks at open: the coordinator serving
+// this dashboard verified the file when it opened it (Store::Check), and
+// a whole-file check on every request would cost a read of the file each.
 Result<std::unique_ptr<Store>> open_store(const std::string& path) {
-  return Store::open(path, Store::Mode::kReadOnly);
+  return Store::open(path, Store::Mode::kReadOnly, Store::Sync::kFull, Store::Check::kTrust);
 }
 
 // Runs `body` and turns an escaped exception into a 500 JSON error (the

@@ -17,8 +17,8 @@ bool ended(GroundStage s) {
   return s == GroundStage::kFinished || s == GroundStage::kFailed || s == GroundStage::kCancelled;
 }
 
-Status corrupt(std::string_view table, std::int64_t row, const std::string& message) {
-  return Status::corruption(std::string(table) + " row " + std::to_string(row) + ": " + message);
+Status corrupt(const std::string& path, std::string_view table, std::int64_t row, const std::string& message) {
+  return Status::corruption(path + ": " + std::string(table) + " row " + std::to_string(row) + ": " + message);
 }
 
 // Ground::create of each spec, on up to one thread per core.
@@ -114,13 +114,13 @@ Status Runner::attach(std::int64_t id) {
   auto e = std::make_unique<Experiment>();
   e->row = std::move(row).value();
   auto topology = parse_topology(e->row.topology, e->row.topology_file);
-  if (!topology.ok()) return corrupt("experiments", id, "topology: " + topology.status().message());
+  if (!topology.ok()) return corrupt(store_.path(), "experiments", id, "topology: " + topology.status().message());
   e->topology = std::move(topology).value();
 
   auto pools = store_.pools(id);
   MG_RETURN_IF_ERROR(pools);
   if (pools->size() != e->topology.pools.size()) {
-    return corrupt("experiments", id, "has " + std::to_string(pools->size()) + " pools, its topology " +
+    return corrupt(store_.path(), "experiments", id, "has " + std::to_string(pools->size()) + " pools, its topology " +
                                           std::to_string(e->topology.pools.size()));
   }
   auto pool_id = [&](const std::string& name) -> std::optional<std::int64_t> {
@@ -133,14 +133,14 @@ Status Runner::attach(std::int64_t id) {
   MG_RETURN_IF_ERROR(rows);
   const std::vector<GroundInstance> instances = expand_instances(e->topology);
   if (rows->size() != instances.size()) {
-    return corrupt("experiments", id, "has " + std::to_string(rows->size()) + " grounds, its topology " +
+    return corrupt(store_.path(), "experiments", id, "has " + std::to_string(rows->size()) + " grounds, its topology " +
                                           std::to_string(instances.size()) + " ground instances");
   }
   for (std::size_t i = 0; i < instances.size(); ++i) {
     const GroundRow& r = (*rows)[i];
     const GroundInstance& inst = instances[i];
     if (r.ground_index != inst.ground || r.replica != inst.replica || r.seed != inst.seed) {
-      return corrupt("grounds", r.id, "ground " + std::to_string(r.ground_index) + " replica " +
+      return corrupt(store_.path(), "grounds", r.id, "ground " + std::to_string(r.ground_index) + " replica " +
                                           std::to_string(r.replica) + " does not match the topology's instance " +
                                           inst.label);
     }
@@ -153,7 +153,7 @@ Status Runner::attach(std::int64_t id) {
     if (!def.source_pool.empty()) g.source_pool = pool_id(def.source_pool);
     if (!def.promotion.pool.empty()) g.promotion_pool = pool_id(def.promotion.pool);
     if ((!def.source_pool.empty() && !g.source_pool) || (!def.promotion.pool.empty() && !g.promotion_pool)) {
-      return corrupt("grounds", r.id, "refers to a pool the experiment does not have");
+      return corrupt(store_.path(), "grounds", r.id, "refers to a pool the experiment does not have");
     }
     e->assigned += g.assigned;
     e->grounds.push_back(std::move(g));
@@ -170,14 +170,14 @@ Status Runner::attach(std::int64_t id) {
 Status Runner::resume_ground(Experiment& e, Active& g) {
   auto stored = store_.ground_state(g.row.id);
   MG_RETURN_IF_ERROR(stored);
-  if (!*stored) return corrupt("grounds", g.row.id, "running, but ground_states has no row for it");
+  if (!*stored) return corrupt(store_.path(), "grounds", g.row.id, "running, but ground_states has no row for it");
   if ((*stored)->step != g.row.steps) {
-    return corrupt("ground_states", g.row.id, "step " + std::to_string((*stored)->step) + ", the ground row says " +
+    return corrupt(store_.path(), "ground_states", g.row.id, "step " + std::to_string((*stored)->step) + ", the ground row says " +
                                                   std::to_string(g.row.steps));
   }
   auto ground = Ground::resume(instance_spec(e.topology, g.inst), std::move((*stored)->state));
-  if (!ground.ok()) return corrupt("ground_states", g.row.id, ground.status().message());
-  if (ground->finished()) return corrupt("grounds", g.row.id, "running, but its stored state is finished");
+  if (!ground.ok()) return corrupt(store_.path(), "ground_states", g.row.id, ground.status().message());
+  if (ground->finished()) return corrupt(store_.path(), "grounds", g.row.id, "running, but its stored state is finished");
   g.ground.emplace(std::move(ground).value());
   return Status::ok();
 }

@@ -57,7 +57,8 @@ Result<std::unique_ptr<Dashboard>> start_dashboard(const std::string& addr_port,
   sources.live_workers = std::move(live_workers);
   if (replay) {
     sources.replay_json = [db_path, replay = std::move(replay)](std::int64_t individual_id) -> Result<std::string> {
-      auto store = Store::open(db_path, Store::Mode::kReadOnly);
+      // Per request: verified by the coordinator's own open (Store::Check).
+      auto store = Store::open(db_path, Store::Mode::kReadOnly, Store::Sync::kFull, Store::Check::kTrust);
       if (!store.ok()) return store.status();
       return replay(**store, individual_id);
     };

@@ -1,8 +1,106 @@
 #include "coordinator/store/sqlite_db.h"
 
+#include <cstring>
 #include <mutex>
+#include <string>
 
 namespace mg::coordinator::sqlite {
+namespace {
+
+const char* code_name(int primary) {
+  switch (primary) {
+    case SQLITE_FULL: return "SQLITE_FULL";
+    case SQLITE_IOERR: return "SQLITE_IOERR";
+    case SQLITE_READONLY: return "SQLITE_READONLY";
+    case SQLITE_CANTOPEN: return "SQLITE_CANTOPEN";
+    case SQLITE_CORRUPT: return "SQLITE_CORRUPT";
+    case SQLITE_NOTADB: return "SQLITE_NOTADB";
+    case SQLITE_BUSY: return "SQLITE_BUSY";
+    case SQLITE_LOCKED: return "SQLITE_LOCKED";
+    case SQLITE_NOMEM: return "SQLITE_NOMEM";
+    case SQLITE_CONSTRAINT: return "SQLITE_CONSTRAINT";
+    case SQLITE_PROTOCOL: return "SQLITE_PROTOCOL";
+    default: return "SQLite error";
+  }
+}
+
+bool is_file_system_failure(int primary) {
+  return primary == SQLITE_FULL || primary == SQLITE_IOERR || primary == SQLITE_READONLY ||
+         primary == SQLITE_CANTOPEN;
+}
+
+// The last operating-system failure SQLite logged on this thread
+// (SQLITE_CONFIG_LOG), e.g. "os_unix.c:39861: (30) full_fsync(/d/x.db-wal)
+// - Read-only file system": SQLite's one record of which call failed on
+// which file with which errno (sqlite3_system_errno reads errno later,
+// when it may have changed).
+struct LoggedFailure {
+  int code = 0;  // extended result code
+  std::string text;
+};
+thread_local LoggedFailure t_logged;
+
+void on_sqlite_log(void*, int code, const char* message) {
+  const int primary = code & 0xff;
+  if (primary != SQLITE_IOERR && primary != SQLITE_CANTOPEN) return;
+  t_logged.code = code;
+  t_logged.text = message != nullptr ? message : "";
+}
+
+// The logged failure of `rc`, without SQLite's source position; "" when
+// none was logged for that code.
+std::string take_logged(int rc) {
+  std::string text;
+  if (t_logged.code == rc) text = std::move(t_logged.text);
+  t_logged = {};
+  const std::size_t at = text.find(": (");
+  return at == std::string::npos ? text : text.substr(at + 2);
+}
+
+// The errno that SQLite kept for the failed call on the connection's
+// write-ahead log (or rollback journal), else on the database file: a
+// failed write is not logged, but its errno is kept by the file
+// (SQLITE_FCNTL_LAST_ERRNO). 0: none.
+int kept_errno(sqlite3* db) {
+  if (db == nullptr) return 0;
+  int e = 0;
+  sqlite3_file* journal = nullptr;
+  if (sqlite3_file_control(db, "main", SQLITE_FCNTL_JOURNAL_POINTER, &journal) == SQLITE_OK && journal != nullptr &&
+      journal->pMethods != nullptr && journal->pMethods->xFileControl(journal, SQLITE_FCNTL_LAST_ERRNO, &e) == SQLITE_OK &&
+      e != 0) {
+    return e;
+  }
+  return sqlite3_file_control(db, "main", SQLITE_FCNTL_LAST_ERRNO, &e) == SQLITE_OK ? e : 0;
+}
+
+// The SQL of a statement in a message: its start, enough to recognize it.
+std::string sql_head(const std::string& sql) {
+  constexpr std::size_t kShown = 72;
+  return sql.size() <= kShown ? sql : sql.substr(0, kShown) + "...";
+}
+
+}  // namespace
+
+Status failure(sqlite3* db, const std::string& path, std::string_view context, int rc) {
+  const int primary = rc & 0xff;
+  std::string text = path + ": ";
+  if (!context.empty()) text += std::string(context) + ": ";
+  text += db != nullptr ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
+  text += std::string(" (") + code_name(primary) + ", code " + std::to_string(rc);
+  // The system call that failed says which refusal it was (Read-only file
+  // system, Input/output error); SQLITE_FULL needs no more.
+  if (primary == SQLITE_IOERR || primary == SQLITE_CANTOPEN || primary == SQLITE_READONLY) {
+    if (const std::string logged = take_logged(rc); !logged.empty()) {
+      text += "; the system said: " + logged;
+    } else if (const int e = kept_errno(db); e != 0) {
+      text += std::string("; the system said: ") + std::strerror(e) + " (errno " + std::to_string(e) + ")";
+    }
+  }
+  text += ")";
+  if (primary == SQLITE_CORRUPT || primary == SQLITE_NOTADB) return Status::corruption(text);
+  if (is_file_system_failure(primary)) return Status::io_error(text);
+  return Status::internal(text);
+}
 
 Stmt::~Stmt() { sqlite3_finalize(stmt_); }
 
@@ -51,12 +149,12 @@ Result<bool> Stmt::step() {
   if (bind_error_ != SQLITE_OK) {
     const int rc = bind_error_;
     bind_error_ = SQLITE_OK;
-    return Status::internal("binding a parameter of \"" + sql_ + "\": " + sqlite3_errstr(rc));
+    return Status::internal(path_ + ": binding a parameter of \"" + sql_head(sql_) + "\": " + sqlite3_errstr(rc));
   }
   const int rc = sqlite3_step(stmt_);
   if (rc == SQLITE_ROW) return true;
   if (rc == SQLITE_DONE) return false;
-  Status s = Status::internal(std::string(sqlite3_errmsg(db_)) + " (" + sqlite3_errstr(rc) + ") in \"" + sql_ + "\"");
+  Status s = failure(db_, path_, "\"" + sql_head(sql_) + "\"", rc);
   sqlite3_reset(stmt_);
   return s;
 }
@@ -98,15 +196,20 @@ Result<std::unique_ptr<Db>> Db::open(const std::string& path, bool read_only) {
   // allocation, and nothing here reads them. Must precede SQLite's
   // initialization; once SQLite is initialized the call is refused
   // (SQLITE_MISUSE) and changes nothing, so its result is not checked.
+  // The log callback (on_sqlite_log) has the same rule.
   static std::once_flag configured;
-  std::call_once(configured, [] { (void)sqlite3_config(SQLITE_CONFIG_MEMSTATUS, 0); });
+  std::call_once(configured, [] {
+    (void)sqlite3_config(SQLITE_CONFIG_MEMSTATUS, 0);
+    (void)sqlite3_config(SQLITE_CONFIG_LOG, on_sqlite_log, nullptr);
+  });
   sqlite3* handle = nullptr;
   const int flags = read_only ? SQLITE_OPEN_READONLY : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   const int rc = sqlite3_open_v2(path.c_str(), &handle, flags | SQLITE_OPEN_NOMUTEX, nullptr);
   if (rc != SQLITE_OK) {
-    std::string msg = handle != nullptr ? sqlite3_errmsg(handle) : sqlite3_errstr(rc);
+    Status s = failure(handle, path, "cannot open the database", rc);
     sqlite3_close(handle);
-    return Status::io_error(path + ": cannot open the database: " + msg);
+    // Whatever stopped the open, the file cannot be used: not bad content.
+    return s.code() == Status::Code::kCorruption ? s : Status::io_error(s.message());
   }
   sqlite3_extended_result_codes(handle, 1);
   return std::unique_ptr<Db>(new Db(handle, path));
@@ -121,10 +224,9 @@ Status Db::exec(std::string_view sql) {
   char* msg = nullptr;
   const std::string text(sql);
   const int rc = sqlite3_exec(db_, text.c_str(), nullptr, nullptr, &msg);
+  sqlite3_free(msg);  // the connection's message (sqlite3_errmsg) is the same text
   if (rc == SQLITE_OK) return Status::ok();
-  std::string m = msg != nullptr ? msg : sqlite3_errstr(rc);
-  sqlite3_free(msg);
-  return Status::internal(path_ + ": " + m + " (" + sqlite3_errstr(rc) + ")");
+  return failure(db_, path_, "\"" + sql_head(text) + "\"", rc);
 }
 
 Result<Stmt*> Db::prepare(std::string_view sql) {
@@ -136,8 +238,8 @@ Result<Stmt*> Db::prepare(std::string_view sql) {
   sqlite3_stmt* stmt = nullptr;
   const int rc = sqlite3_prepare_v3(db_, sql.data(), static_cast<int>(sql.size()), SQLITE_PREPARE_PERSISTENT,
                                     &stmt, nullptr);
-  if (rc != SQLITE_OK) return error("preparing \"" + std::string(sql) + "\"", rc);
-  auto owned = std::make_unique<Stmt>(db_, stmt, std::string(sql));
+  if (rc != SQLITE_OK) return error("preparing \"" + sql_head(std::string(sql)) + "\"", rc);
+  auto owned = std::make_unique<Stmt>(db_, stmt, std::string(sql), path_);
   Stmt* raw = owned.get();
   cache_.emplace(std::string(sql), std::move(owned));
   return raw;
@@ -146,9 +248,6 @@ Result<Stmt*> Db::prepare(std::string_view sql) {
 std::int64_t Db::last_insert_rowid() const { return sqlite3_last_insert_rowid(db_); }
 int Db::changes() const { return sqlite3_changes(db_); }
 
-Status Db::error(std::string_view context, int rc) const {
-  return Status::internal(path_ + ": " + std::string(context) + ": " + sqlite3_errmsg(db_) + " (" +
-                          sqlite3_errstr(rc) + ")");
-}
+Status Db::error(std::string_view context, int rc) const { return failure(db_, path_, context, rc); }
 
 }  // namespace mg::coordinator::sqlite

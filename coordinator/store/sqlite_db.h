@@ -20,9 +20,22 @@
 
 namespace mg::coordinator::sqlite {
 
+// The Status of SQLite's failure `rc` on connection `db` (file `path`),
+// "path: context: <SQLite's message> (SQLITE_IOERR, code 1034; the system
+// said: (30) full_fsync(path-wal) - Read-only file system)", the last part
+// from SQLite's log of the failed system call on this thread, when it
+// logged one for this code. The code says whose fault it is: damaged
+// file content (SQLITE_CORRUPT, SQLITE_NOTADB) is kCorruption, bad input
+// (exit 2); the file system refusing a read or write (full, read-only,
+// I/O error, cannot open) is kIoError, a run-time failure (exit 1);
+// anything else kInternal.
+Status failure(sqlite3* db, const std::string& path, std::string_view context, int rc);
+
 class Stmt {
  public:
-  Stmt(sqlite3* db, sqlite3_stmt* stmt, std::string sql) : db_(db), stmt_(stmt), sql_(std::move(sql)) {}
+  // REQUIRES: `path` (the Db's) outlives the statement.
+  Stmt(sqlite3* db, sqlite3_stmt* stmt, std::string sql, const std::string& path)
+      : db_(db), stmt_(stmt), sql_(std::move(sql)), path_(path) {}
   ~Stmt();
   Stmt(const Stmt&) = delete;
   Stmt& operator=(const Stmt&) = delete;
@@ -69,6 +82,7 @@ class Stmt {
   sqlite3* db_;
   sqlite3_stmt* stmt_;
   std::string sql_;
+  const std::string& path_;
   int bind_error_ = SQLITE_OK;
   bool bound_ = false;  // a parameter was bound since the last reset()
 };
@@ -87,7 +101,7 @@ class Db {
   Result<Stmt*> prepare(std::string_view sql);
   std::int64_t last_insert_rowid() const;
   int changes() const;
-  // "context: <sqlite message> (code)".
+  // failure(db, path(), context, rc).
   Status error(std::string_view context, int rc) const;
   const std::string& path() const { return path_; }
 

@@ -38,8 +38,10 @@ std::vector<std::string> sorted_workers(std::span<const std::string> workers) {
   return out;
 }
 
-Status corrupt(std::string_view table, std::int64_t row, std::string_view message) {
-  return Status::corruption(std::string(table) + " row " + std::to_string(row) + ": " + std::string(message));
+// "path: table row N: message": a row this build cannot read back.
+Status corrupt(const std::string& path, std::string_view table, std::int64_t row, std::string_view message) {
+  return Status::corruption(path + ": " + std::string(table) + " row " + std::to_string(row) + ": " +
+                            std::string(message));
 }
 
 }  // namespace
@@ -103,7 +105,7 @@ Store::~Store() {
   if (lock_fd_ >= 0) ::close(lock_fd_);
 }
 
-Result<std::unique_ptr<Store>> Store::open(const std::string& path, Mode mode, Sync sync) {
+Result<std::unique_ptr<Store>> Store::open(const std::string& path, Mode mode, Sync sync, Check check) {
   const bool read_only = mode == Mode::kReadOnly;
   int fd = -1;
   if (read_only) {
@@ -127,8 +129,12 @@ Result<std::unique_ptr<Store>> Store::open(const std::string& path, Mode mode, S
   }
   std::unique_ptr<Store> store(new Store(std::move(db).value(), path, fd, read_only));
   MG_RETURN_IF_ERROR(store->db_->exec("PRAGMA busy_timeout = 10000;"));
-  // The schema is checked before anything is changed (WAL mode is a change).
+  // The schema is checked before anything is changed (WAL mode is a
+  // change), and so is the file: a damaged one is never resumed (a step
+  // built on a row read wrong would be committed as if it were right).
+  if (check == Check::kVerify) MG_RETURN_IF_ERROR(store->verify_length());
   MG_RETURN_IF_ERROR(store->check_schema(read_only));
+  if (check == Check::kVerify) MG_RETURN_IF_ERROR(store->verify());
   if (!read_only) {
     MG_RETURN_IF_ERROR(store->db_->exec(sync == Sync::kFull ? "PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL;"
                                                             : "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL;"));
@@ -143,12 +149,18 @@ Result<std::unique_ptr<Store>> Store::open(const std::string& path, Mode mode, S
 }
 
 Status Store::check_schema(bool read_only) {
+  // The first read of the file: SQLite refusing it is bad input (exit 2)
+  // unless the file system refused the read (exit 1).
+  auto unreadable = [this](const Status& s) {
+    if (s.code() == Status::Code::kIoError) return s;
+    std::string why = s.message();
+    if (why.rfind(path_ + ": ", 0) == 0) why.erase(0, path_.size() + 2);
+    return Status::invalid_argument(path_ + ": not a SQLite database, or the database is damaged: " + why);
+  };
   auto objects = db_->prepare("SELECT count(*) FROM sqlite_master");
-  if (!objects.ok()) {
-    return Status::invalid_argument(path_ + ": not a SQLite database: " + objects.status().message());
-  }
+  if (!objects.ok()) return unreadable(objects.status());
   auto has = (*objects)->step();
-  if (!has.ok()) return Status::invalid_argument(path_ + ": not a SQLite database: " + has.status().message());
+  if (!has.ok()) return unreadable(has.status());
   const std::int64_t count = (*objects)->col_int(0);
   (*objects)->reset();
   if (count == 0) {
@@ -174,9 +186,24 @@ Status Store::check_schema(bool read_only) {
   const std::string v = *row ? (*version)->col_text(0) : "";
   (*version)->reset();
   if (v != std::to_string(kSchemaVersion)) {
+    const bool newer = !v.empty() && v.find_first_not_of("0123456789") == std::string::npos && v.size() < 10 &&
+                       std::stoi(v) > kSchemaVersion;
     return Status::invalid_argument(path_ + ": database schema version " + (v.empty() ? "(none)" : v) +
                                     "; this build of morphogrid reads version " + std::to_string(kSchemaVersion) +
+                                    (newer ? " (the file was written by a newer morphogrid)" : "") +
                                     " (docs/schema.md)");
+  }
+  // PRAGMA user_version holds the same number (schema.cc); a file where
+  // they differ was changed by something else.
+  auto user = db_->prepare("PRAGMA user_version");
+  MG_RETURN_IF_ERROR(user);
+  MG_RETURN_IF_ERROR((*user)->step());
+  const std::int64_t user_version = (*user)->col_int(0);
+  (*user)->reset();
+  if (user_version != kSchemaVersion) {
+    return Status::invalid_argument(path_ + ": PRAGMA user_version is " + std::to_string(user_version) +
+                                    " but meta.schema_version is " + v + "; this build of morphogrid reads version " +
+                                    std::to_string(kSchemaVersion) + " (docs/schema.md)");
   }
   return Status::ok();
 }
@@ -184,16 +211,32 @@ Status Store::check_schema(bool read_only) {
 Status Store::transaction(std::string_view what, const std::function<Status()>& body) {
   const auto guard = lock();
   if (read_only_) return Status::internal(path_ + ": " + std::string(what) + ": the store is read-only");
-  MG_RETURN_IF_ERROR(db_->exec("BEGIN IMMEDIATE"));
+  if (Status begun = db_->exec("BEGIN IMMEDIATE"); !begun.is_ok()) return write_failed(what, begun);
   Status s = body();
   if (s.is_ok()) {
     if (hook_) hook_(what);
     s = db_->exec("COMMIT");
     if (s.is_ok()) return s;
   }
+  // SQLite may have rolled back already (after SQLITE_FULL or an I/O
+  // error); then this fails, and the body's error is the one to report.
   const Status rollback = db_->exec("ROLLBACK");
-  (void)rollback;  // the body's error is the one to report
-  return s.with_context(std::string(what));
+  (void)rollback;
+  return write_failed(what, s);
+}
+
+Status Store::write_failed(std::string_view what, const Status& s) const {
+  std::string rest = s.message();
+  if (rest.rfind(path_ + ": ", 0) == 0) rest.erase(0, path_.size() + 2);
+  std::string text = path_ + ": " + std::string(what) + ": " + rest;
+  // The file system refused the write (full, read-only, I/O error): the
+  // transaction was rolled back whole, so the file holds every commit
+  // before it, and the cure is outside morphogrid.
+  if (s.code() == Status::Code::kIoError) {
+    text += "; the database keeps every earlier commit: make room on its file system (or make it writable "
+            "again), then run the same command to resume";
+  }
+  return s.with_message(std::move(text));
 }
 
 Result<std::vector<ExperimentRow>> Store::experiments() const {
@@ -216,11 +259,11 @@ Result<std::vector<ExperimentRow>> Store::experiments() const {
     e.topology = s.col_text(4);
     e.topology_hash = s.col_text(5);
     const auto status = parse_enum<ExperimentStage>(s.col_text(6), kExperimentStage);
-    if (!status) return corrupt("experiments", e.id, "status: unknown value \"" + s.col_text(6) + "\"");
+    if (!status) return corrupt(path_, "experiments", e.id, "status: unknown value \"" + s.col_text(6) + "\"");
     e.status = *status;
     e.error = s.col_text(7);
     const auto evaluation = parse_evaluation_mode(s.col_text(8));
-    if (!evaluation) return corrupt("experiments", e.id, "evaluation: unknown value \"" + s.col_text(8) + "\"");
+    if (!evaluation) return corrupt(path_, "experiments", e.id, "evaluation: unknown value \"" + s.col_text(8) + "\"");
     e.evaluation = *evaluation;
     out.push_back(std::move(e));
   }
@@ -262,7 +305,7 @@ Result<std::vector<GroundRow>> Store::grounds(std::int64_t experiment) const {
     g.tier = static_cast<int>(s.col_int(5));
     g.seed = s.col_u64(6);
     const auto status = parse_enum<GroundStage>(s.col_text(7), kGroundStage);
-    if (!status) return corrupt("grounds", g.id, "status: unknown value \"" + s.col_text(7) + "\"");
+    if (!status) return corrupt(path_, "grounds", g.id, "status: unknown value \"" + s.col_text(7) + "\"");
     g.status = *status;
     g.error = s.col_text(8);
     if (!s.is_null(9)) g.seed_promotion = s.col_int(9);
@@ -272,7 +315,7 @@ Result<std::vector<GroundRow>> Store::grounds(std::int64_t experiment) const {
     g.name = s.col_text(13);
     g.task = s.col_text(14);
     auto vision = parse_vision_list(s.col_text(15));
-    if (!vision.ok()) return corrupt("grounds", g.id, vision.status().message());
+    if (!vision.ok()) return corrupt(path_, "grounds", g.id, vision.status().message());
     g.vision = std::move(vision).value();
     g.tournaments_total = s.col_int(16);
     if (!s.is_null(17)) g.source_pool_id = s.col_int(17);
@@ -317,7 +360,7 @@ Result<std::vector<PromotionRow>> Store::promotions(std::int64_t experiment) con
     MG_RETURN_IF_ERROR(row);
     if (!*row) break;
     if (s.is_null(6)) {
-      return corrupt("promotions", s.col_int(0), "individual " + std::to_string(s.col_u64(3)) +
+      return corrupt(path_, "promotions", s.col_int(0), "individual " + std::to_string(s.col_u64(3)) +
                                                      " of ground " + std::to_string(s.col_int(2)) + " is not stored");
     }
     out.push_back({s.col_int(0), s.col_int(1), s.col_int(2), s.col_u64(3), s.col_int(6),
@@ -343,7 +386,7 @@ Result<proto::Genome> Store::genome(std::int64_t ground_id, std::uint64_t indivi
   const std::vector<std::uint8_t> bytes = s.col_blob(1);
   s.reset();
   Result<proto::Genome> g = proto::decode_genome(bytes);
-  if (!g.ok()) return corrupt("individuals", id, "genome: " + g.status().message());
+  if (!g.ok()) return corrupt(path_, "individuals", id, "genome: " + g.status().message());
   return g;
 }
 
@@ -361,7 +404,7 @@ Result<std::optional<StoredState>> Store::ground_state(std::int64_t ground_id) c
   const std::vector<std::uint8_t> bytes = s.col_blob(1);
   s.reset();
   Result<GaState> state = decode_snapshot(bytes);
-  if (!state.ok()) return corrupt("ground_states", ground_id, "state: " + state.status().message());
+  if (!state.ok()) return corrupt(path_, "ground_states", ground_id, "state: " + state.status().message());
   out.state = std::move(state).value();
   // Genomes and lineages from `individuals` (the snapshot holds ids only).
   auto ind = db_->prepare(
@@ -376,14 +419,14 @@ Result<std::optional<StoredState>> Store::ground_state(std::int64_t ground_id) c
     MG_RETURN_IF_ERROR(found);
     if (!*found) {
       is.reset();
-      return corrupt("ground_states", ground_id, "state: slot " + std::to_string(slot) + " holds individual " +
+      return corrupt(path_, "ground_states", ground_id, "state: slot " + std::to_string(slot) + " holds individual " +
                                                      std::to_string(member.id) + ", which individuals lacks");
     }
     const std::int64_t row_id = is.col_int(0);
     Result<proto::Genome> genome = proto::decode_genome(is.col_blob(1));
     if (!genome.ok()) {
       is.reset();
-      return corrupt("individuals", row_id, "genome: " + genome.status().message());
+      return corrupt(path_, "individuals", row_id, "genome: " + genome.status().message());
     }
     member.genome = std::move(genome).value();
     member.lineage.parent_a = is.is_null(2) ? 0 : is.col_u64(2);
@@ -398,7 +441,7 @@ Result<std::optional<StoredState>> Store::ground_state(std::int64_t ground_id) c
     }
     member.lineage.birth_tournament = is.is_null(5) ? -1 : is.col_int(5);
     is.reset();
-    if (!known) return corrupt("individuals", row_id, "operator: unknown value \"" + op + "\"");
+    if (!known) return corrupt(path_, "individuals", row_id, "operator: unknown value \"" + op + "\"");
   }
   return std::optional<StoredState>(std::move(out));
 }
@@ -441,7 +484,7 @@ Result<std::vector<GroundSummary>> Store::summary(std::int64_t experiment) const
     g.label = s.col_text(1);
     g.tier = static_cast<int>(s.col_int(2));
     const auto status = parse_enum<GroundStage>(s.col_text(3), kGroundStage);
-    if (!status) return corrupt("grounds", s.col_int(0), "status: unknown value \"" + s.col_text(3) + "\"");
+    if (!status) return corrupt(path_, "grounds", s.col_int(0), "status: unknown value \"" + s.col_text(3) + "\"");
     g.status = *status;
     g.error = s.col_text(4);
     g.tournaments_done = s.col_int(5);

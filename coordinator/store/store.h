@@ -8,11 +8,15 @@
 // write below is one transaction, so a process killed at any instant leaves
 // the database at the last commit; statements are prepared once and reused.
 //
-// Errors: a file that is not a morphogrid database or has another schema
-// version is refused at open (kInvalidArgument, naming both versions); a
-// row that cannot be read back (unknown enum text, undecodable state or
-// genome) is kCorruption naming the table and row id; SQLite failures are
-// kInternal/kIoError with SQLite's message.
+// Errors (every message starts with the file's path): a file that is not
+// a morphogrid database or has another schema version is refused at open
+// (kInvalidArgument, naming both versions); a damaged file (cut short,
+// pages overwritten: SQLite's SQLITE_CORRUPT/SQLITE_NOTADB, or the checks
+// at open, Check::kVerify) and a row that cannot be read back (unknown enum
+// text, undecodable state or genome, a genome or state of a future format)
+// are kCorruption naming what and where; the file system refusing a read
+// or write (full, read-only, I/O error) is kIoError with SQLite's message
+// and the system's (docs/reliability.md, "Disk and database faults").
 //
 // Thread rules: every public method may be called from any thread; they
 // are serialized by a mutex of the Store, so a read never sees a write
@@ -283,10 +287,20 @@ class Store {
   // a killed process but the latest commits may be lost on power loss;
   // much faster where fsync is slow (tests).
   enum class Sync : std::uint8_t { kFull, kNormal };
+  // What open() checks of an existing file beyond its schema version.
+  // kVerify: the file is a whole number of pages, at least as long as its
+  // header says; PRAGMA quick_check finds every page readable and every
+  // b-tree well formed; every genome and GA state blob has the magic and
+  // format version this build reads. It reads the whole file once
+  // (docs/reliability.md has its cost). kTrust: none of that, for opens
+  // of a file that its process has verified already (the dashboard's
+  // per-request reads) and for tests that meet damaged rows on purpose.
+  enum class Check : std::uint8_t { kVerify, kTrust };
 
   // Read-write creates the file and the schema when the file is new or
   // empty. Read-only never writes (and fails on a missing file).
-  static Result<std::unique_ptr<Store>> open(const std::string& path, Mode mode, Sync sync = Sync::kFull);
+  static Result<std::unique_ptr<Store>> open(const std::string& path, Mode mode, Sync sync = Sync::kFull,
+                                             Check check = Check::kVerify);
   ~Store();
   Store(const Store&) = delete;
   Store& operator=(const Store&) = delete;
@@ -363,7 +377,15 @@ class Store {
  private:
   Store(std::unique_ptr<sqlite::Db> db, std::string path, int lock_fd, bool read_only);
   Status check_schema(bool read_only);
+  // The checks of Check::kVerify (store_check.cc): verify_length() before
+  // the schema is read, verify() (pages, then blob formats) after.
+  Status verify() const;
+  Status verify_length() const;
+  Status verify_pages() const;
+  Status verify_blob_formats() const;
   Status transaction(std::string_view what, const std::function<Status()>& body);
+  // "path: what: message" of a failed write transaction.
+  Status write_failed(std::string_view what, const Status& s) const;
   Status insert_individuals(std::int64_t ground_id, std::span<const NewIndividual> individuals, std::int64_t step);
   Status write_state(std::int64_t ground_id, std::int64_t step, const StateRow& state);
   Status write_step(const StepRecord& record, bool with_state);

@@ -113,9 +113,10 @@ struct Env {
   std::vector<RunnerEvent> events;
 
   Env() { reopen(); }
-  void reopen() {
+  // kTrust: for a file damaged on purpose, so the runner meets the rows.
+  void reopen(Store::Check check = Store::Check::kVerify) {
     store.reset();
-    auto s = Store::open(path, Store::Mode::kReadWrite, Store::Sync::kNormal);
+    auto s = Store::open(path, Store::Mode::kReadWrite, Store::Sync::kNormal, check);
     ASSERT_TRUE(s.ok()) << s.status().message();
     store = std::move(s).value();
   }
@@ -613,11 +614,11 @@ TEST(Runner, AttachRefusesRowsThatDoNotMatchTheTopology) {
               SQLITE_OK);
     sqlite3_close(db);
   }
-  env.reopen();
+  env.reopen(Store::Check::kTrust);
   Runner runner(*env.store, env.backend, env.options());
   const Status s = runner.attach(id);
   EXPECT_EQ(s.code(), Status::Code::kCorruption);
-  EXPECT_EQ(s.message().rfind("ground_states row 2: state: ", 0), 0u) << s.message();
+  EXPECT_EQ(s.message().rfind(env.store->path() + ": ground_states row 2: state: ", 0), 0u) << s.message();
   EXPECT_EQ(runner.attach(12345).code(), Status::Code::kNotFound);
 }
 

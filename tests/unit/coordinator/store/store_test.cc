@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -184,6 +185,53 @@ TEST(Store, RefusesFilesThatAreNotMorphogridDatabases) {
   EXPECT_NE(b.status().message().find("not a morphogrid database"), std::string::npos) << b.status().message();
 }
 
+// Check::kVerify at open: a file cut short, a page overwritten, a genome
+// or GA state of another format, and a user_version that disagrees with
+// meta are refused in either mode, naming the file; kTrust opens them.
+TEST(Store, OpenRefusesADamagedFileNamingItAndTheDamage) {
+  Fixture f;
+  f.setup(3);
+  f.store.reset();
+  raw_sql(f.path, "PRAGMA wal_checkpoint(TRUNCATE)");
+  const std::uint64_t size = std::filesystem::file_size(f.path);
+  struct Case {
+    std::string name;
+    std::function<void(const std::string&)> damage;
+    Status::Code code;
+    std::string phrase;
+  };
+  const std::vector<Case> cases = {
+      {"mid-page", [](const std::string& p) { std::filesystem::resize_file(p, std::filesystem::file_size(p) - 100); },
+       Status::Code::kCorruption, "cut short (truncated)"},
+      {"page-boundary", [size](const std::string& p) { std::filesystem::resize_file(p, size - 4096); },
+       Status::Code::kCorruption, "cut short (truncated)"},
+      {"genome", [](const std::string& p) {
+         raw_sql(p, "UPDATE individuals SET genome = CAST(substr(genome, 1, 3) || x'07' || substr(genome, 5) AS BLOB) "
+                    "WHERE id = 4");
+       }, Status::Code::kCorruption, "individuals row 4: genome: "},
+      {"state", [](const std::string& p) { raw_sql(p, "UPDATE ground_states SET state = x'4d47475302'"); },
+       Status::Code::kCorruption, "ground_states row "},
+      {"user_version", [](const std::string& p) { raw_sql(p, "PRAGMA user_version = 99"); },
+       Status::Code::kInvalidArgument, "PRAGMA user_version is 99"},
+  };
+  for (const Case& c : cases) {
+    const std::string path = f.dir.file(c.name + ".db");
+    std::filesystem::copy_file(f.path, path);
+    c.damage(path);
+    for (auto mode : {Store::Mode::kReadOnly, Store::Mode::kReadWrite}) {
+      auto s = Store::open(path, mode);
+      ASSERT_FALSE(s.ok()) << c.name;
+      EXPECT_EQ(s.status().code(), c.code) << c.name << ": " << s.status().message();
+      EXPECT_EQ(s.status().message().rfind(path + ": ", 0), 0u) << s.status().message();
+      EXPECT_NE(s.status().message().find(c.phrase), std::string::npos) << s.status().message();
+    }
+    if (c.code == Status::Code::kCorruption && c.name != "mid-page" && c.name != "page-boundary") {
+      EXPECT_TRUE(Store::open(path, Store::Mode::kReadOnly, Store::Sync::kFull, Store::Check::kTrust).ok()) << c.name;
+    }
+  }
+  EXPECT_TRUE(Store::open(f.path, Store::Mode::kReadOnly).ok()) << "the undamaged file";
+}
+
 TEST(Store, ReadOnlyOpenOfAMissingFileCreatesNothing) {
   mg::testing::TestDir dir;
   const std::string path = dir.file("missing.db");
@@ -350,7 +398,7 @@ TEST(Store, AStateWhoseIndividualIsMissingIsCorrupt) {
   f.store.reset();
   raw_sql(f.path, "UPDATE individuals SET genome = x'4d4747' WHERE ground_id = " + std::to_string(f.ground_id) +
                       " AND individual = " + std::to_string(member.id));
-  auto s = Store::open(f.path, Store::Mode::kReadOnly);
+  auto s = Store::open(f.path, Store::Mode::kReadOnly, Store::Sync::kFull, Store::Check::kTrust);
   ASSERT_TRUE(s.ok());
   auto bad_genome = (*s)->ground_state(f.ground_id);
   ASSERT_FALSE(bad_genome.ok());
@@ -360,7 +408,7 @@ TEST(Store, AStateWhoseIndividualIsMissingIsCorrupt) {
                       std::to_string(f.ground_id) + " AND individual = " + std::to_string(member.id));
   auto missing = (*s)->ground_state(f.ground_id);
   ASSERT_FALSE(missing.ok());
-  EXPECT_EQ(missing.status().message(), "ground_states row " + std::to_string(f.ground_id) +
+  EXPECT_EQ(missing.status().message(), f.path + ": ground_states row " + std::to_string(f.ground_id) +
                                             ": state: slot 4 holds individual " + std::to_string(member.id) +
                                             ", which individuals lacks");
 }
@@ -400,21 +448,26 @@ TEST(Store, CorruptRowsAreNamedByTableAndRowId) {
   f.store.reset();
   raw_sql(f.path, "UPDATE ground_states SET state = x'00112233' WHERE ground_id = " + std::to_string(f.ground_id));
   raw_sql(f.path, "UPDATE individuals SET genome = x'4d4747' WHERE id = 2");
-  auto s = Store::open(f.path, Store::Mode::kReadOnly);
+  // Opened without the checks at open (which refuse such a file), so the
+  // reads meet the rows.
+  auto s = Store::open(f.path, Store::Mode::kReadOnly, Store::Sync::kFull, Store::Check::kTrust);
   ASSERT_TRUE(s.ok());
   auto state = (*s)->ground_state(f.ground_id);
   ASSERT_FALSE(state.ok());
   EXPECT_EQ(state.status().code(), Status::Code::kCorruption);
-  EXPECT_EQ(state.status().message().rfind("ground_states row " + std::to_string(f.ground_id) + ": state: ", 0), 0u)
+  EXPECT_EQ(state.status().message().rfind(f.path + ": ground_states row " + std::to_string(f.ground_id) + ": state: ",
+                                           0),
+            0u)
       << state.status().message();
   auto genome = (*s)->genome(f.ground_id, 2);
   ASSERT_FALSE(genome.ok());
-  EXPECT_EQ(genome.status().message().rfind("individuals row 2: genome: ", 0), 0u) << genome.status().message();
+  EXPECT_EQ(genome.status().message().rfind(f.path + ": individuals row 2: genome: ", 0), 0u)
+      << genome.status().message();
   raw_sql(f.path, "PRAGMA ignore_check_constraints = 1; UPDATE grounds SET status = 'lost'");
   auto grounds = (*s)->grounds(f.experiment);
   ASSERT_FALSE(grounds.ok());
   EXPECT_EQ(grounds.status().message(),
-            "grounds row " + std::to_string(f.ground_id) + ": status: unknown value \"lost\"");
+            f.path + ": grounds row " + std::to_string(f.ground_id) + ": status: unknown value \"lost\"");
 }
 
 TEST(Store, DigestCoversScienceNotMetadata) {
@@ -439,7 +492,9 @@ TEST(Store, DigestCoversScienceNotMetadata) {
   t->reset();
   raw_sql(f.path, "UPDATE evaluations SET fitness = fitness - 1e-12 WHERE id = 3");
   raw_sql(f.path, "UPDATE individuals SET genome = genome || x'00' WHERE id = 1");
-  auto u = Store::open(f.path, Store::Mode::kReadOnly);
+  // A genome with a byte more is refused at open (Check::kVerify); the
+  // digest, read without that check, still sees the change.
+  auto u = Store::open(f.path, Store::Mode::kReadOnly, Store::Sync::kFull, Store::Check::kTrust);
   EXPECT_NE((*u)->digest()->hex(), before);
 }
 
