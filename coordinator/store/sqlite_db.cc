@@ -47,14 +47,23 @@ void on_sqlite_log(void*, int code, const char* message) {
   t_logged.text = message != nullptr ? message : "";
 }
 
-// The logged failure of `rc`, without SQLite's source position; "" when
-// none was logged for that code.
+// The logged failure of `rc` as "full_fsync(/d/x.db-wal): Input/output
+// error (errno 5)" (SQLite's text "os_unix.c:N: (5) full_fsync(...) - ..."
+// without its source position, and with the errno's own text, which
+// SQLite's may lack); "" when none was logged for that code.
 std::string take_logged(int rc) {
   std::string text;
   if (t_logged.code == rc) text = std::move(t_logged.text);
   t_logged = {};
-  const std::size_t at = text.find(": (");
-  return at == std::string::npos ? text : text.substr(at + 2);
+  const std::size_t open = text.find(": (");
+  const std::size_t close = open == std::string::npos ? open : text.find(") ", open);
+  if (close == std::string::npos) return text;
+  const std::string number = text.substr(open + 3, close - open - 3);
+  if (number.empty() || number.size() > 4 || number.find_first_not_of("0123456789") != std::string::npos) return text;
+  std::string call = text.substr(close + 2);
+  call = call.substr(0, call.rfind(" - "));
+  const int e = std::stoi(number);
+  return call + ": " + std::strerror(e) + " (errno " + number + ")";
 }
 
 // The errno that SQLite kept for the failed call on the connection's

@@ -31,6 +31,9 @@ PACKAGES=(
   munge                      # deploy/slurm test: Slurm's authentication daemon
   iproute2                   # network namespaces, veth pairs, bridges (ip): the deploy/slurm and multi-host tests
   nftables                   # multi-host test: packet loss on the namespaces' links (nft)
+  mount                      # disk fault tests: mount, umount, losetup (a tmpfs and an ext4 image on a loop device)
+  util-linux                 # disk fault tests: findmnt
+  e2fsprogs                  # disk fault tests: mkfs.ext4, e2fsck of the ext4 image
 )
 
 missing=()

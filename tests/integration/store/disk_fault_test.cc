@@ -94,12 +94,15 @@ int wait_noting_rounds(Child& p, const std::string& db, std::int64_t& most_seen)
 }
 
 // What every stop on a file system fault has: exit 1 with the database
-// file named and the cause, no crash and no restart, the local workers gone.
-void expect_a_clean_stop(Child& p, int status, const std::string& db, const std::string& cause) {
+// file named and the cause (one of `causes`), no crash and no restart, the
+// local workers gone.
+void expect_a_clean_stop(Child& p, int status, const std::string& db, const std::vector<std::string>& causes) {
   const std::string err = p.err();
   EXPECT_EQ(status, 1) << err;
   EXPECT_NE(err.find(db + ": "), std::string::npos) << err;
-  EXPECT_NE(err.find(cause), std::string::npos) << err;
+  EXPECT_TRUE(std::any_of(causes.begin(), causes.end(),
+                          [&](const std::string& c) { return err.find(c) != std::string::npos; }))
+      << err;
   EXPECT_NE(err.find("run the same command to resume"), std::string::npos) << err;
   EXPECT_EQ(err.find("restarting"), std::string::npos) << err;
   EXPECT_EQ(err.find("died"), std::string::npos) << err;
@@ -131,7 +134,7 @@ TEST(DiskFull, RunStopsNamingTheFileAndResumesOnceThereIsRoom) {
   {
     Child p(run, dir.path(), "full");
     const int status = wait_noting_rounds(p, db, most_seen);
-    expect_a_clean_stop(p, status, db, "database or disk is full");
+    expect_a_clean_stop(p, status, db, {"database or disk is full"});
     EXPECT_NE(session_tag(p.err()), "") << "the run did not start its local workers\n" << p.err();
   }
   const std::int64_t kept = rounds(db);
@@ -157,7 +160,7 @@ TEST(DiskFull, CoordinatorStopsNamingTheFileAndResumesOnceThereIsRoom) {
   {
     Child p(coordinator, dir.path(), "full");
     const int status = wait_noting_rounds(p, db, most_seen);
-    expect_a_clean_stop(p, status, db, "database or disk is full");
+    expect_a_clean_stop(p, status, db, {"database or disk is full"});
   }
   EXPECT_GT(rounds(db), 0);
   EXPECT_GE(rounds(db), most_seen) << "a commit was lost";
@@ -168,35 +171,57 @@ TEST(DiskFull, CoordinatorStopsNamingTheFileAndResumesOnceThereIsRoom) {
   EXPECT_EQ(worker.wait(60.0), std::optional<int>(0)) << worker.err();
 }
 
-TEST(ReadOnlyFileSystem, RunStopsNamingTheFileAndResumesAfterTheRepair) {
-  MG_REQUIRE_SCRATCH_FS();
-  const Reference& ref = reference();
-  const TestDir dir;
-  Ext4Mount fs(dir.file("fs.img"), dir.file("ext4"), 64ull << 20);
-  const std::string db = fs.path() + "/smoke.db";
-  const std::vector<std::string> run = {"run", smoke_path(), "--db", db, "--no-figures"};
+// Starts `args` on a fresh ext4 file system, turns it read-only after 5
+// round commits, expects the clean stop, repairs it and expects the same
+// command to resume to the reference digest.
+void turn_read_only_under(const std::vector<std::string>& args, const TestDir& dir, Ext4Mount& fs,
+                          const std::string& db) {
   std::int64_t most_seen = 0;
   {
-    Child p(run, dir.path(), "ro");
+    Child p(args, dir.path(), "ro");
     ASSERT_TRUE(wait_for([&] { return rounds(db) >= 5 || p.wait(0.0).has_value(); }, kRunSeconds)) << p.err();
-    ASSERT_FALSE(p.wait(0.0).has_value()) << "the run ended before the fault\n" << p.err();
+    ASSERT_FALSE(p.wait(0.0).has_value()) << "it ended before the fault\n" << p.err();
     most_seen = rounds(db);
     // What an operator would type is refused while the database is open
     // for writing; the kernel's own turn to read-only (on an error) is not.
     const bool remounted = fs.remount_read_only();
-    std::printf("mount -o remount,ro while the run writes: %s\n", remounted ? "done" : "refused (busy)");
+    std::printf("mount -o remount,ro while it writes: %s\n", remounted ? "done" : "refused (busy)");
     if (!remounted) fs.fail_to_read_only();
     ASSERT_TRUE(fs.read_only());
     const int status = p.wait(kRunSeconds).value_or(-1);
-    expect_a_clean_stop(p, status, db, "Read-only file system");
+    // A write after the turn fails with EROFS; a sync of what was written
+    // just before it fails with EIO.
+    expect_a_clean_stop(p, status, db, {"Read-only file system (errno 30)", "Input/output error (errno 5)"});
   }
   fs.remount_after_repair();
   std::printf("a reader saw %lld round commits before the fault; the repaired file holds %lld\n",
               static_cast<long long>(most_seen), static_cast<long long>(rounds(db)));
   EXPECT_GE(rounds(db), most_seen) << "a commit was lost";
-  EXPECT_LT(rounds(db), 41) << "the run ended before the fault";
-  (void)ref;
-  expect_resumes_to_the_reference(run, dir.path(), db);
+  EXPECT_LT(rounds(db), 41) << "it ended before the fault";
+  expect_resumes_to_the_reference(args, dir.path(), db);
+}
+
+TEST(ReadOnlyFileSystem, RunStopsNamingTheFileAndResumesAfterTheRepair) {
+  MG_REQUIRE_SCRATCH_FS();
+  reference();
+  const TestDir dir;
+  Ext4Mount fs(dir.file("fs.img"), dir.file("ext4"), 64ull << 20);
+  const std::string db = fs.path() + "/smoke.db";
+  turn_read_only_under({"run", smoke_path(), "--db", db, "--no-figures"}, dir, fs, db);
+}
+
+TEST(ReadOnlyFileSystem, CoordinatorStopsNamingTheFileAndResumesAfterTheRepair) {
+  MG_REQUIRE_SCRATCH_FS();
+  reference();
+  const TestDir dir;
+  Ext4Mount fs(dir.file("fs.img"), dir.file("ext4"), 64ull << 20);
+  const std::string db = fs.path() + "/smoke.db";
+  Child worker({"worker", "--domain", kDomain, "--procs", "1", "--name", "w"}, dir.path(), "worker");
+  turn_read_only_under({"coordinator", "--db", db, smoke_path(), "--domain", kDomain, "--min-workers", "1",
+                        "--timeout", "120"},
+                       dir, fs, db);
+  worker.signal(SIGTERM);
+  EXPECT_EQ(worker.wait(60.0), std::optional<int>(0)) << worker.err();
 }
 
 }  // namespace
