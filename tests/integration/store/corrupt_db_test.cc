@@ -5,6 +5,8 @@
 // Every command that opens a database refuses each of them at open with
 // exit 2 and an error naming the file and the damage, never a crash, and
 // leaves the file as it was; `run` and `coordinator` never resume from one.
+#include <signal.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
@@ -41,27 +43,30 @@ struct Bases {
   std::string halfway = dir.file("halfway.db");
 };
 
+void make_bases(const Bases& made) {
+  const CliResult r = run_cli({"run", smoke_path(), "--db", made.finished, "--workers", "0", "--quiet", "--no-figures"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  {
+    Child p({"run", smoke_path(), "--db", made.halfway, "--workers", "0", "--quiet"}, made.dir.path(), "halfway",
+            {{"MG_TEST_PAUSE_IN_COMMIT", "12"}});
+    EXPECT_TRUE(wait_for([&] { return p.err().find("paused inside commit") != std::string::npos; }, kRunSeconds))
+        << p.err();
+    p.signal_group(SIGKILL);
+    p.wait(30.0);
+  }
+  for (const std::string* db : {&made.finished, &made.halfway}) {
+    EXPECT_EQ(integrity_check(*db), "ok");
+    exec_sql(*db, "PRAGMA wal_checkpoint(TRUNCATE)");
+  }
+  EXPECT_EQ(query_int(made.halfway, "SELECT count(*) FROM experiments WHERE status = 'running'"), 1);
+}
+
+// Made at the first use, removed when the test process exits.
 const Bases& bases() {
-  static const Bases* b = [] {
-    auto* made = new Bases();
-    const CliResult r = run_cli({"run", smoke_path(), "--db", made->finished, "--workers", "0", "--quiet", "--no-figures"});
-    EXPECT_EQ(r.status, 0) << r.err;
-    {
-      Child p({"run", smoke_path(), "--db", made->halfway, "--workers", "0", "--quiet"}, made->dir.path(), "halfway",
-              {{"MG_TEST_PAUSE_IN_COMMIT", "12"}});
-      EXPECT_TRUE(wait_for([&] { return p.err().find("paused inside commit") != std::string::npos; }, kRunSeconds))
-          << p.err();
-      p.signal_group(SIGKILL);
-      p.wait(30.0);
-    }
-    for (const std::string* db : {&made->finished, &made->halfway}) {
-      EXPECT_EQ(integrity_check(*db), "ok");
-      exec_sql(*db, "PRAGMA wal_checkpoint(TRUNCATE)");
-    }
-    EXPECT_EQ(query_int(made->halfway, "SELECT count(*) FROM experiments WHERE status = 'running'"), 1);
-    return made;
-  }();
-  return *b;
+  static const Bases b;
+  static const bool made = (make_bases(b), true);
+  (void)made;
+  return b;
 }
 
 // Every command that opens a database, on `db`; `dir` for their outputs.
