@@ -77,7 +77,9 @@ Status Store::verify_length() const {
   }
   const auto size = static_cast<std::uint64_t>(st.st_size);
   FileHeader h;
-  if (size == 0 || !read_header(path_, h) || h.page_size < 512) return Status::ok();  // SQLite judged page 1 already
+  // An empty file (a new database) or not a SQLite file at all: left to
+  // check_schema, which creates the schema or has SQLite refuse the file.
+  if (size == 0 || !read_header(path_, h) || h.page_size < 512) return Status::ok();
   if (size % h.page_size != 0) {
     return Status::corruption(path_ + ": the file is " + std::to_string(size) + " bytes, not a whole number of its " +
                               std::to_string(h.page_size) + "-byte pages: it was cut short (truncated)");
