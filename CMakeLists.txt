@@ -11,6 +11,10 @@ option(MG_ENABLE_ASSERTS "Enable MG_ASSERT programmer-error checks" ON)
 option(MG_BUILD_TESTS "Build the test suite" ON)
 option(MG_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(MG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The libFuzzer targets of tests/fuzz (docs/reliability.md, "Fuzzing"); clang
+# only. Every library is then compiled with the fuzzer's coverage
+# instrumentation and ASan/UBSan, so the code under test is instrumented.
+option(MG_FUZZ "Build the libFuzzer targets fuzz_* (clang only; the preset: fuzz)" OFF)
 # The allocator of the executables (docs/performance.md, "Allocator, row binds and ground starts"):
 # jemalloc (Debian libjemalloc-dev), or the C library's. Sanitizer builds
 # always use the C library's, whose malloc the sanitizers replace.
@@ -33,6 +37,20 @@ if(MG_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+set(MG_FUZZ_ACTIVE OFF)
+if(MG_FUZZ)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND CMAKE_C_COMPILER_ID MATCHES "Clang")
+    set(MG_FUZZ_ACTIVE ON)
+    # fuzzer-no-link: coverage for libFuzzer without its main(), which only
+    # the fuzz_* executables link (-fsanitize=fuzzer, tests/fuzz).
+    add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                        -fno-omit-frame-pointer)
+    add_link_options(-fsanitize=address,undefined)
+  else()
+    message(WARNING "MG_FUZZ needs clang (got ${CMAKE_CXX_COMPILER_ID}); the fuzz targets are not built")
+  endif()
+endif()
+
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -42,7 +60,7 @@ pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 find_package(CycloneDDS REQUIRED)
 
 add_library(mg_malloc INTERFACE)
-if(MG_SANITIZE OR "${CMAKE_CXX_FLAGS}" MATCHES "-fsanitize")
+if(MG_SANITIZE OR MG_FUZZ_ACTIVE OR "${CMAKE_CXX_FLAGS}" MATCHES "-fsanitize")
   set(MG_MALLOC_USED system)
 else()
   set(MG_MALLOC_USED ${MG_MALLOC})
@@ -73,6 +91,8 @@ if(MG_BUILD_TESTS)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+# Builds the fuzz targets (MG_FUZZ) or registers their timed runs as tests.
+add_subdirectory(tests/fuzz)
 
 if(MG_BUILD_BENCH)
   find_package(benchmark REQUIRED)

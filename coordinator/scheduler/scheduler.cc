@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <string>
 #include <utility>
 
 #include "proto/assert.h"
@@ -20,14 +22,15 @@ SteadyTime after(SteadyTime now, double seconds) {
   return now + std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(seconds));
 }
 
-// Why a current result cannot be used (counted in `c`), or empty: the
+// Why a current result cannot be used (counted in `c`), or nothing: the
 // worker's error, the wrong mode, or creatures that do not answer the
-// batch's items one for one.
-std::string result_problem(const proto::BatchResult& r, const std::vector<std::uint32_t>& items, bool stand_in,
-                           SchedulerCounters& c) {
+// batch's items one for one. An error result is never usable, whatever its
+// message says (an empty one included).
+std::optional<std::string> result_problem(const proto::BatchResult& r, const std::vector<std::uint32_t>& items,
+                                          bool stand_in, SchedulerCounters& c) {
   if (!r.ok) {
     ++c.results_error;
-    return r.error;
+    return r.error.empty() ? std::string("an error result without a message") : r.error;
   }
   if (r.stand_in != stand_in) {
     ++c.results_malformed;
@@ -45,7 +48,7 @@ std::string result_problem(const proto::BatchResult& r, const std::vector<std::u
              ", expected " + std::to_string(items[i]);
     }
   }
-  return {};
+  return std::nullopt;
 }
 
 }  // namespace
@@ -336,11 +339,11 @@ void Scheduler::result(const proto::BatchResult& r, SteadyTime now) {
   auto w = workers_.find(r.worker_id);
   if (w != workers_.end()) w->second.returned.insert(r.batch_id);
 
-  const std::string problem = result_problem(r, b.items, settings_.stand_in, counters_);
-  if (!problem.empty()) {
+  const std::optional<std::string> problem = result_problem(r, b.items, settings_.stand_in, counters_);
+  if (problem) {
     const std::string what = "batch " + std::to_string(r.batch_id) + " (ground " +
                              std::to_string(b.msg.ground) + ", round " + std::to_string(b.msg.round) +
-                             ") at worker " + r.worker_id + ": " + problem;
+                             ") at worker " + r.worker_id + ": " + *problem;
     if (++b.failed_attempts >= settings_.max_failed_attempts) {
       fail_round(b.round, Status::internal(what + " (" + std::to_string(b.failed_attempts) +
                                            " failed attempts)"));

@@ -28,7 +28,10 @@
 //   done; evaluations_per_s over the time this reader has listened (from
 //   the first sample heard to now, empty before 0.5 s).
 //
-// Bounds: at most kMaxStatusGrounds ground instances, kMaxStatusWorkers
+// What it heard is a StatusBoard (status_board.h), fed with what
+// proto::wire::from_wire makes of every sample.
+//
+// Bounds (status_board.h): at most kMaxStatusGrounds ground instances, kMaxStatusWorkers
 // workers and kMaxStatusPromotions promotion events are kept; beyond that
 // the oldest dead workers and the oldest promotion events are dropped and
 // new grounds ignored (dropped() counts them).
@@ -49,13 +52,10 @@
 #include "coordinator/status/status.h"
 #include "coordinator/status/status_source.h"
 #include "coordinator/transport/dds_coordinator_transport.h"
+#include "coordinator/transport/status_board.h"
 #include "proto/status.h"
 
 namespace mg::coordinator {
-
-inline constexpr std::size_t kMaxStatusGrounds = 4096;
-inline constexpr std::size_t kMaxStatusWorkers = 1024;
-inline constexpr std::size_t kMaxStatusPromotions = 4096;
 
 class DdsStatusReader final : public StatusFeed {
  public:

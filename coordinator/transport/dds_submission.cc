@@ -7,6 +7,7 @@
 
 #include "proto/idl/dds_handle.h"
 #include "proto/idl/dds_security.h"
+#include "coordinator/transport/submission_wire.h"
 #include "proto/idl/submission.h"
 
 namespace mg::coordinator {
@@ -16,6 +17,7 @@ namespace dds = proto::dds;
 namespace {
 
 std::string text(const char* s) { return s != nullptr ? std::string(s) : std::string(); }
+using submission_wire::from_wire;
 char* chars(const std::string& s) { return const_cast<char*>(s.c_str()); }
 
 void set_request_qos(const dds::Qos& qos) {
@@ -41,19 +43,6 @@ struct Endpoints {
     return dds::check(reply_topic, std::string("dds_create_topic ") + reply_name);
   }
 };
-
-SubmitRequest from_wire(const mg_idl_Submission& s) {
-  return {text(s.request_id), text(s.submitter), text(s.topology_name), text(s.topology)};
-}
-CancelRequest from_wire(const mg_idl_CancelRequest& s) {
-  return {text(s.request_id), text(s.submitter), s.experiment};
-}
-SubmitReply from_wire(const mg_idl_SubmissionReply& s) {
-  SubmitReply r{text(s.request_id), s.accepted, text(s.message), s.experiment, {}};
-  for (std::uint32_t i = 0; i < s.grounds._length; ++i) r.grounds.push_back(text(s.grounds._buffer[i]));
-  return r;
-}
-CancelReply from_wire(const mg_idl_CancelReply& s) { return {text(s.request_id), s.accepted, text(s.message)}; }
 
 // Writes `request` once both directions have matched, then waits for the
 // reply with its id.

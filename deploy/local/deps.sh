@@ -31,6 +31,9 @@ PACKAGES=(
   munge                      # deploy/slurm test: Slurm's authentication daemon
   iproute2                   # network namespaces, veth pairs, bridges (ip): the deploy/slurm and multi-host tests
   nftables                   # multi-host test: packet loss on the namespaces' links (nft)
+  clang-14                   # the fuzz build (preset fuzz): the libFuzzer targets of tests/fuzz
+  libclang-rt-14-dev         # the fuzz build: libFuzzer and clang's ASan/UBSan runtimes
+  llvm-14                    # fuzz runs: llvm-symbolizer, so sanitizer reports name file and line
 )
 
 missing=()

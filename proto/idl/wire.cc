@@ -3,7 +3,9 @@
 #include <cmath>
 #include <cstring>
 #include <string>
+#include <string_view>
 
+#include "proto/utf8.h"
 #include "proto/worker_name.h"
 
 namespace mg::proto::wire {
@@ -29,6 +31,21 @@ bool seq_ok(const Seq& seq) {
 
 Status corrupt(const std::string& field, const std::string& what) {
   return Status::corruption(field + ": " + what);
+}
+
+// `text` of a received sample is well-formed UTF-8 (proto/utf8.h): what is
+// not would break every text and JSON form that shows it.
+Status check_text(const std::string& field, std::string_view text) {
+  if (const auto at = first_invalid_utf8(text)) {
+    return corrupt(field, "not UTF-8 (byte " + std::to_string(*at) + " of " + std::to_string(text.size()) + ")");
+  }
+  return Status::ok();
+}
+
+// A string field of a received sample: copied, and checked by check_text.
+Status read_text(const char* s, const std::string& field, std::string& out) {
+  out = str(s);
+  return check_text(field, out);
 }
 
 mg_idl_TaskSpec task_to_wire(const TaskSpec& t) {
@@ -297,13 +314,13 @@ Result<WorkerStatus> from_wire(const mg_idl_WorkerStatus& w) {
   }
   if (!seq_ok(w.in_hand)) return corrupt("in_hand", "null buffer");
   WorkerStatus s;
-  s.worker_id = str(w.worker_id);
+  MG_RETURN_IF_ERROR(read_text(w.worker_id, "worker_id", s.worker_id));
   MG_RETURN_IF_ERROR(check_worker_id("worker_id", s.worker_id));
-  s.name = str(w.name);
+  MG_RETURN_IF_ERROR(read_text(w.name, "name", s.name));
   MG_RETURN_IF_ERROR(check_worker_name("name", s.name));
-  s.host = str(w.host);
+  MG_RETURN_IF_ERROR(read_text(w.host, "host", s.host));
   s.pid = w.pid;
-  s.version = str(w.version);
+  MG_RETURN_IF_ERROR(read_text(w.version, "version", s.version));
   s.protocol = w.protocol;
   s.state = static_cast<WorkerState>(w.state);
   s.stand_in = w.stand_in;
@@ -333,6 +350,7 @@ BatchAssignment batch_header(const mg_idl_Batch& w) {
 Result<BatchAssignment> from_wire(const mg_idl_Batch& w) {
   BatchAssignment b = batch_header(w);
   MG_RETURN_IF_ERROR(check_protocol(w.protocol));
+  MG_RETURN_IF_ERROR(check_text("worker_id", b.worker_id));
   auto task = task_from_wire(w.task, w.light_options);
   if (!task.ok()) return task.status();
   auto physics = physics_from_wire(w.physics);
@@ -380,14 +398,14 @@ Result<BatchResult> from_wire(const mg_idl_BatchResult& w) {
                                     " results, more than " + std::to_string(kMaxBatchCreatures));
   }
   BatchResult r;
-  r.worker_id = str(w.worker_id);
+  MG_RETURN_IF_ERROR(read_text(w.worker_id, "worker_id", r.worker_id));
   MG_RETURN_IF_ERROR(check_worker_id("worker_id", r.worker_id));
   r.protocol = w.protocol;
   r.session = w.session;
   r.batch_id = w.batch_id;
   r.attempt = w.attempt;
   r.ok = w.ok;
-  r.error = str(w.error);
+  MG_RETURN_IF_ERROR(read_text(w.error, "error", r.error));
   r.stand_in = w.stand_in;
   r.wall_ns = w.wall_ns;
   r.eval_ns = w.eval_ns;
@@ -404,12 +422,14 @@ Result<BatchResult> from_wire(const mg_idl_BatchResult& w) {
     if (!std::isfinite(c.fitness)) {
       return corrupt("creatures[" + std::to_string(i) + "].fitness", "not finite");
     }
+    const std::string_view detail = c.detail != nullptr ? std::string_view(c.detail) : std::string_view();
+    MG_RETURN_IF_ERROR(check_text("creatures[" + std::to_string(i) + "].detail", detail));
     CreatureResult cr;
     cr.item = c.item;
     cr.result.fitness = c.fitness;
     cr.result.valid = c.valid;
     cr.result.failure = failure;
-    cr.result.detail = truncate_detail(c.detail != nullptr ? std::string_view(c.detail) : std::string_view());
+    cr.result.detail = truncate_detail(detail);
     cr.result.steps = c.steps;
     cr.result.settle_steps = c.settle_steps;
     cr.result.bodies = c.bodies;
@@ -425,8 +445,8 @@ Result<GroundStatus> from_wire(const mg_idl_GroundStatus& w) {
   }
   GroundStatus s;
   s.experiment = w.experiment;
-  s.ground = str(w.ground);
-  s.experiment_name = str(w.experiment_name);
+  MG_RETURN_IF_ERROR(read_text(w.ground, "ground", s.ground));
+  MG_RETURN_IF_ERROR(read_text(w.experiment_name, "experiment_name", s.experiment_name));
   s.state = static_cast<GroundState>(w.state);
   s.tournaments = w.tournaments;
   s.tournaments_total = w.tournaments_total;
@@ -434,7 +454,7 @@ Result<GroundStatus> from_wire(const mg_idl_GroundStatus& w) {
   s.valid = w.valid;
   s.best = w.best;
   s.mean = w.mean;
-  s.message = str(w.message);
+  MG_RETURN_IF_ERROR(read_text(w.message, "message", s.message));
   return s;
 }
 
@@ -464,10 +484,10 @@ mg_idl_CoordinatorStatus to_wire(const CoordinatorStatus& s) {
 Result<CoordinatorStatus> from_wire(const mg_idl_CoordinatorStatus& w) {
   CoordinatorStatus s;
   s.session = w.session;
-  s.host = str(w.host);
+  MG_RETURN_IF_ERROR(read_text(w.host, "host", s.host));
   if (s.host.empty()) return corrupt("host", "empty");
   s.pid = w.pid;
-  s.version = str(w.version);
+  MG_RETURN_IF_ERROR(read_text(w.version, "version", s.version));
   s.protocol = w.protocol;
   s.secured = w.secured;
   s.participants_refused = w.participants_refused;
@@ -488,9 +508,9 @@ Result<CoordinatorStatus> from_wire(const mg_idl_CoordinatorStatus& w) {
 Result<PromotionEvent> from_wire(const mg_idl_PromotionEvent& w) {
   PromotionEvent e;
   e.experiment = w.experiment;
-  e.pool = str(w.pool);
+  MG_RETURN_IF_ERROR(read_text(w.pool, "pool", e.pool));
   if (e.pool.empty()) return corrupt("pool", "empty");
-  e.ground = str(w.ground);
+  MG_RETURN_IF_ERROR(read_text(w.ground, "ground", e.ground));
   if (e.ground.empty()) return corrupt("ground", "empty");
   if (!seq_ok(w.creatures)) return corrupt("creatures", "null buffer");
   if (w.creatures._length > kMaxPromotedCreatures) {

@@ -8,7 +8,8 @@
 //
 // Reading: from_wire() copies a received sample into a plain message and
 // checks what a sender could get wrong: the protocol version, enumeration
-// values, counts and sizes (messages.h). Errors are Status::kCorruption or
+// values, counts and sizes (messages.h), and that every string is
+// well-formed UTF-8 (proto/utf8.h). Errors are Status::kCorruption or
 // kInvalidArgument naming the field, e.g.
 //   "tournaments[1].creatures[0].genome: 300000 bytes, more than 262144".
 // A sample from a misbehaving writer never crashes the reader.

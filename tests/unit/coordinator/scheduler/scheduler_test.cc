@@ -229,6 +229,29 @@ TEST(Scheduler, RepeatedErrorResultsFailTheRoundWithTheWorkersMessage) {
   EXPECT_TRUE(s.dispatch(t0).empty());
 }
 
+// An error result is an error even when its message is empty: it was once
+// taken for a result and its (absent) creatures were read (found by
+// fuzz_wire; tests/fuzz/wire_corpus/crash-error-result-without-message).
+TEST(Scheduler, AnErrorResultWithoutAMessageIsAnErrorAndTheBatchIsReissued) {
+  Scheduler s(settings());
+  const JobId job = s.add_job("a");
+  Capture c;
+  ASSERT_TRUE(s.submit(job, round_of(1), c.done()).is_ok());
+  s.worker_status(fake_status("w1", 1), t0);
+  auto sent = copies(s.dispatch(t0));
+  ASSERT_EQ(sent.size(), 1u);
+  s.result(proto::error_result(sent[0], "w1", ""), t0);
+  EXPECT_FALSE(c.outcome.has_value());
+  EXPECT_EQ(s.counters().results_error, 1u);
+  EXPECT_EQ(s.counters().batches_completed, 0u);
+  auto again = copies(s.dispatch(t0));
+  ASSERT_EQ(again.size(), 1u);
+  EXPECT_EQ(again[0].batch_id, sent[0].batch_id);
+  EXPECT_EQ(again[0].attempt, 2u);
+  s.result(fake_answer(again[0]), t0);
+  ASSERT_TRUE(c.outcome.has_value() && c.outcome->ok());
+}
+
 TEST(Scheduler, SharesWorkersFairlyBetweenJobs) {
   Scheduler s(settings());
   const JobId a = s.add_job("a");
