@@ -52,9 +52,9 @@ TEST(StatusBoard, AWorkerWhoseInstanceGoesIsShownDead) {
   w.creatures_done = 10;
   b.worker(w, 7, kNow, kNow);
   ASSERT_EQ(b.report(kNow).workers.size(), 1u);
-  EXPECT_TRUE(b.report(kNow).workers[0].alive);
+  EXPECT_EQ(b.report(kNow).workers[0].alive, true);
   b.worker_gone(7);
-  EXPECT_FALSE(b.report(kNow).workers[0].alive);
+  EXPECT_EQ(b.report(kNow).workers[0].alive, false);
   EXPECT_EQ(b.report(kNow).workers[0].last_seen, "2023-11-14T22:13:20.000Z");
 }
 
