@@ -163,6 +163,28 @@ class SampleWriter {
 
 // --- the samples, field by field in IDL order ---------------------------------
 
+// A field added to an .idl file must be added to its visit() below, or the
+// fuzzer never sets it: these sizes make the build say so (as wire.cc does
+// for the settings structs).
+static_assert(sizeof(mg_idl_WorkerStatus) == 104, "mg_idl_WorkerStatus changed: update its visit()");
+static_assert(sizeof(mg_idl_TaskSpec) == 96, "mg_idl_TaskSpec changed: update its visit()");
+static_assert(sizeof(mg_idl_PhysicsSettings) == 120, "mg_idl_PhysicsSettings changed: update its visit()");
+static_assert(sizeof(mg_idl_GenomeBudget) == 32, "mg_idl_GenomeBudget changed: update its visit()");
+static_assert(sizeof(mg_idl_Creature) == 32, "mg_idl_Creature changed: update its visit()");
+static_assert(sizeof(mg_idl_Tournament) == 40, "mg_idl_Tournament changed: update its visit()");
+static_assert(sizeof(mg_idl_Batch) == 344, "mg_idl_Batch changed: update its visit()");
+static_assert(sizeof(mg_idl_CreatureResult) == 72, "mg_idl_CreatureResult changed: update its visit()");
+static_assert(sizeof(mg_idl_BatchResult) == 96, "mg_idl_BatchResult changed: update its visit()");
+static_assert(sizeof(mg_idl_GroundStatus) == 80, "mg_idl_GroundStatus changed: update its visit()");
+static_assert(sizeof(mg_idl_PromotedCreature) == 40, "mg_idl_PromotedCreature changed: update its visit()");
+static_assert(sizeof(mg_idl_PromotionEvent) == 48, "mg_idl_PromotionEvent changed: update its visit()");
+static_assert(sizeof(mg_idl_CoordinatorStatus) == 136, "mg_idl_CoordinatorStatus changed: update its visit()");
+static_assert(sizeof(mg_idl_Submission) == 32, "mg_idl_Submission changed: update its visit()");
+static_assert(sizeof(mg_idl_SubmissionReply) == 56, "mg_idl_SubmissionReply changed: update its visit()");
+static_assert(sizeof(mg_idl_CancelRequest) == 24, "mg_idl_CancelRequest changed: update its visit()");
+static_assert(sizeof(mg_idl_CancelReply) == 24, "mg_idl_CancelReply changed: update its visit()");
+static_assert(sizeof(mg_idl_LightOptions) == 8, "mg_idl_LightOptions changed: update its visit()");
+
 inline constexpr auto kScalar = [](auto& io, auto& v) { io.field(v); };
 
 template <typename IO>
