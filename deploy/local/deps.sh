@@ -34,6 +34,9 @@ PACKAGES=(
   mount                      # disk fault tests: mount, umount, losetup (a tmpfs and an ext4 image on a loop device)
   util-linux                 # disk fault tests: findmnt
   e2fsprogs                  # disk fault tests: mkfs.ext4, e2fsck of the ext4 image
+  clang-14                   # the fuzz build (preset fuzz): the libFuzzer targets of tests/fuzz
+  libclang-rt-14-dev         # the fuzz build: libFuzzer and clang's ASan/UBSan runtimes
+  llvm-14                    # fuzz runs: llvm-symbolizer, so sanitizer reports name file and line
 )
 
 missing=()
