@@ -12,7 +12,7 @@
 #   fuzz_<input>_short (labels integration, fuzz; MG_FUZZ_SHORT_SECONDS each)
 #   and fuzz_<input>_long (labels slow, fuzz; MG_FUZZ_LONG_SECONDS each).
 #   Without the fuzz build a run is skipped (exit 77), or fails when
-#   MG_REQUIRE_FUZZ=1 (.ci/run); deploy/local/test.sh builds it first.
+#   MG_REQUIRE_FUZZ=1; `deploy/local/test.sh --all` builds it first.
 set(MG_FUZZ_INPUTS genome_json genome_binary topology db_rows wire)
 set(MG_FUZZ_DEPS_genome_json mg_proto)
 set(MG_FUZZ_DEPS_genome_binary mg_proto)
