@@ -110,7 +110,10 @@ TEST(RunCli, SigkillAtManyMomentsThenRestartGivesTheUndisturbedDigest) {
          return query_int(db, "SELECT count(*) FROM grounds WHERE tier = 2 AND status = 'running'").value_or(0) > 0;
        }},
       {"inside the transaction of a Tier-2 commit", {{"MG_TEST_PAUSE_IN_COMMIT", "3"}}, paused, 3},
-      {"two commits before the end", {}, after_rounds(total - 2)},
+      // Six, not fewer: the last steps of a smoke run take milliseconds, and
+      // a kill sent after the final commit (while the figures are drawn)
+      // finds nothing left to interrupt.
+      {"six round commits before the end", {}, after_rounds(total - 6)},
   };
   std::int64_t before = 0;
   for (std::size_t i = 0; i < moments.size(); ++i) {
