@@ -17,8 +17,8 @@ bool ended(GroundStage s) {
   return s == GroundStage::kFinished || s == GroundStage::kFailed || s == GroundStage::kCancelled;
 }
 
-Status corrupt(std::string_view table, std::int64_t row, const std::string& message) {
-  return Status::corruption(std::string(table) + " row " + std::to_string(row) + ": " + message);
+Status corrupt(const std::string& path, std::string_view table, std::int64_t row, const std::string& message) {
+  return Status::corruption(path + ": " + std::string(table) + " row " + std::to_string(row) + ": " + message);
 }
 
 // Ground::create of each spec, on up to one thread per core.
@@ -72,6 +72,7 @@ struct Runner::Experiment {
   std::int64_t assigned = 0;
   std::int64_t committed_here = 0;
   bool dirty = true;            // a ground ended or the experiment was loaded: look for ready grounds
+  bool capped = false;          // a ground could not start for max_running_grounds
   bool running() const { return row.status == ExperimentStage::kRunning; }
 };
 
@@ -114,13 +115,13 @@ Status Runner::attach(std::int64_t id) {
   auto e = std::make_unique<Experiment>();
   e->row = std::move(row).value();
   auto topology = parse_topology(e->row.topology, e->row.topology_file);
-  if (!topology.ok()) return corrupt("experiments", id, "topology: " + topology.status().message());
+  if (!topology.ok()) return corrupt(store_.path(), "experiments", id, "topology: " + topology.status().message());
   e->topology = std::move(topology).value();
 
   auto pools = store_.pools(id);
   MG_RETURN_IF_ERROR(pools);
   if (pools->size() != e->topology.pools.size()) {
-    return corrupt("experiments", id, "has " + std::to_string(pools->size()) + " pools, its topology " +
+    return corrupt(store_.path(), "experiments", id, "has " + std::to_string(pools->size()) + " pools, its topology " +
                                           std::to_string(e->topology.pools.size()));
   }
   auto pool_id = [&](const std::string& name) -> std::optional<std::int64_t> {
@@ -133,14 +134,14 @@ Status Runner::attach(std::int64_t id) {
   MG_RETURN_IF_ERROR(rows);
   const std::vector<GroundInstance> instances = expand_instances(e->topology);
   if (rows->size() != instances.size()) {
-    return corrupt("experiments", id, "has " + std::to_string(rows->size()) + " grounds, its topology " +
+    return corrupt(store_.path(), "experiments", id, "has " + std::to_string(rows->size()) + " grounds, its topology " +
                                           std::to_string(instances.size()) + " ground instances");
   }
   for (std::size_t i = 0; i < instances.size(); ++i) {
     const GroundRow& r = (*rows)[i];
     const GroundInstance& inst = instances[i];
     if (r.ground_index != inst.ground || r.replica != inst.replica || r.seed != inst.seed) {
-      return corrupt("grounds", r.id, "ground " + std::to_string(r.ground_index) + " replica " +
+      return corrupt(store_.path(), "grounds", r.id, "ground " + std::to_string(r.ground_index) + " replica " +
                                           std::to_string(r.replica) + " does not match the topology's instance " +
                                           inst.label);
     }
@@ -153,7 +154,7 @@ Status Runner::attach(std::int64_t id) {
     if (!def.source_pool.empty()) g.source_pool = pool_id(def.source_pool);
     if (!def.promotion.pool.empty()) g.promotion_pool = pool_id(def.promotion.pool);
     if ((!def.source_pool.empty() && !g.source_pool) || (!def.promotion.pool.empty() && !g.promotion_pool)) {
-      return corrupt("grounds", r.id, "refers to a pool the experiment does not have");
+      return corrupt(store_.path(), "grounds", r.id, "refers to a pool the experiment does not have");
     }
     e->assigned += g.assigned;
     e->grounds.push_back(std::move(g));
@@ -170,14 +171,14 @@ Status Runner::attach(std::int64_t id) {
 Status Runner::resume_ground(Experiment& e, Active& g) {
   auto stored = store_.ground_state(g.row.id);
   MG_RETURN_IF_ERROR(stored);
-  if (!*stored) return corrupt("grounds", g.row.id, "running, but ground_states has no row for it");
+  if (!*stored) return corrupt(store_.path(), "grounds", g.row.id, "running, but ground_states has no row for it");
   if ((*stored)->step != g.row.steps) {
-    return corrupt("ground_states", g.row.id, "step " + std::to_string((*stored)->step) + ", the ground row says " +
+    return corrupt(store_.path(), "ground_states", g.row.id, "step " + std::to_string((*stored)->step) + ", the ground row says " +
                                                   std::to_string(g.row.steps));
   }
   auto ground = Ground::resume(instance_spec(e.topology, g.inst), std::move((*stored)->state));
-  if (!ground.ok()) return corrupt("ground_states", g.row.id, ground.status().message());
-  if (ground->finished()) return corrupt("grounds", g.row.id, "running, but its stored state is finished");
+  if (!ground.ok()) return corrupt(store_.path(), "ground_states", g.row.id, ground.status().message());
+  if (ground->finished()) return corrupt(store_.path(), "grounds", g.row.id, "running, but its stored state is finished");
   g.ground.emplace(std::move(ground).value());
   return Status::ok();
 }
@@ -233,35 +234,80 @@ Result<std::optional<Runner::Made>> Runner::make_tier2(Experiment& e, Active& g)
   return std::optional<Made>(Made{&g, std::move(made).value(), member.id, std::move(how)});
 }
 
+std::size_t Runner::running_grounds() const {
+  std::size_t n = 0;
+  for (const auto& e : experiments_) {
+    for (const Active& g : e->grounds) n += g.ground ? 1 : 0;
+  }
+  return n;
+}
+
+std::size_t Runner::start_room() const {
+  const std::size_t cap = options_.max_running_grounds;
+  if (cap == 0) return std::numeric_limits<std::size_t>::max();
+  const std::size_t running = running_grounds();
+  return running < cap ? cap - running : 0;
+}
+
+bool Runner::wants_start(const Experiment& e) const {
+  return e.running() && (e.dirty || (e.capped && start_room() > 0));
+}
+
+std::vector<Runner::Active*> Runner::start_order(Experiment& e, std::size_t room) const {
+  std::vector<Active*> waiting;
+  for (Active& g : e.grounds) {
+    if (g.row.status == GroundStage::kWaiting) waiting.push_back(&g);
+  }
+  if (waiting.size() > room) {
+    std::stable_partition(waiting.begin(), waiting.end(),
+                          [&](const Active* g) { return !g->def(e.topology).promotion.pool.empty(); });
+  }
+  return waiting;
+}
+
 Status Runner::start_waiting(Experiment& e) {
   e.dirty = false;
+  e.capped = false;
+  std::size_t room = start_room();
+  const std::vector<Active*> waiting = start_order(e, room);
   // Tier-1 grounds depend on their spec alone: they are made together, on
   // the machine's cores (each the same as when made alone).
   std::vector<Active*> tier1;
   std::vector<GroundSpec> specs;
-  for (Active& g : e.grounds) {
-    if (g.row.status == GroundStage::kWaiting && g.def(e.topology).tier == 1) {
-      tier1.push_back(&g);
-      specs.push_back(instance_spec(e.topology, g.inst));
+  for (Active* g : waiting) {
+    if (g->def(e.topology).tier == 1 && tier1.size() < room) {
+      tier1.push_back(g);
+      specs.push_back(instance_spec(e.topology, g->inst));
     }
   }
   std::vector<Result<Ground>> tier1_made = create_grounds(specs);
+  room -= tier1.size();
   std::vector<Made> made;
-  for (Active& g : e.grounds) {
+  for (Active* w : waiting) {
+    Active& g = *w;
     if (!e.running()) break;
     if (g.row.status != GroundStage::kWaiting) continue;
     if (g.def(e.topology).tier == 1) {
       const auto at = static_cast<std::size_t>(std::find(tier1.begin(), tier1.end(), &g) - tier1.begin());
+      if (at == tier1.size()) {
+        e.capped = true;
+        continue;
+      }
       Result<Ground>& r = tier1_made[at];
       if (!r.ok()) {
         MG_RETURN_IF_ERROR(fail(e, g, r.status().message()));
         continue;
       }
       made.push_back(Made{&g, std::move(r).value(), std::nullopt, "tier 1, random genotypes"});
+    } else if (room == 0) {
+      e.capped = true;
     } else {
       auto m = make_tier2(e, g);
       MG_RETURN_IF_ERROR(m);
-      if (*m) made.push_back(std::move(**m));
+      if (*m) {
+        made.push_back(std::move(**m));
+        --room;
+      }
     }
   }
   if (made.empty()) return Status::ok();
@@ -512,7 +558,7 @@ Result<bool> Runner::poll() {
   MG_RETURN_IF_ERROR(settle());
   for (std::size_t i = 0; i < experiments_.size(); ++i) {
     Experiment& e = *experiments_[i];
-    if (e.running() && e.dirty) MG_RETURN_IF_ERROR(start_waiting(e));
+    if (wants_start(e)) MG_RETURN_IF_ERROR(start_waiting(e));
   }
   MG_RETURN_IF_ERROR(fill_backend());
   if (in_flight_.empty()) {
@@ -524,7 +570,7 @@ Result<bool> Runner::poll() {
     }
     bool runnable = false;  // but the backend has no free slot yet: wait in collect()
     for (const auto& e : experiments_) {
-      if (e->dirty) return true;  // something ended just now: look again next pass
+      if (e->dirty || wants_start(*e)) return true;  // something ended just now: look again next pass
       for (const Active& g : e->grounds) runnable = runnable || (e->running() && g.runnable());
     }
     if (!runnable) return Status::internal("runner: experiments are running but no ground can advance");
