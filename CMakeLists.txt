@@ -11,6 +11,9 @@ option(MG_ENABLE_ASSERTS "Enable MG_ASSERT programmer-error checks" ON)
 option(MG_BUILD_TESTS "Build the test suite" ON)
 option(MG_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(MG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# ThreadSanitizer (the preset: tsan); not together with MG_SANITIZE, the
+# two runtimes cannot share a process. docs/reliability.md, "Sanitizers".
+option(MG_TSAN "Build with ThreadSanitizer" OFF)
 # The libFuzzer targets of tests/fuzz (docs/reliability.md, "Fuzzing"); clang
 # only. Every library is then compiled with the fuzzer's coverage
 # instrumentation and ASan/UBSan, so the code under test is instrumented.
@@ -32,9 +35,16 @@ foreach(flag_var CMAKE_CXX_FLAGS CMAKE_C_FLAGS)
   endif()
 endforeach()
 
+if(MG_SANITIZE AND MG_TSAN)
+  message(FATAL_ERROR "MG_SANITIZE (ASan + UBSan) and MG_TSAN cannot be on together")
+endif()
 if(MG_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(MG_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 set(MG_FUZZ_ACTIVE OFF)
@@ -60,7 +70,7 @@ pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 find_package(CycloneDDS REQUIRED)
 
 add_library(mg_malloc INTERFACE)
-if(MG_SANITIZE OR MG_FUZZ_ACTIVE OR "${CMAKE_CXX_FLAGS}" MATCHES "-fsanitize")
+if(MG_SANITIZE OR MG_TSAN OR MG_FUZZ_ACTIVE OR "${CMAKE_CXX_FLAGS}" MATCHES "-fsanitize")
   set(MG_MALLOC_USED system)
 else()
   set(MG_MALLOC_USED ${MG_MALLOC})

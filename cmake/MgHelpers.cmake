@@ -30,12 +30,38 @@ function(mg_library name)
   mg_target_warnings(${name})
 endfunction()
 
+# mg_sanitizer_wrapper(out_var test_name): in a sanitizer build (MG_SANITIZE,
+# MG_TSAN) the command prefix that runs test `test_name` through
+# tests/sanitizers/run_test.sh, which fails the test on any sanitizer report
+# of its processes and their children (docs/reliability.md, "Sanitizers");
+# empty otherwise.
+function(mg_sanitizer_wrapper out_var test_name)
+  set(prefix "")
+  if(MG_SANITIZE OR MG_TSAN)
+    if(MG_TSAN)
+      set(kind tsan)
+    else()
+      set(kind asan)
+    endif()
+    set(prefix ${PROJECT_SOURCE_DIR}/tests/sanitizers/run_test.sh ${kind}
+        ${PROJECT_BINARY_DIR}/sanitizer-reports/${test_name} ${PROJECT_SOURCE_DIR})
+  endif()
+  set(${out_var} ${prefix} PARENT_SCOPE)
+endfunction()
+
 # mg_add_test(name SOURCES... [DEPS ...] [LABELS ...] [TIMEOUT s]):
 # one GoogleTest executable registered with CTest under the given labels
-# (unit, integration, slow).
+# (unit, integration, slow; tsan in addition: also run under ThreadSanitizer).
 function(mg_add_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
+  # The tsan build (MG_TSAN) builds only the tests labelled tsan, those of
+  # the code that runs on more than one thread (docs/reliability.md,
+  # "Sanitizers"); the others stay registered (ctest -L tsan runs the built ones).
+  set(exclude "")
+  if(MG_TSAN AND NOT "tsan" IN_LIST ARG_LABELS)
+    set(exclude EXCLUDE_FROM_ALL)
+  endif()
+  add_executable(${name} ${exclude} ${ARG_SOURCES})
   # The tests run on the executables' allocator (mg_malloc).
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main GTest::gmock mg_malloc)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
@@ -48,7 +74,8 @@ function(mg_add_test name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
-  add_test(NAME ${name} COMMAND ${name} --gtest_color=no)
+  mg_sanitizer_wrapper(wrapper ${name})
+  add_test(NAME ${name} COMMAND ${wrapper} $<TARGET_FILE:${name}> --gtest_color=no)
   set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
     ENVIRONMENT "MG_CLI=$<TARGET_FILE:morphogrid>;MG_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()

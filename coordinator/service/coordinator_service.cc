@@ -41,6 +41,9 @@ void install_test_commit_hooks(Store& store) {
       std::cerr << "crashing inside commit " << crash_at << std::endl;
       const rlimit no_core{0, 0};
       setrlimit(RLIMIT_CORE, &no_core);
+      // A death by the signal itself, also where a handler for it is
+      // installed (AddressSanitizer's would make it an exit with status 1).
+      std::signal(SIGSEGV, SIG_DFL);
       std::raise(SIGSEGV);
     }
   });

@@ -10,7 +10,7 @@ pkg_check_modules(MG_TEST_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 mg_add_test(dashboard_http_test SOURCES dashboard_http_test.cc
             DEPS mg_coordinator mg_test_child PkgConfig::MG_TEST_HTTPLIB nlohmann_json::nlohmann_json
-            LABELS integration TIMEOUT 120)
+            LABELS integration tsan TIMEOUT 120)
 add_dependencies(dashboard_http_test morphogrid)
 
 mg_add_test(dashboard_browser_test SOURCES dashboard_browser_test.cc
@@ -23,7 +23,7 @@ mg_library(mg_test_study_db SOURCES study_db.cc DEPS mg_coordinator mg_test_db_q
 mg_add_test(dashboard_study_test SOURCES dashboard_study_test.cc
             DEPS mg_test_study_db mg_coordinator mg_test_db_query mg_test_support PkgConfig::MG_TEST_HTTPLIB
                  nlohmann_json::nlohmann_json
-            LABELS integration TIMEOUT 120)
+            LABELS integration tsan TIMEOUT 120)
 
 mg_add_test(dashboard_study_browser_test SOURCES dashboard_study_browser_test.cc
             DEPS mg_test_study_db mg_coordinator mg_replay mg_test_support mg_test_chromium PkgConfig::MG_TEST_HTTPLIB

@@ -32,11 +32,18 @@ void no_core_files() {
   setrlimit(RLIMIT_CORE, &none);
 }
 
+// Dies of `sig` with its default action, even where a handler for it is
+// installed (AddressSanitizer's for SIGSEGV and SIGBUS would turn the
+// crash into an exit with status 1).
+void crash(int sig) {
+  signal(sig, SIG_DFL);
+  raise(sig);
+}
+
 int killed_by(int sig) {
   const pid_t pid = fork();
   if (pid == 0) {
-    signal(sig, SIG_DFL);
-    raise(sig);
+    crash(sig);
     _exit(0);
   }
   int status = 0;
@@ -91,8 +98,8 @@ TEST(Supervise, RestartsACrashingChildUntilItExitsAndPassesItsStatusThrough) {
   const int status = supervise(
       [&] {
         const int before = ledger->counts().coordinator_restarts;
-        if (before == 0) raise(SIGSEGV);
-        if (before == 1) raise(SIGABRT);
+        if (before == 0) crash(SIGSEGV);
+        if (before == 1) crash(SIGABRT);
         return 3;
       },
       signals, *ledger, quick(5), [&](const std::string& line) { said.push_back(line); });
@@ -111,7 +118,7 @@ TEST(Supervise, AChildThatAlwaysCrashesEndsWithTheFailureStatusAfterTheBudget) {
   SupervisorOptions o = quick(3);
   o.exit_failure = 7;
   const auto start = Clock::now();
-  const int status = supervise([] { return raise(SIGSEGV), 0; }, signals, *ledger, o,
+  const int status = supervise([] { return crash(SIGSEGV), 0; }, signals, *ledger, o,
                                [&](const std::string& line) { said.push_back(line); });
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   EXPECT_EQ(status, 7);
@@ -127,7 +134,7 @@ TEST(Supervise, NoRestartsAllowedMeansTheFirstCrashEndsIt) {
   StopSignals signals;
   auto ledger = RestartLedger::create();
   std::vector<std::string> said;
-  EXPECT_EQ(supervise([] { return raise(SIGBUS), 0; }, signals, *ledger, quick(0),
+  EXPECT_EQ(supervise([] { return crash(SIGBUS), 0; }, signals, *ledger, quick(0),
                       [&](const std::string& line) { said.push_back(line); }),
             1);
   ASSERT_EQ(said.size(), 1u);

@@ -2,11 +2,11 @@
 # and multi-process runs of `morphogrid coordinator` and `worker` over the
 # loopback DDS configuration (deploy/dds/loopback.xml), one domain id per
 # test (151-159 are this folder's).
-mg_add_test(runtime_worker_service_test SOURCES worker_service_test.cc DEPS mg_worker LABELS integration
+mg_add_test(runtime_worker_service_test SOURCES worker_service_test.cc DEPS mg_worker LABELS integration tsan
             TIMEOUT 120)
 # `morphogrid` children on the loopback DDS configuration (child_process.h),
 # for the integration tests of every folder.
 mg_library(mg_test_child SOURCES child_process.cc DEPS mg_test_support)
 mg_add_test(runtime_processes_test SOURCES runtime_test.cc
-            DEPS mg_coordinator mg_worker mg_test_child nlohmann_json::nlohmann_json LABELS integration TIMEOUT 900)
+            DEPS mg_coordinator mg_worker mg_test_child nlohmann_json::nlohmann_json LABELS integration tsan TIMEOUT 900)
 add_dependencies(runtime_processes_test morphogrid)

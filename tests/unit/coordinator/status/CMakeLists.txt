@@ -5,4 +5,4 @@
 find_package(SQLite3 REQUIRED)
 mg_add_test(status_model_test SOURCES status_test.cc DEPS mg_coordinator mg_test_support SQLite::SQLite3 LABELS unit)
 mg_add_test(status_text_test SOURCES status_text_test.cc DEPS mg_coordinator LABELS unit)
-mg_add_test(status_reader_test SOURCES status_reader_test.cc DEPS mg_coordinator mg_wire LABELS unit TIMEOUT 120)
+mg_add_test(status_reader_test SOURCES status_reader_test.cc DEPS mg_coordinator mg_wire LABELS unit tsan TIMEOUT 120)
