@@ -22,10 +22,10 @@ case "$kind" in
     # with -fno-sanitize-recover). detect_leaks: LSan at every exit.
     export ASAN_OPTIONS="$common:halt_on_error=1:detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1"
     export UBSAN_OPTIONS="$common:halt_on_error=1:suppressions=$supp/ubsan.supp"
-    export LSAN_OPTIONS="$common:suppressions=$supp/lsan.supp"
+    export LSAN_OPTIONS="$common:print_suppressions=0:suppressions=$supp/lsan.supp"
     ;;
   tsan)
-    export TSAN_OPTIONS="$common:halt_on_error=0:second_deadlock_stack=1:suppressions=$supp/tsan.supp"
+    export TSAN_OPTIONS="$common:halt_on_error=0:print_suppressions=0:second_deadlock_stack=1:suppressions=$supp/tsan.supp"
     ;;
   *)
     echo "run_test.sh: KIND must be asan or tsan, not $kind" >&2
