@@ -14,6 +14,7 @@ option(MG_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" 
 # ThreadSanitizer (the preset: tsan); not together with MG_SANITIZE, the
 # two runtimes cannot share a process. docs/reliability.md, "Sanitizers".
 option(MG_TSAN "Build with ThreadSanitizer" OFF)
+set(MG_SANITIZER_TIMEOUT_FACTOR 4 CACHE STRING "Test timeouts are multiplied by this in MG_SANITIZE and MG_TSAN builds")
 # The libFuzzer targets of tests/fuzz (docs/reliability.md, "Fuzzing"); clang
 # only. Every library is then compiled with the fuzzer's coverage
 # instrumentation and ASan/UBSan, so the code under test is instrumented.

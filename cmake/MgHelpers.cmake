@@ -74,6 +74,10 @@ function(mg_add_test name)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
+  # Sanitized code runs several times slower (ASan's build is also -O0).
+  if(MG_SANITIZE OR MG_TSAN)
+    math(EXPR ARG_TIMEOUT "${ARG_TIMEOUT} * ${MG_SANITIZER_TIMEOUT_FACTOR}")
+  endif()
   mg_sanitizer_wrapper(wrapper ${name})
   add_test(NAME ${name} COMMAND ${wrapper} $<TARGET_FILE:${name}> --gtest_color=no)
   set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}

@@ -16,16 +16,19 @@ rm -rf "$dir"
 mkdir -p "$dir"
 supp="$src/tests/sanitizers"
 common="log_path=$dir/report:log_exe_name=1:print_stacktrace=1"
+# MG_SANITIZER_OPTIONS (a test's ENVIRONMENT property): options of that
+# test alone, after the others.
+extra="${MG_SANITIZER_OPTIONS:+:$MG_SANITIZER_OPTIONS}"
 case "$kind" in
   asan)
     # halt_on_error: the first report ends the process (UBSan is built
     # with -fno-sanitize-recover). detect_leaks: LSan at every exit.
-    export ASAN_OPTIONS="$common:halt_on_error=1:detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1"
+    export ASAN_OPTIONS="$common:halt_on_error=1:detect_leaks=1:detect_stack_use_after_return=1:check_initialization_order=1$extra"
     export UBSAN_OPTIONS="$common:halt_on_error=1:suppressions=$supp/ubsan.supp"
     export LSAN_OPTIONS="$common:print_suppressions=0:suppressions=$supp/lsan.supp"
     ;;
   tsan)
-    export TSAN_OPTIONS="$common:halt_on_error=0:print_suppressions=0:second_deadlock_stack=1:suppressions=$supp/tsan.supp"
+    export TSAN_OPTIONS="$common:halt_on_error=0:print_suppressions=0:second_deadlock_stack=1:suppressions=$supp/tsan.supp$extra"
     ;;
   *)
     echo "run_test.sh: KIND must be asan or tsan, not $kind" >&2

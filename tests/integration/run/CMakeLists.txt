@@ -17,6 +17,12 @@ mg_library(mg_test_supervised_run SOURCES supervised_run.cc DEPS mg_coordinator 
 mg_add_test(run_supervise_test SOURCES run_supervise_test.cc DEPS mg_test_supervised_run
             LABELS integration TIMEOUT 240)
 add_dependencies(run_supervise_test morphogrid)
+# It stands in for a crash by sending the coordinator SIGSEGV with kill();
+# under ASan the sanitizer's handler would take that signal and end the
+# process with status 1, not by the signal the supervisor has to see.
+if(MG_SANITIZE)
+  set_property(TEST run_supervise_test APPEND PROPERTY ENVIRONMENT "MG_SANITIZER_OPTIONS=handle_segv=0")
+endif()
 # A foreign DDS client (PyPI's cyclonedds 11.0.1 from deploy/local/tools.sh,
 # in MG_FOREIGN_VENV) reads mg_ground_status of a `run` and crashes its
 # Cyclone 0.10.2 processes; the run still ends with the undisturbed digest.
