@@ -307,7 +307,9 @@ TEST_F(DashboardHttp, MalformedHttpIsAnsweredOrDroppedAndServingGoesOn) {
   ASSERT_NE(d, nullptr);
   const std::string garbage = raw_exchange(d->port(), "GARBAGE\r\n\r\n");
   EXPECT_EQ(garbage.rfind("HTTP/1.1 4", 0), 0u) << garbage;
-  const std::string binary = raw_exchange(d->port(), std::string("\x00\xff\x16\x03\x01 TLS?\r\n\r\n", 16));
+  // Starts with a NUL, so sized by the array (14 bytes), not by strlen.
+  static constexpr char kBinary[] = "\x00\xff\x16\x03\x01 TLS?\r\n\r\n";
+  const std::string binary = raw_exchange(d->port(), std::string(kBinary, sizeof kBinary - 1));
   EXPECT_TRUE(binary.empty() || binary.rfind("HTTP/1.1 4", 0) == 0) << binary;
   const std::string long_url = raw_exchange(d->port(), "GET /api/curve?ground=" + std::string(20000, '1') +
                                                            " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
