@@ -18,18 +18,12 @@ case "$WHAT" in
   *) echo "sanitize.sh: expected asan, tsan or all, not '$WHAT'" >&2; exit 2 ;;
 esac
 
-# Tests left out of the asan run, by name, each for the reason given in
-# docs/reliability.md ("Sanitizers", "Exclusions").
-ASAN_EXCLUDE=""
-
 ./deploy/local/deps.sh
 ./deploy/local/tools.sh
 status=0
 run_asan() {
   ./deploy/local/build.sh asan
-  local exclude=()
-  [[ -n "$ASAN_EXCLUDE" ]] && exclude=(-E "$ASAN_EXCLUDE")
-  ctest --test-dir build/asan -L 'unit|integration' -LE slow "${exclude[@]}" -j 2 --output-on-failure || status=1
+  ctest --test-dir build/asan -L 'unit|integration' -LE slow -j 2 --output-on-failure || status=1
 }
 run_tsan() {
   ./deploy/local/build.sh tsan

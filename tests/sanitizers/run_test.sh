@@ -5,7 +5,7 @@
 # the `morphogrid` children it starts, whose exit status a test may not
 # look at (a coordinator stopped with SIGTERM, a worker it kills).
 # Every sanitized process of the test writes its reports to
-# REPORT_DIR/<executable>.<pid> (log_path); the test fails when one is
+# REPORT_DIR/report.<executable>.<pid> (log_path); the test fails when one is
 # there, and the reports are printed.
 # Usage: run_test.sh KIND REPORT_DIR SOURCE_DIR TEST_EXECUTABLE [ARGS...]
 #   KIND: asan (ASan + UBSan + LSan) or tsan.
