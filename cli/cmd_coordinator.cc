@@ -48,6 +48,7 @@
 #include "coordinator/service/log_line.h"
 #include "coordinator/service/session_id.h"
 #include "coordinator/service/stop_signals.h"
+#include "coordinator/status/status.h"
 #include "replay/replay.h"
 
 namespace mg::cli {
@@ -163,7 +164,8 @@ bool print_report(coordinator::CoordinatorService& service, const CoordinatorOpt
                                 {"experiments", experiments},
                                 {"evaluations", c.creatures_completed},
                                 {"seconds", outcome.seconds},
-                                {"counters", counters_json(c, runtime.transport_problems())}}
+                                {"counters", counters_json(c, runtime.transport_problems())},
+                                {"rejected", coordinator::rejections_json(service.rejections())}}
                      .dump()
               << "\n";
     return true;
@@ -172,9 +174,11 @@ bool print_report(coordinator::CoordinatorService& service, const CoordinatorOpt
     std::cout << "experiment " << e["id"].get<std::int64_t>() << " \"" << e["name"].get<std::string>()
               << "\": " << e["status"].get<std::string>() << ", digest " << e["digest"].get<std::string>() << "\n";
   }
+  std::uint64_t rejected = 0;
+  for (const proto::RejectionCount& r : service.rejections()) rejected += r.count;
   std::cout << "database " << o.db << ": digest " << digest->hex() << " (" << c.creatures_completed
             << " evaluations, " << c.batches_completed << " batches, " << c.batches_reissued << " re-issued, "
-            << c.results_late + c.results_duplicate + c.results_foreign << " results ignored)\n";
+            << rejected << " messages rejected)\n";
   return true;
 }
 

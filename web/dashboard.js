@@ -725,6 +725,27 @@
       }))]));
   }
 
+  // The messages the coordinator refused, by type and kind (absent when the
+  // server is not a coordinator: then nothing is shown).
+  function drawRejected(rejected) {
+    var host = document.getElementById("mg-rejected");
+    clear(host);
+    if (!Array.isArray(rejected)) return;
+    var total = rejected.reduce(function (n, r) { return n + (Number(r && r.count) || 0); }, 0);
+    host.appendChild(el("h3", {text: "Rejected messages"}));
+    if (!rejected.length) {
+      host.appendChild(el("div", {"class": "mg-empty", "data-rejected": "0", text: "none"}));
+      return;
+    }
+    host.appendChild(el("table", {"data-rejected": total}, [
+      el("thead", {}, [el("tr", {}, ["message", "kind", "count"].map(function (k) { return el("th", {text: k}); }))]),
+      el("tbody", {}, rejected.map(function (r) {
+        return el("tr", {}, [el("td", {text: cellText(r.message).replace(/_/g, " ")}),
+                             el("td", {text: cellText(r.kind).replace(/_/g, " ")}),
+                             el("td", {"class": "mg-num", text: cellText(r.count)})]);
+      }))]));
+  }
+
   // ---- replay
   function replayMessage(text, isError) {
     var m = document.getElementById("mg-replay-message");
@@ -837,6 +858,7 @@
       var exp = chooseExperiment(doc);
       drawSelector(doc, exp);
       drawWorkers(doc.workers);
+      drawRejected(doc.rejected);
       state.exp = exp;
       var body = document.body;
       if (!exp) {

@@ -154,6 +154,7 @@ httplib::Server::Handler experiments_route(const Sources& sources, ExperimentsDo
       auto j = document(**store, experiment);
       if (!j.ok()) return send_error(res, http_status(j.status()), j.status().message());
       if (sources->live_workers) (*j)["workers"] = sources->live_workers();
+      if (sources->live_rejections) (*j)["rejected"] = sources->live_rejections();
       send_json(res, 200, *j);
     });
   };

@@ -8,7 +8,9 @@
 //   /assets/<name>          a built-in asset (web/assets.h), 404 if none
 //   /api/status             the status model (coordinator/status/status.h)
 //                           as JSON; "workers" replaced by live_workers()
-//                           when that function is given
+//                           when that function is given, and "rejected" =
+//                           live_rejections() (refused messages by type and
+//                           kind) when that one is
 //   /api/curve?ground=ID    a ground's fitness curve:
 //                           {"ground": ID, "points": [{"tournaments", "evaluated",
 //                           "valid", "best", "mean"}]} (best/mean null when none valid)
@@ -53,6 +55,7 @@ namespace mg::coordinator {
 struct DashboardSources {
   std::string db_path;                                                    // REQUIRES: non-empty
   std::function<nlohmann::json()> live_workers;                           // optional
+  std::function<nlohmann::json()> live_rejections;                        // optional
   std::function<Result<std::string>(std::int64_t individual_id)> replay_json;  // optional: 404 without
 };
 

@@ -27,14 +27,17 @@ SubmitReply SubmissionDesk::submit(const SubmitRequest& request) {
   reply.request_id = request.request_id;
   const std::string name = request.topology_name.empty() ? "submitted topology" : request.topology_name;
   if (request.request_id.empty()) {
-    reply.message = "the request has no request id";
+    reply.message = "request_id: empty";
+    reply.refusal = proto::Refusal::kNoRequestId;
     return reply;
   }
   if (request.topology.size() > kMaxTopologyBytes) {
     reply.message = name + ": " + std::to_string(request.topology.size()) + " bytes, more than the " +
                     std::to_string(kMaxTopologyBytes) + " a topology may have";
+    reply.refusal = proto::Refusal::kOversized;
   } else if (auto topology = parse_topology(request.topology, name); !topology.ok()) {
     reply.message = topology.status().message();
+    reply.refusal = proto::Refusal::kInvalidTopology;
   } else if (auto id = runner_.submit(*topology); !id.ok()) {
     reply.message = id.status().message();
   } else {
@@ -51,12 +54,14 @@ CancelReply SubmissionDesk::cancel(const CancelRequest& request) {
   CancelReply reply;
   reply.request_id = request.request_id;
   if (request.request_id.empty()) {
-    reply.message = "the request has no request id";
+    reply.message = "request_id: empty";
+    reply.refusal = proto::Refusal::kNoRequestId;
     return reply;
   }
   const Status s = runner_.cancel(static_cast<std::int64_t>(request.experiment));
   reply.accepted = s.is_ok();
   reply.message = s.is_ok() ? "cancelled experiment " + std::to_string(request.experiment) : s.message();
+  if (s.code() == Status::Code::kNotFound) reply.refusal = proto::Refusal::kUnknownExperiment;
   remember(cancelled_, reply);
   return reply;
 }

@@ -15,10 +15,12 @@
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "coordinator/experiment/runner.h"
+#include "proto/rejections.h"
 
 namespace mg::coordinator {
 
@@ -35,6 +37,9 @@ struct SubmitReply {
   std::string message;               // when rejected: why (the topology error, or the store's)
   std::uint64_t experiment = 0;      // when accepted
   std::vector<std::string> grounds;  // when accepted: the ground instance labels
+  // When the request itself was refused (proto/rejections.h): why, by kind.
+  // Not sent; a store failure is not a refusal.
+  std::optional<proto::Refusal> refusal;
 };
 
 struct CancelRequest {
@@ -47,6 +52,9 @@ struct CancelReply {
   std::string request_id;
   bool accepted = false;
   std::string message;  // when rejected: why (unknown id ...); when accepted: the experiment's status before
+  // When the request itself was refused: no request id, or an experiment
+  // this coordinator does not have. Not sent.
+  std::optional<proto::Refusal> refusal;
 };
 
 inline constexpr std::size_t kMaxTopologyBytes = 1 << 20;

@@ -63,6 +63,8 @@ Status Runtime::turn(double max_wait_s, int stop_fd) {
             scheduler_.worker_lost(e.worker_id, now);
           } else if constexpr (std::is_same_v<T, proto::BatchResult>) {
             scheduler_.result(e, now);
+          } else if constexpr (std::is_same_v<T, TransportRefusal>) {
+            scheduler_.refused(e.message, e.kind, e.detail);
           } else {
             ++transport_problems_;
             log("transport: " + e.message);

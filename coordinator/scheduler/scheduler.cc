@@ -22,33 +22,41 @@ SteadyTime after(SteadyTime now, double seconds) {
   return now + std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(seconds));
 }
 
-// Why a current result cannot be used (counted in `c`), or nothing: the
-// worker's error, the wrong mode, or creatures that do not answer the
-// batch's items one for one. An error result is never usable, whatever its
-// message says (an empty one included).
-std::optional<std::string> result_problem(const proto::BatchResult& r, const std::vector<std::uint32_t>& items,
-                                          bool stand_in, SchedulerCounters& c) {
-  if (!r.ok) {
-    ++c.results_error;
-    return r.error.empty() ? std::string("an error result without a message") : r.error;
-  }
+// Why a current result cannot be used, or nothing: the worker's error, or
+// a result that does not answer the batch (refused as `kind`). An error
+// result is never usable, whatever its message says (an empty one
+// included).
+struct ResultProblem {
+  std::string why;
+  std::optional<proto::Refusal> kind;  // nothing: the worker's own error
+};
+
+std::optional<ResultProblem> result_problem(const proto::BatchResult& r, const std::vector<std::uint32_t>& items,
+                                            bool stand_in) {
+  using proto::Refusal;
+  if (!r.ok) return ResultProblem{r.error.empty() ? std::string("an error result without a message") : r.error, {}};
   if (r.stand_in != stand_in) {
-    ++c.results_malformed;
-    return r.stand_in ? "stand-in results in a real run" : "real results in a stand-in run";
+    return ResultProblem{r.stand_in ? "stand_in: stand-in results in a real run" : "stand_in: real results in a stand-in run",
+                         Refusal::kModeMismatch};
   }
   if (r.creatures.size() != items.size()) {
-    ++c.results_malformed;
-    return std::to_string(r.creatures.size()) + " creature results for " + std::to_string(items.size()) +
-           " creatures";
+    return ResultProblem{"creatures: " + std::to_string(r.creatures.size()) + " creature results for " +
+                             std::to_string(items.size()) + " creatures",
+                         Refusal::kMalformed};
   }
   for (std::size_t i = 0; i < items.size(); ++i) {
     if (r.creatures[i].item != items[i]) {
-      ++c.results_malformed;
-      return "creatures[" + std::to_string(i) + "] answers item " + std::to_string(r.creatures[i].item) +
-             ", expected " + std::to_string(items[i]);
+      return ResultProblem{"creatures[" + std::to_string(i) + "].item: answers item " +
+                               std::to_string(r.creatures[i].item) + ", expected " + std::to_string(items[i]),
+                           Refusal::kMalformed};
     }
   }
   return std::nullopt;
+}
+
+std::string result_name(const proto::BatchResult& r) {
+  return "batch " + std::to_string(r.batch_id) + " attempt " + std::to_string(r.attempt) + " from " +
+         (r.worker_id.empty() ? std::string("an unnamed worker") : r.worker_id);
 }
 
 }  // namespace
@@ -61,7 +69,8 @@ std::size_t Scheduler::Worker::load() const {
   return n;
 }
 
-Scheduler::Scheduler(SchedulerSettings settings) : settings_(std::move(settings)) {
+Scheduler::Scheduler(SchedulerSettings settings)
+    : settings_(std::move(settings)), rejections_(settings_.log) {
   MG_ASSERT(settings_.limits.max_creatures > 0 && settings_.limits.max_bytes > 0,
             "Scheduler: zero batch limit");
   MG_ASSERT(settings_.max_failed_attempts > 0, "Scheduler: max_failed_attempts must be positive");
@@ -69,6 +78,16 @@ Scheduler::Scheduler(SchedulerSettings settings) : settings_(std::move(settings)
 
 void Scheduler::log(const std::string& line) const {
   if (settings_.log) settings_.log(line);
+}
+
+void Scheduler::refused(proto::Incoming message, proto::Refusal kind, const std::string& detail) {
+  rejections_.refuse(message, kind, detail);
+}
+
+void Scheduler::refuse_result(const proto::BatchResult& r, proto::Refusal kind, std::uint64_t& counter,
+                              const std::string& why) {
+  ++counter;
+  rejections_.refuse(proto::Incoming::kBatchResult, kind, result_name(r) + ": " + why);
 }
 
 JobId Scheduler::add_job(std::string name) {
@@ -149,17 +168,19 @@ Status Scheduler::submit(JobId job, RoundWork work, RoundDone done) {
 }
 
 void Scheduler::worker_status(const proto::WorkerStatus& status, SteadyTime now) {
-  (void)now;
+  using proto::Refusal;
   std::string why;
+  Refusal kind = Refusal::kProtocol;
   if (status.protocol != proto::kRuntimeProtocol) {
-    why = "protocol " + std::to_string(status.protocol) + ", expected " +
-          std::to_string(proto::kRuntimeProtocol);
+    why = "protocol: " + std::to_string(status.protocol) + ", expected " + std::to_string(proto::kRuntimeProtocol);
   } else if (status.stand_in != settings_.stand_in) {
-    why = status.stand_in ? "it runs the benchmark stand-in mode and this coordinator does not"
-                          : "this coordinator runs the benchmark stand-in mode and it does not";
+    kind = Refusal::kModeMismatch;
+    why = status.stand_in ? "stand_in: it runs the benchmark stand-in mode and this coordinator does not"
+                          : "stand_in: this coordinator runs the benchmark stand-in mode and it does not";
   }
   if (!why.empty()) {
     if (workers_.contains(status.worker_id)) worker_lost(status.worker_id, now);
+    rejections_.refuse(proto::Incoming::kWorkerStatus, kind, "worker " + status.worker_id + ": " + why);
     if (ignored_workers_.insert(status.worker_id).second) {
       ++counters_.workers_ignored;
       log("worker " + status.worker_id + " ignored: " + why);
@@ -309,41 +330,46 @@ void Scheduler::fail_round(std::uint64_t round_id, Status status) {
 
 void Scheduler::result(const proto::BatchResult& r, SteadyTime now) {
   (void)now;
-  if (r.session != settings_.session || r.batch_id == 0 || r.batch_id >= next_batch_) {
-    ++counters_.results_foreign;
-    return;
+  using proto::Refusal;
+  if (r.session != settings_.session) {
+    return refuse_result(r, Refusal::kForeignSession, counters_.results_foreign,
+                         "session: another coordinator's session");
+  }
+  if (r.batch_id == 0 || r.batch_id >= next_batch_) {
+    return refuse_result(r, Refusal::kUnknownBatch, counters_.results_foreign, "batch_id: never issued");
   }
   auto it = batches_.find(r.batch_id);
   if (it == batches_.end()) {
     const std::uint32_t mark = completed_[r.batch_id - 1];
     if (mark == r.attempt) {
-      ++counters_.results_duplicate;
-    } else {
-      ++counters_.results_late;
+      return refuse_result(r, Refusal::kDuplicate, counters_.results_duplicate, "the batch is already complete");
     }
-    return;
+    return refuse_result(r, Refusal::kLate, counters_.results_late, "the batch is no longer open");
   }
   Batch& b = it->second;
   if (r.attempt == 0 || r.attempt > b.msg.attempt) {
-    ++counters_.results_foreign;
-    return;
+    return refuse_result(r, Refusal::kUnknownAttempt, counters_.results_foreign,
+                         "attempt: the latest issued is " + std::to_string(b.msg.attempt));
   }
   if (!b.issued || r.attempt != b.msg.attempt) {
-    ++counters_.results_late;
-    return;
+    return refuse_result(r, Refusal::kLate, counters_.results_late, "attempt: revoked");
   }
   if (r.worker_id != b.msg.worker_id) {
-    ++counters_.results_foreign;
-    return;
+    return refuse_result(r, Refusal::kWrongWorker, counters_.results_foreign,
+                         "worker_id: the attempt was issued to " + b.msg.worker_id);
   }
   auto w = workers_.find(r.worker_id);
   if (w != workers_.end()) w->second.returned.insert(r.batch_id);
 
-  const std::optional<std::string> problem = result_problem(r, b.items, settings_.stand_in, counters_);
-  if (problem) {
+  if (const std::optional<ResultProblem> problem = result_problem(r, b.items, settings_.stand_in)) {
+    if (problem->kind) {
+      refuse_result(r, *problem->kind, counters_.results_malformed, problem->why);
+    } else {
+      ++counters_.results_error;
+    }
     const std::string what = "batch " + std::to_string(r.batch_id) + " (ground " +
                              std::to_string(b.msg.ground) + ", round " + std::to_string(b.msg.round) +
-                             ") at worker " + r.worker_id + ": " + *problem;
+                             ") at worker " + r.worker_id + ": " + problem->why;
     if (++b.failed_attempts >= settings_.max_failed_attempts) {
       fail_round(b.round, Status::internal(what + " (" + std::to_string(b.failed_attempts) +
                                            " failed attempts)"));

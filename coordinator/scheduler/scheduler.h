@@ -23,11 +23,15 @@
 //
 // Results: a result is accepted only for the current attempt of a live
 // batch, from the worker it was issued to, with one creature result per
-// creature in batch order. Everything else is ignored and counted:
-// foreign (another session, an id never issued, or the wrong worker),
-// duplicate (the attempt that completed the batch, again), late (a revoked
-// attempt, or a batch already completed by another attempt), malformed
-// (creatures missing or out of order, or stand-in results in a real run).
+// creature in batch order. Everything else is refused, counted in
+// counters() and, by kind, in rejections() (proto/rejections.h; the first
+// of each kind is logged): foreign_session (another coordinator's),
+// unknown_batch (an id never issued), unknown_attempt (attempt 0 or one
+// not issued yet), wrong_worker, duplicate (the attempt that completed the
+// batch, again), late (a revoked attempt, or a batch already completed by
+// another attempt), malformed (creatures missing or out of order),
+// mode_mismatch (stand-in results in a real run, or the reverse). A worker
+// status of another protocol or mode is refused the same way.
 // An error result (the worker could not evaluate the batch) re-queues the
 // batch; after max_failed_attempts of them the round fails, with the
 // worker's message.
@@ -55,6 +59,7 @@
 #include "coordinator/scheduler/batching.h"
 #include "proto/eval_result.h"
 #include "proto/idl/messages.h"
+#include "proto/rejections.h"
 #include "proto/status.h"
 
 namespace mg::coordinator {
@@ -88,7 +93,7 @@ struct SchedulerCounters {
   std::uint64_t creatures_completed = 0;
   std::uint64_t steps_completed = 0;    // physics steps of accepted results
   std::int64_t eval_ns = 0;             // workers' evaluation time of accepted results
-  std::uint64_t results_foreign = 0;
+  std::uint64_t results_foreign = 0;    // foreign_session, unknown_batch, unknown_attempt, wrong_worker
   std::uint64_t results_duplicate = 0;
   std::uint64_t results_late = 0;
   std::uint64_t results_malformed = 0;
@@ -151,12 +156,16 @@ class Scheduler {
   void result(const proto::BatchResult& result, SteadyTime now);
   // Revokes the attempt of a batch that could not be sent.
   void send_failed(std::uint64_t batch_id, std::uint32_t attempt, const std::string& why);
+  // A sample the transport refused before it could be a message (it did not
+  // decode, or came from an impostor): counted and logged like the rest.
+  void refused(proto::Incoming message, proto::Refusal kind, const std::string& detail);
   void expire(SteadyTime now);
   // Assigns queued batches to workers with credit; marks them issued.
   std::vector<Dispatch> dispatch(SteadyTime now);
 
   std::optional<SteadyTime> next_deadline() const;
   const SchedulerCounters& counters() const { return counters_; }
+  const proto::RejectionLedger& rejections() const { return rejections_; }
   bool stand_in() const { return settings_.stand_in; }  // the benchmark mode of the settings
   std::vector<WorkerView> workers() const;
   std::size_t usable_workers() const;
@@ -204,9 +213,12 @@ class Scheduler {
   void finish_batch(std::uint64_t batch_id, std::uint32_t mark);
   void deliver();
   void log(const std::string& line) const;
+  void refuse_result(const proto::BatchResult& r, proto::Refusal kind, std::uint64_t& counter,
+                     const std::string& why);
 
   SchedulerSettings settings_;
   SchedulerCounters counters_;
+  proto::RejectionLedger rejections_;
   std::uint64_t next_job_ = 1;
   std::uint64_t next_round_ = 1;
   std::uint64_t next_batch_ = 1;

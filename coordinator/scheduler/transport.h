@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "proto/idl/messages.h"
+#include "proto/rejections.h"
 #include "proto/status.h"
 
 namespace mg::coordinator {
@@ -28,14 +29,34 @@ struct WorkerLost {
   std::string worker_id;
 };
 
-// Something the transport could not use (a sample that failed
-// proto::wire::from_wire, a DDS call that failed); logged and counted.
+// A DDS call that failed; logged and counted.
 struct TransportProblem {
   std::string message;
 };
 
+// A sample refused before it became a message: it failed
+// proto::wire::from_wire (malformed, oversized, another protocol), or came
+// from an impostor. Counted by kind (proto/rejections.h), never applied.
+struct TransportRefusal {
+  proto::Incoming message = proto::Incoming::kBatchResult;
+  proto::Refusal kind = proto::Refusal::kMalformed;
+  std::string detail;  // names the sample and the field
+};
+
+// The refusal of a sample from_wire rejected with `why`: a sample of
+// another protocol is `protocol` (its layout may differ beyond the
+// header), a bound passed is `oversized`, the rest `malformed`.
+inline TransportRefusal wire_refusal(proto::Incoming message, std::uint32_t protocol, const Status& why) {
+  if (protocol != proto::kRuntimeProtocol) {
+    return {message, proto::Refusal::kProtocol,
+            "protocol: " + std::to_string(protocol) + ", this build speaks " + std::to_string(proto::kRuntimeProtocol)};
+  }
+  return {message, why.code() == Status::Code::kOverBudget ? proto::Refusal::kOversized : proto::Refusal::kMalformed,
+          why.message()};
+}
+
 using TransportEvent =
-    std::variant<proto::WorkerStatus, WorkerLost, proto::BatchResult, TransportProblem>;
+    std::variant<proto::WorkerStatus, WorkerLost, proto::BatchResult, TransportProblem, TransportRefusal>;
 
 class CoordinatorTransport {
  public:

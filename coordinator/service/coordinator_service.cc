@@ -53,8 +53,11 @@ Result<std::unique_ptr<CoordinatorService>> CoordinatorService::open(ServiceSett
   service->security_ = settings.security;
   service->max_running_grounds_ = settings.max_running_grounds;
   if (!settings.http.empty()) {
-    std::function<nlohmann::json()> live;
-    if (settings.dashboard_live_workers) live = service->live_.getter();
+    LiveSources live;
+    if (settings.dashboard_live_workers) {
+      live.workers = service->live_.getter();
+      live.rejections = service->live_rejections_.getter();
+    }
     auto dashboard = start_dashboard(settings.http, settings.db_path, std::move(live), std::move(settings.replay));
     MG_RETURN_IF_ERROR(dashboard);
     service->dashboard_ = std::move(dashboard).value();
@@ -135,9 +138,19 @@ Status CoordinatorService::open_submissions(std::uint32_t domain, SubmissionServ
   return Status::ok();
 }
 
+std::vector<proto::RejectionCount> CoordinatorService::rejections() const {
+  std::vector<proto::RejectionCount> out;
+  if (runtime_) out = runtime_->scheduler().rejections().counts();
+  if (submissions_) {
+    for (proto::RejectionCount& r : submissions_->rejections().counts()) out.push_back(std::move(r));
+  }
+  return out;
+}
+
 Status CoordinatorService::tend() {
   if (workers_) MG_RETURN_IF_ERROR(workers_->check());
   if (runtime_) live_.update(runtime_->scheduler());
+  live_rejections_.update(rejections());
   if (submissions_) MG_RETURN_IF_ERROR(submissions_->serve(experiments_));
   if (transport_) MG_RETURN_IF_ERROR(publish_coordinator_status());
   return Status::ok();
@@ -170,6 +183,7 @@ Status CoordinatorService::publish_coordinator_status() {
     s.evaluations = c.creatures_completed;
     s.transport_problems = runtime_->transport_problems();
   }
+  s.rejected = rejections();
   published_at_ = now;
   if (published_ && *published_ == s) return Status::ok();
   MG_RETURN_IF_ERROR(transport_->publish_coordinator_status(s));

@@ -126,6 +126,11 @@ class CoordinatorService {
   const std::vector<std::int64_t>& experiments() const { return experiments_; }
   Runner& runner() { return *runner_; }
 
+  // Every message refused so far (proto/rejections.h), by type and kind:
+  // worker statuses and results (the DDS runtime's), submissions and
+  // cancels. Empty without DDS.
+  std::vector<proto::RejectionCount> rejections() const;
+
   // Answers `submit`/`cancel` requests on `domain` from now on.
   // REQUIRES: after attach().
   Status open_submissions(std::uint32_t domain, SubmissionService::Log log);
@@ -150,6 +155,7 @@ class CoordinatorService {
   Status tend();
 
   LiveWorkers live_;  // before the dashboard, which reads it
+  LiveRejections live_rejections_;  // likewise
   std::unique_ptr<Dashboard> dashboard_;
   std::unique_ptr<Store> store_;
   // Publishes the coordinator's status (coordinator.idl) when it changed,

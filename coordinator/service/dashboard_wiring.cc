@@ -48,13 +48,13 @@ Result<HostPort> parse_addr_port(const std::string& text) {
 }  // namespace
 
 Result<std::unique_ptr<Dashboard>> start_dashboard(const std::string& addr_port, const std::string& db_path,
-                                                   std::function<nlohmann::json()> live_workers,
-                                                   ReplayJsonFunction replay) {
+                                                   LiveSources live, ReplayJsonFunction replay) {
   auto hp = parse_addr_port(addr_port);
   if (!hp.ok()) return hp.status();
   DashboardSources sources;
   sources.db_path = db_path;
-  sources.live_workers = std::move(live_workers);
+  sources.live_workers = std::move(live.workers);
+  sources.live_rejections = std::move(live.rejections);
   if (replay) {
     sources.replay_json = [db_path, replay = std::move(replay)](std::int64_t individual_id) -> Result<std::string> {
       // Per request: verified by the coordinator's own open (Store::Check).

@@ -14,9 +14,8 @@
 // kInvalidArgument naming the flag, because the dashboard has no
 // authentication (docs/cli.md "Dashboard").
 //
-// live_workers: a snapshot of the workers the coordinator sees now, used
-// for /api/status's "workers" instead of the store's table; may be empty
-// (no function), then the store's `workers` rows are shown.
+// live: what the coordinator knows that the store does not
+// (LiveSources); each function may be empty.
 //
 // Errors: kInvalidArgument for a malformed or non-loopback address;
 // kIoError when the port cannot be bound.
@@ -38,8 +37,16 @@ namespace mg::coordinator {
 // The trajectory JSON of an individual of `store` (errors as the replay's).
 using ReplayJsonFunction = std::function<Result<std::string>(const Store& store, std::int64_t individual_id)>;
 
+// What a coordinator serves live: the workers its scheduler sees now
+// (/api/status "workers" instead of the store's rows; without it the rows
+// are shown), and the messages it refused (/api/status "rejected";
+// without it the key is absent).
+struct LiveSources {
+  std::function<nlohmann::json()> workers;
+  std::function<nlohmann::json()> rejections;
+};
+
 Result<std::unique_ptr<Dashboard>> start_dashboard(const std::string& addr_port, const std::string& db_path,
-                                                   std::function<nlohmann::json()> live_workers,
-                                                   ReplayJsonFunction replay);
+                                                   LiveSources live, ReplayJsonFunction replay);
 
 }  // namespace mg::coordinator

@@ -2,6 +2,8 @@
 
 #include <set>
 
+#include "coordinator/status/status.h"
+
 namespace mg::coordinator {
 
 void LiveWorkers::update(const Scheduler& scheduler, std::chrono::steady_clock::time_point now) {
@@ -54,6 +56,20 @@ nlohmann::json LiveWorkers::snapshot() const {
 }
 
 std::function<nlohmann::json()> LiveWorkers::getter() const {
+  return [this] { return snapshot(); };
+}
+
+void LiveRejections::update(std::vector<proto::RejectionCount> counts) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  counts_ = std::move(counts);
+}
+
+nlohmann::json LiveRejections::snapshot() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return rejections_json(counts_);
+}
+
+std::function<nlohmann::json()> LiveRejections::getter() const {
   return [this] { return snapshot(); };
 }
 

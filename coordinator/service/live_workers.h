@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "coordinator/scheduler/scheduler.h"
+#include "proto/rejections.h"
 
 namespace mg::coordinator {
 
@@ -50,6 +51,23 @@ class LiveWorkers {
   };
   mutable std::mutex mutex_;
   std::map<std::string, Entry> workers_;  // by name (worker id when a name repeats)
+};
+
+// The messages the coordinator has refused (CoordinatorService::
+// rejections()), as the dashboard shows them (/api/status "rejected"):
+// [{"message", "kind", "count"}] in the ledger's order.
+//
+// Thread rules: as LiveWorkers.
+class LiveRejections {
+ public:
+  void update(std::vector<proto::RejectionCount> counts);
+  nlohmann::json snapshot() const;
+  // A function returning snapshot(); REQUIRES: this object outlives it.
+  std::function<nlohmann::json()> getter() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<proto::RejectionCount> counts_;
 };
 
 }  // namespace mg::coordinator

@@ -13,7 +13,7 @@ Result<std::unique_ptr<SubmissionService>> SubmissionService::create(std::uint32
 }
 
 SubmissionService::SubmissionService(std::unique_ptr<DdsSubmissionServer> server, Runner& runner, Log log)
-    : server_(std::move(server)), desk_(runner), log_(std::move(log)) {}
+    : server_(std::move(server)), desk_(runner), log_(std::move(log)), rejections_(log_) {}
 
 Status SubmissionService::serve(std::vector<std::int64_t>& experiments) {
   std::vector<SubmitRequest> submits;
@@ -25,7 +25,10 @@ Status SubmissionService::serve(std::vector<std::int64_t>& experiments) {
     if (reply.accepted && std::find(experiments.begin(), experiments.end(), id) == experiments.end()) {
       experiments.push_back(id);
     }
-    if (log_) {
+    if (reply.refusal) {
+      rejections_.refuse(proto::Incoming::kSubmission, *reply.refusal,
+                         r.submitter + " submitted " + r.topology_name + ": " + reply.message);
+    } else if (log_) {
       log_(r.submitter + " submitted " + r.topology_name + ": " +
            (reply.accepted ? "experiment " + std::to_string(reply.experiment) : "rejected: " + reply.message));
     }
@@ -33,7 +36,12 @@ Status SubmissionService::serve(std::vector<std::int64_t>& experiments) {
   }
   for (const CancelRequest& r : cancels) {
     const CancelReply reply = desk_.cancel(r);
-    if (log_) log_(r.submitter + " cancel " + std::to_string(r.experiment) + ": " + reply.message);
+    const std::string line = r.submitter + " cancel " + std::to_string(r.experiment) + ": " + reply.message;
+    if (reply.refusal) {
+      rejections_.refuse(proto::Incoming::kCancel, *reply.refusal, line);
+    } else if (log_) {
+      log_(line);
+    }
     MG_RETURN_IF_ERROR(server_->reply(reply));
   }
   return Status::ok();

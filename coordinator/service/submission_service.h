@@ -16,6 +16,7 @@
 #include "coordinator/experiment/runner.h"
 #include "coordinator/experiment/submissions.h"
 #include "coordinator/transport/dds_submission.h"
+#include "proto/rejections.h"
 #include "proto/status.h"
 
 namespace mg::coordinator {
@@ -25,7 +26,9 @@ class SubmissionService {
   using Log = std::function<void(const std::string& line)>;
 
   // Serves requests on `domain` for `runner`; `log` (may be empty) gets
-  // one line per request. REQUIRES: `runner` outlives the service.
+  // one line per request answered, except for refused requests
+  // (SubmitReply::refusal), which are counted in rejections() and logged
+  // once per kind. REQUIRES: `runner` outlives the service.
   // Errors: the DDS entities could not be made.
   // `security`: empty, or the coordinator's identity directory.
   static Result<std::unique_ptr<SubmissionService>> create(std::uint32_t domain, const std::string& security,
@@ -36,12 +39,15 @@ class SubmissionService {
   // Errors: taking requests or sending a reply failed (DDS).
   Status serve(std::vector<std::int64_t>& experiments);
 
+  const proto::RejectionLedger& rejections() const { return rejections_; }
+
  private:
   SubmissionService(std::unique_ptr<DdsSubmissionServer> server, Runner& runner, Log log);
 
   std::unique_ptr<DdsSubmissionServer> server_;
   SubmissionDesk desk_;
   Log log_;
+  proto::RejectionLedger rejections_;
 };
 
 }  // namespace mg::coordinator

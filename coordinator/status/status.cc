@@ -273,6 +273,14 @@ nlohmann::json workers_status_json(const std::vector<WorkerStatusRow>& workers) 
 
 nlohmann::json vision_status_json(const std::optional<VisionList>& vision) { return vision_json(vision); }
 
+nlohmann::json rejections_json(const std::vector<proto::RejectionCount>& counts) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const proto::RejectionCount& r : counts) {
+    out.push_back({{"message", r.message}, {"kind", r.kind}, {"count", r.count}});
+  }
+  return out;
+}
+
 nlohmann::json status_json(const StatusReport& report) {
   using nlohmann::json;
   json experiments = json::array();
@@ -314,7 +322,8 @@ nlohmann::json status_json(const StatusReport& report) {
                             {"batches_reissued", c.batches_reissued},
                             {"results_ignored", c.results_ignored},
                             {"transport_problems", c.transport_problems},
-                            {"evaluations", c.evaluations}});
+                            {"evaluations", c.evaluations},
+                            {"rejected", rejections_json(c.rejected)}});
   }
   return {{"source", report.source},
           {"database", or_null(report.database)},

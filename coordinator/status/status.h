@@ -27,6 +27,7 @@
 #include <nlohmann/json.hpp>
 
 #include "coordinator/store/store.h"
+#include "proto/rejections.h"
 #include "proto/status.h"
 
 namespace mg::coordinator {
@@ -117,6 +118,7 @@ struct CoordinatorStatusRow {
   std::uint64_t results_ignored = 0;  // foreign + duplicate + late + malformed
   std::uint64_t transport_problems = 0;
   std::uint64_t evaluations = 0;
+  std::vector<proto::RejectionCount> rejected;  // refused messages by type and kind
 };
 
 struct StatusReport {
@@ -140,6 +142,8 @@ nlohmann::json status_json(const StatusReport& report);
 // vision list as "vision" has it (null when unknown).
 nlohmann::json ground_status_json(const GroundStatusRow& ground);
 nlohmann::json pool_status_json(const PoolStatus& pool);
+// A coordinator's "rejected": [{"message", "kind", "count"}].
+nlohmann::json rejections_json(const std::vector<proto::RejectionCount>& counts);
 nlohmann::json workers_status_json(const std::vector<WorkerStatusRow>& workers);
 nlohmann::json vision_status_json(const std::optional<VisionList>& vision);
 

@@ -161,14 +161,23 @@ std::string status_text(const StatusReport& report) {
   if (report.source == "cluster") {
     out << "\ncoordinators: " << report.coordinators.size() << "\n";
     Table coordinators({"coordinator", "security", "refused", "evaluations", "batches", "re-issued", "workers lost",
-                        "results ignored"});
+                        "messages rejected"});
+    Table rejected({"coordinator", "message", "kind", "count"});
     for (const CoordinatorStatusRow& c : report.coordinators) {
-      coordinators.add({c.host + ":" + std::to_string(c.pid), c.secured ? "on" : "off",
+      const std::string name = c.host + ":" + std::to_string(c.pid);
+      std::uint64_t total = 0;
+      for (const proto::RejectionCount& r : c.rejected) {
+        total += r.count;
+        rejected.add({name, r.message, r.kind, std::to_string(r.count)});
+      }
+      coordinators.add({name, c.secured ? "on" : "off",
                         c.secured ? std::to_string(c.participants_refused) : "-", std::to_string(c.evaluations),
                         std::to_string(c.batches_completed), std::to_string(c.batches_reissued),
-                        std::to_string(c.workers_lost), std::to_string(c.results_ignored)});
+                        std::to_string(c.workers_lost), std::to_string(total)});
     }
     if (!coordinators.empty()) out << coordinators.str("  ");
+    if (!rejected.empty()) out << "\nrejected messages (the first of each kind is in the coordinator's log):\n"
+                               << rejected.str("  ");
   }
   return out.str();
 }

@@ -91,15 +91,16 @@ void DdsCoordinatorTransport::Impl::result_sample(const mg_idl_BatchResult& samp
   if (!info.valid_data) return;
   auto r = proto::wire::from_wire(sample);
   if (!r.ok()) {
-    out.push_back(TransportProblem{"batch result: " + r.status().message()});
+    out.push_back(wire_refusal(proto::Incoming::kBatchResult, sample.protocol, r.status()));
     return;
   }
   if (auto w = workers.find(r->worker_id); w != workers.end()) {
     const std::optional<ParticipantPrefix> worker = participant_of(status_reader, w->second.status_publication);
     const std::optional<ParticipantPrefix> from = participant_of(result_reader, info.publication_handle);
     if (worker && from && *from != *worker) {
-      out.push_back(TransportProblem{"batch result for worker " + r->worker_id +
-                                     ": published by another participant than the worker's; dropped"});
+      out.push_back(TransportRefusal{proto::Incoming::kBatchResult, proto::Refusal::kImpostor,
+                                     "batch " + std::to_string(r->batch_id) + " for worker " + r->worker_id +
+                                         ": published by another participant than the worker's"});
       return;
     }
   }
@@ -190,7 +191,9 @@ void DdsCoordinatorTransport::Impl::status_sample(const mg_idl_WorkerStatus& sam
   if (info.valid_data && info.instance_state == DDS_IST_ALIVE) {
     auto status = proto::wire::from_wire(sample);
     if (!status.ok()) {
-      out.push_back(TransportProblem{"worker status: " + status.status().message()});
+      // Protocol is the scheduler's check for a status that decodes: it
+      // names the worker that needs another build.
+      out.push_back(wire_refusal(proto::Incoming::kWorkerStatus, proto::kRuntimeProtocol, status.status()));
       return;
     }
     const std::string id = status->worker_id;
@@ -283,8 +286,8 @@ Status DdsCoordinatorTransport::publish_promotion(const proto::PromotionEvent& e
 }
 
 Status DdsCoordinatorTransport::publish_coordinator_status(const proto::CoordinatorStatus& status) {
-  const mg_idl_CoordinatorStatus sample = proto::wire::to_wire(status);
-  return dds::check(dds_write(impl_->coordinator_writer, &sample), "dds_write mg_coordinator_status");
+  const proto::wire::CoordinatorStatusView view(status);
+  return dds::check(dds_write(impl_->coordinator_writer, view.sample()), "dds_write mg_coordinator_status");
 }
 
 bool DdsCoordinatorTransport::secured() const { return impl_->watch != nullptr; }

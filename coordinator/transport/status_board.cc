@@ -217,6 +217,7 @@ void StatusBoard::add_coordinators(StatusReport& report) const {
     row.results_ignored = c.results_foreign + c.results_duplicate + c.results_late + c.results_malformed;
     row.transport_problems = c.transport_problems;
     row.evaluations = c.evaluations;
+    row.rejected = c.rejected;
     report.coordinators.push_back(std::move(row));
   }
   std::sort(report.coordinators.begin(), report.coordinators.end(),

@@ -16,13 +16,23 @@ SubmitRequest from_wire(const mg_idl_Submission& s) {
 CancelRequest from_wire(const mg_idl_CancelRequest& s) { return {text(s.request_id), text(s.submitter), s.experiment}; }
 
 SubmitReply from_wire(const mg_idl_SubmissionReply& s) {
-  SubmitReply r{text(s.request_id), s.accepted, text(s.message), s.experiment, {}};
+  SubmitReply r;
+  r.request_id = text(s.request_id);
+  r.accepted = s.accepted;
+  r.message = text(s.message);
+  r.experiment = s.experiment;
   if (s.grounds._buffer == nullptr) return r;
   r.grounds.reserve(s.grounds._length);
   for (std::uint32_t i = 0; i < s.grounds._length; ++i) r.grounds.push_back(text(s.grounds._buffer[i]));
   return r;
 }
 
-CancelReply from_wire(const mg_idl_CancelReply& s) { return {text(s.request_id), s.accepted, text(s.message)}; }
+CancelReply from_wire(const mg_idl_CancelReply& s) {
+  CancelReply r;
+  r.request_id = text(s.request_id);
+  r.accepted = s.accepted;
+  r.message = text(s.message);
+  return r;
+}
 
 }  // namespace mg::coordinator::submission_wire

@@ -18,6 +18,7 @@
 
 #include "proto/eval_result.h"
 #include "proto/genome/limits.h"
+#include "proto/rejections.h"
 #include "proto/task.h"
 #include "proto/worker_name.h"
 
@@ -122,6 +123,10 @@ struct BatchResult {
 BatchResult error_result(const BatchAssignment& batch, std::string_view worker_id,
                          std::string error);
 
+// The most (message, kind) pairs a CoordinatorStatus carries: far more than
+// proto/rejections.h names, so a newer coordinator's kinds still fit.
+inline constexpr std::size_t kMaxRejectionKinds = 256;
+
 // The coordinator's own status (coordinator.idl "CoordinatorStatus"):
 // who it is, whether it is secured, and its counters since it started.
 struct CoordinatorStatus {
@@ -143,6 +148,7 @@ struct CoordinatorStatus {
   std::uint64_t results_malformed = 0;
   std::uint64_t transport_problems = 0;
   std::uint64_t evaluations = 0;
+  std::vector<RejectionCount> rejected;  // by message type and kind, at most kMaxRejectionKinds
   bool operator==(const CoordinatorStatus&) const = default;
 };
 

@@ -367,7 +367,7 @@ Result<BatchAssignment> from_wire(const mg_idl_Batch& w) {
     if (wt.creatures._length == 0) return Status::invalid_argument(path + ".creatures: empty tournament");
     creatures += wt.creatures._length;
     if (creatures > kMaxBatchCreatures) {
-      return Status::invalid_argument("tournaments: more than " + std::to_string(kMaxBatchCreatures) +
+      return Status::over_budget("tournaments: more than " + std::to_string(kMaxBatchCreatures) +
                                       " creatures in one batch");
     }
     BatchTournament t;
@@ -379,7 +379,7 @@ Result<BatchAssignment> from_wire(const mg_idl_Batch& w) {
       const std::string cpath = path + ".creatures[" + std::to_string(j) + "].genome";
       if (!seq_ok(wc.genome)) return corrupt(cpath, "null buffer");
       if (wc.genome._length > kMaxWireGenomeBytes) {
-        return Status::invalid_argument(cpath + ": " + std::to_string(wc.genome._length) +
+        return Status::over_budget(cpath + ": " + std::to_string(wc.genome._length) +
                                         " bytes, more than " + std::to_string(kMaxWireGenomeBytes));
       }
       t.creatures.push_back({wc.item, std::vector<std::uint8_t>(wc.genome._buffer,
@@ -394,7 +394,7 @@ Result<BatchResult> from_wire(const mg_idl_BatchResult& w) {
   MG_RETURN_IF_ERROR(check_protocol(w.protocol));
   if (!seq_ok(w.creatures)) return corrupt("creatures", "null buffer");
   if (w.creatures._length > kMaxBatchCreatures) {
-    return Status::invalid_argument("creatures: " + std::to_string(w.creatures._length) +
+    return Status::over_budget("creatures: " + std::to_string(w.creatures._length) +
                                     " results, more than " + std::to_string(kMaxBatchCreatures));
   }
   BatchResult r;
@@ -458,8 +458,8 @@ Result<GroundStatus> from_wire(const mg_idl_GroundStatus& w) {
   return s;
 }
 
-mg_idl_CoordinatorStatus to_wire(const CoordinatorStatus& s) {
-  mg_idl_CoordinatorStatus w{};
+CoordinatorStatusView::CoordinatorStatusView(const CoordinatorStatus& s) {
+  mg_idl_CoordinatorStatus& w = sample_;
   w.session = s.session;
   w.host = c_str(s.host);
   w.pid = s.pid;
@@ -478,7 +478,12 @@ mg_idl_CoordinatorStatus to_wire(const CoordinatorStatus& s) {
   w.results_malformed = s.results_malformed;
   w.transport_problems = s.transport_problems;
   w.evaluations = s.evaluations;
-  return w;
+  rejected_.reserve(s.rejected.size());
+  for (const RejectionCount& r : s.rejected) rejected_.push_back({c_str(r.message), c_str(r.kind), r.count});
+  w.rejected._length = static_cast<std::uint32_t>(rejected_.size());
+  w.rejected._maximum = w.rejected._length;
+  w.rejected._buffer = rejected_.data();
+  w.rejected._release = false;
 }
 
 Result<CoordinatorStatus> from_wire(const mg_idl_CoordinatorStatus& w) {
@@ -502,6 +507,21 @@ Result<CoordinatorStatus> from_wire(const mg_idl_CoordinatorStatus& w) {
   s.results_malformed = w.results_malformed;
   s.transport_problems = w.transport_problems;
   s.evaluations = w.evaluations;
+  if (!seq_ok(w.rejected)) return corrupt("rejected", "null buffer");
+  if (w.rejected._length > kMaxRejectionKinds) {
+    return Status::over_budget("rejected: " + std::to_string(w.rejected._length) + " counts, more than " +
+                               std::to_string(kMaxRejectionKinds));
+  }
+  s.rejected.reserve(w.rejected._length);
+  for (std::uint32_t i = 0; i < w.rejected._length; ++i) {
+    const mg_idl_RejectionCount& r = w.rejected._buffer[i];
+    const std::string path = "rejected[" + std::to_string(i) + "]";
+    RejectionCount& out = s.rejected.emplace_back();
+    MG_RETURN_IF_ERROR(read_text(r.message, path + ".message", out.message));
+    MG_RETURN_IF_ERROR(read_text(r.kind, path + ".kind", out.kind));
+    if (out.message.empty() || out.kind.empty()) return corrupt(path, "empty message type or kind");
+    out.count = r.count;
+  }
   return s;
 }
 
@@ -514,7 +534,7 @@ Result<PromotionEvent> from_wire(const mg_idl_PromotionEvent& w) {
   if (e.ground.empty()) return corrupt("ground", "empty");
   if (!seq_ok(w.creatures)) return corrupt("creatures", "null buffer");
   if (w.creatures._length > kMaxPromotedCreatures) {
-    return Status::invalid_argument("creatures: " + std::to_string(w.creatures._length) +
+    return Status::over_budget("creatures: " + std::to_string(w.creatures._length) +
                                     " creatures, more than " + std::to_string(kMaxPromotedCreatures));
   }
   e.creatures.reserve(w.creatures._length);
@@ -525,7 +545,7 @@ Result<PromotionEvent> from_wire(const mg_idl_PromotionEvent& w) {
     if (!seq_ok(c.genome)) return corrupt(path + ".genome", "null buffer");
     if (c.genome._length == 0) return corrupt(path + ".genome", "empty");
     if (c.genome._length > kMaxWireGenomeBytes) {
-      return Status::invalid_argument(path + ".genome: " + std::to_string(c.genome._length) +
+      return Status::over_budget(path + ".genome: " + std::to_string(c.genome._length) +
                                       " bytes, more than " + std::to_string(kMaxWireGenomeBytes));
     }
     e.creatures.push_back({c.id, c.fitness, std::vector<std::uint8_t>(c.genome._buffer, c.genome._buffer + c.genome._length)});

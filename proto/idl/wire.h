@@ -9,9 +9,10 @@
 // Reading: from_wire() copies a received sample into a plain message and
 // checks what a sender could get wrong: the protocol version, enumeration
 // values, counts and sizes (messages.h), and that every string is
-// well-formed UTF-8 (proto/utf8.h). Errors are Status::kCorruption or
-// kInvalidArgument naming the field, e.g.
-//   "tournaments[1].creatures[0].genome: 300000 bytes, more than 262144".
+// well-formed UTF-8 (proto/utf8.h). Errors name the field: kOverBudget for
+// a sequence or genome past its bound, e.g.
+//   "tournaments[1].creatures[0].genome: 300000 bytes, more than 262144",
+// kCorruption or kInvalidArgument for the rest.
 // A sample from a misbehaving writer never crashes the reader.
 #pragma once
 
@@ -90,9 +91,20 @@ Result<BatchAssignment> from_wire(const mg_idl_Batch& sample);
 Result<BatchResult> from_wire(const mg_idl_BatchResult& sample);
 Result<GroundStatus> from_wire(const mg_idl_GroundStatus& sample);
 
-// CoordinatorStatus holds no sequences: the view is the sample, borrowing
-// the strings of `status` (which must outlive it).
-mg_idl_CoordinatorStatus to_wire(const CoordinatorStatus& status);
+class CoordinatorStatusView {
+ public:
+  explicit CoordinatorStatusView(const CoordinatorStatus& status);
+  CoordinatorStatusView(const CoordinatorStatusView&) = delete;
+  CoordinatorStatusView& operator=(const CoordinatorStatusView&) = delete;
+  const mg_idl_CoordinatorStatus* sample() const { return &sample_; }
+
+ private:
+  mg_idl_CoordinatorStatus sample_{};
+  std::vector<mg_idl_RejectionCount> rejected_;
+};
+
+// Checks: host not empty, at most kMaxRejectionKinds rejection counts, each
+// with a message type and a kind.
 Result<CoordinatorStatus> from_wire(const mg_idl_CoordinatorStatus& sample);
 // Checks: pool and ground not empty, at most kMaxPromotedCreatures
 // creatures, each genome at most kMaxWireGenomeBytes and not empty, finite

@@ -8,7 +8,7 @@
 //
 //   worker status, batch result -> from_wire -> Runtime::turn (the
 //     scheduler: credits, the pending table, result checks); a sample that
-//     does not convert becomes a TransportProblem, as in the DDS transport
+//     does not convert becomes a TransportRefusal, as in the DDS transport
 //   batch -> from_wire (or batch_header with the problem) -> WorkerService
 //   worker status, ground status, promotion, coordinator status ->
 //     from_wire -> the StatusBoard of `morphogrid status` / `watch`
@@ -137,7 +137,8 @@ class Receivers {
     auto status = proto::wire::from_wire(sample);
     if (!status.ok()) {
       board_.rejected();
-      return to_coordinator(coordinator::TransportProblem{status.status().message()});
+      return to_coordinator(
+          coordinator::wire_refusal(proto::Incoming::kWorkerStatus, proto::kRuntimeProtocol, status.status()));
     }
     check_round_trip<proto::wire::WorkerStatusView>(*status, "worker status");
     board_.worker(*status, 1, kNowNs, kNowNs);
@@ -148,7 +149,9 @@ class Receivers {
   void batch_result() {
     const mg_idl_BatchResult sample = read<mg_idl_BatchResult>();
     auto result = proto::wire::from_wire(sample);
-    if (!result.ok()) return to_coordinator(coordinator::TransportProblem{result.status().message()});
+    if (!result.ok()) {
+      return to_coordinator(coordinator::wire_refusal(proto::Incoming::kBatchResult, sample.protocol, result.status()));
+    }
     check_round_trip<proto::wire::BatchResultView>(*result, "batch result");
     to_coordinator(std::move(result).value());
   }
@@ -199,7 +202,7 @@ class Receivers {
   void coordinator_status() {
     auto status = proto::wire::from_wire(read<mg_idl_CoordinatorStatus>());
     if (!status.ok()) return board_.rejected();
-    auto back = proto::wire::from_wire(proto::wire::to_wire(*status));
+    auto back = proto::wire::from_wire(*proto::wire::CoordinatorStatusView(*status).sample());
     MG_FUZZ_CHECK(back.ok() && *back == *status, "coordinator status: from_wire(to_wire(s)) differs from s");
     board_.coordinator(std::move(status).value());
     show_board();

@@ -174,7 +174,9 @@ void status_seeds(const fs::path& dir) {
   s.batches_created = 4;
   s.batches_completed = 3;
   s.evaluations = 12;
-  write(dir / "coordinator_status", message(Message::kCoordinatorStatus, proto::wire::to_wire(s)));
+  s.rejected = {{"batch_result", "late", 2}, {"worker_status", "protocol", 1}};
+  write(dir / "coordinator_status",
+        message(Message::kCoordinatorStatus, *proto::wire::CoordinatorStatusView(s).sample()));
 }
 
 void submission_seeds(const fs::path& dir, const fs::path& source) {

@@ -335,6 +335,11 @@ void visit(IO& io, mg_idl_CoordinatorStatus& c) {
                            &c.results_late, &c.results_malformed, &c.transport_problems, &c.evaluations}) {
     io.field(*v);
   }
+  io.sequence(c.rejected, [](auto& rio, mg_idl_RejectionCount& r) {
+    rio.field(r.message);
+    rio.field(r.kind);
+    rio.field(r.count);
+  });
 }
 
 template <typename IO>

@@ -29,7 +29,7 @@ std::string make_worker_id(const std::string& name, const std::string& host) {
 }
 
 WorkerService::WorkerService(WorkerTransport& transport, ProcessPool* pool, WorkerSettings settings)
-    : transport_(transport), pool_(pool), settings_(std::move(settings)) {
+    : transport_(transport), pool_(pool), settings_(std::move(settings)), rejections_(settings_.log) {
   MG_ASSERT(settings_.stand_in || pool_ != nullptr, "WorkerService: no evaluator processes");
   if (pool_ != nullptr) running_.resize(static_cast<std::size_t>(pool_->size()));
   if (settings_.capacity == 0) {
@@ -73,19 +73,29 @@ Status WorkerService::publish(proto::BatchResult result) {
 }
 
 Status WorkerService::accept(IncomingBatch in) {
+  using proto::Refusal;
   proto::BatchAssignment& b = in.batch;
   std::string problem;
+  Refusal kind = Refusal::kMalformed;
   if (!in.problem.is_ok()) {
     problem = in.problem.message();
+    if (b.protocol != proto::kRuntimeProtocol) {
+      kind = Refusal::kProtocol;
+    } else if (in.problem.code() == Status::Code::kOverBudget) {
+      kind = Refusal::kOversized;
+    }
   } else if (b.worker_id != settings_.worker_id) {
+    kind = Refusal::kWrongWorker;
     problem = "worker_id: batch is for \"" + b.worker_id + "\", this is \"" + settings_.worker_id + "\"";
   } else if (b.stand_in != settings_.stand_in) {
+    kind = Refusal::kModeMismatch;
     problem = b.stand_in ? "stand_in: a benchmark stand-in batch sent to a real worker"
                          : "stand_in: a real batch sent to a benchmark stand-in worker";
   }
   if (!problem.empty()) {
     ++counters_.batches_rejected;
-    log("batch " + std::to_string(b.batch_id) + " rejected: " + problem);
+    rejections_.refuse(proto::Incoming::kBatch, kind,
+                       "batch " + std::to_string(b.batch_id) + " attempt " + std::to_string(b.attempt) + ": " + problem);
     return publish(proto::error_result(b, settings_.worker_id, problem));
   }
   if (draining_) {

@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "proto/idl/messages.h"
+#include "proto/rejections.h"
 #include "proto/status.h"
 #include "worker/service/process_pool.h"
 #include "worker/service/transport.h"
@@ -74,6 +75,9 @@ class WorkerService {
   Status run(int stop_fd);
 
   const WorkerCounters& counters() const { return counters_; }
+  // Batches refused by kind (proto/rejections.h): malformed, oversized,
+  // protocol, wrong_worker, mode_mismatch. Each still gets an error result.
+  const proto::RejectionLedger& rejections() const { return rejections_; }
   proto::WorkerStatus status() const;
 
  private:
@@ -110,6 +114,7 @@ class WorkerService {
   ProcessPool* pool_;
   WorkerSettings settings_;
   WorkerCounters counters_;
+  proto::RejectionLedger rejections_;  // the first of each kind is logged
   std::list<Held> held_;
   std::vector<Running> running_;
   bool draining_ = false;

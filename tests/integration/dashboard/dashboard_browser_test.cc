@@ -44,27 +44,6 @@ std::string topology_text() {
                          {"light", "start_distance = 5.0, sensing_radius = 10.0"}});
 }
 
-// The URL the coordinator printed ("dashboard: http://127.0.0.1:PORT/").
-std::string dashboard_url(Child& coordinator) {
-  std::string url;
-  wait_for(
-      [&] {
-        const auto lines = lines_with(coordinator.err(), "dashboard: http://");
-        if (lines.empty()) return false;
-        url = lines.front().substr(lines.front().find("http://"));
-        while (!url.empty() && (url.back() == '\n' || url.back() == '\r' || url.back() == ' ')) url.pop_back();
-        return true;
-      },
-      60.0);
-  return url;
-}
-
-int port_of(const std::string& url) {
-  std::smatch m;
-  const std::regex re(R"(:(\d+)/?$)");
-  return std::regex_search(url, m, re) ? std::stoi(m[1]) : 0;
-}
-
 // Every value of `attr` in the DOM, in document order.
 std::vector<long> attr_values(const std::string& dom, const std::string& attr) {
   std::vector<long> out;
@@ -159,6 +138,8 @@ TEST(DashboardBrowser, GraphCurvesAndReplayOfAFinishedExperiment) {
   browser.screenshot(artifact_path("dashboard.png"));
   for (const std::string& m : console_errors(browser.console())) ADD_FAILURE() << "console error: " << m;
   expect_finished_dashboard(dom, e, replay_id);
+  // A coordinator's page shows its refused messages: none in a clean run.
+  EXPECT_NE(dom.find("data-rejected=\"0\""), std::string::npos) << "no rejected-messages block";
 
   browser.open(url + "?replay=" + std::to_string(replay_id));
   // The shown frame changes as the replay plays (the page counts the

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <regex>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -61,6 +62,24 @@ std::vector<std::string> lines_with(const std::string& text, const std::string& 
     if (line.find(needle) != std::string::npos) out.push_back(line);
   }
   return out;
+}
+
+std::string dashboard_url(Child& child, double timeout_s) {
+  std::string url;
+  wait_for([&] {
+    const auto lines = lines_with(child.err(), "dashboard: http://");
+    if (lines.empty()) return false;
+    url = lines.front().substr(lines.front().find("http://"));
+    while (!url.empty() && (url.back() == '\n' || url.back() == '\r' || url.back() == ' ')) url.pop_back();
+    return true;
+  }, timeout_s);
+  return url;
+}
+
+int port_of(const std::string& url) {
+  std::smatch m;
+  const std::regex re(R"(:(\d+)/?$)");
+  return std::regex_search(url, m, re) ? std::stoi(m[1]) : 0;
 }
 
 }  // namespace mg::testing

@@ -36,4 +36,11 @@ class Child : public Process {
 // (a child still writing it) is left out.
 std::vector<std::string> lines_with(const std::string& text, const std::string& needle);
 
+// The dashboard URL a `coordinator --http` or `run --http` child prints on
+// standard error ("dashboard: http://HOST:PORT/"), waited for up to
+// timeout_s; "" when none came.
+std::string dashboard_url(Child& child, double timeout_s = 60.0);
+// The port of such a URL, or 0.
+int port_of(const std::string& url);
+
 }  // namespace mg::testing

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -487,15 +488,17 @@ TEST(Runtime, AWorkerStatusWhoseNameHoldsASeparatorIsRejectedNamingTheField) {
   status.capacity = 1;
   status.free_capacity = 1;
   ASSERT_TRUE((*w)->publish_status(status).is_ok());
-  std::string problem;
+  std::optional<coordinator::TransportRefusal> refused;
   bool seen_worker = false;
   ASSERT_TRUE(link.await([&](const coordinator::TransportEvent& e) {
     if (std::holds_alternative<proto::WorkerStatus>(e)) seen_worker = true;
-    if (const auto* p = std::get_if<coordinator::TransportProblem>(&e)) problem = p->message;
-    return !problem.empty();
+    if (const auto* r = std::get_if<coordinator::TransportRefusal>(&e)) refused = *r;
+    return refused.has_value();
   }, 60.0));
-  EXPECT_EQ(problem.rfind("worker status: worker_id: 'a,b.host.1.0000000000000001': ',' at byte 1", 0), 0u)
-      << problem;
+  EXPECT_EQ(refused->message, proto::Incoming::kWorkerStatus);
+  EXPECT_EQ(refused->kind, proto::Refusal::kMalformed);
+  EXPECT_EQ(refused->detail.rfind("worker_id: 'a,b.host.1.0000000000000001': ',' at byte 1", 0), 0u)
+      << refused->detail;
   EXPECT_FALSE(seen_worker);
 }
 

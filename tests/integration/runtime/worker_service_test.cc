@@ -5,9 +5,11 @@
 #include <sys/eventfd.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -155,19 +157,46 @@ TEST(WorkerService, AnswersAMalformedOrMisdirectedBatchWithAnErrorAndGoesOn) {
   elsewhere.worker_id = "someone-else";
   t.queue({elsewhere, Status::ok()});
   t.queue({batch(3, 3, /*stand_in=*/true), Status::ok()});
+  t.queue({batch(5, 0), Status::corruption("task.kind: unknown task 7")});
+  proto::BatchAssignment newer = batch(6, 0);
+  newer.protocol = proto::kRuntimeProtocol + 1;
+  t.queue({newer, Status::invalid_argument("protocol: version 99")});
+  t.queue({batch(7, 0), Status::over_budget("tournaments: more than 4096 creatures in one batch")});
   t.queue({batch(4, 3), Status::ok()});
-  t.on_result = stop_after(4);
-  WorkerService service(t, pool->get(), settings());
+  t.on_result = stop_after(7);
+  WorkerSettings s = settings();
+  std::vector<std::string> lines;
+  s.log = [&lines](const std::string& line) { lines.push_back(line); };
+  WorkerService service(t, pool->get(), s);
   ASSERT_TRUE(service.run(t.stop_fd()).is_ok());
-  ASSERT_EQ(t.results.size(), 4u);
+  ASSERT_EQ(t.results.size(), 7u);
   EXPECT_FALSE(t.results[0].ok);
   EXPECT_NE(t.results[0].error.find("task.kind"), std::string::npos);
   EXPECT_FALSE(t.results[1].ok);
   EXPECT_NE(t.results[1].error.find("someone-else"), std::string::npos);
   EXPECT_FALSE(t.results[2].ok);
   EXPECT_NE(t.results[2].error.find("stand_in"), std::string::npos);
-  EXPECT_TRUE(t.results[3].ok);
-  EXPECT_EQ(service.counters().batches_rejected, 3u);
+  for (int i = 3; i < 6; ++i) EXPECT_FALSE(t.results[static_cast<std::size_t>(i)].ok) << i;
+  EXPECT_TRUE(t.results[6].ok);
+  EXPECT_EQ(service.counters().batches_rejected, 6u);
+
+  using proto::Incoming;
+  using proto::Refusal;
+  const proto::RejectionLedger& r = service.rejections();
+  EXPECT_EQ(r.count(Incoming::kBatch, Refusal::kMalformed), 2u);
+  EXPECT_EQ(r.count(Incoming::kBatch, Refusal::kWrongWorker), 1u);
+  EXPECT_EQ(r.count(Incoming::kBatch, Refusal::kModeMismatch), 1u);
+  EXPECT_EQ(r.count(Incoming::kBatch, Refusal::kProtocol), 1u);
+  EXPECT_EQ(r.count(Incoming::kBatch, Refusal::kOversized), 1u);
+  // Logged once per kind: the second malformed batch is only counted.
+  const auto logged = [&lines](const std::string& what) {
+    return std::count_if(lines.begin(), lines.end(),
+                         [&](const std::string& l) { return l.find("rejected batch (" + what + ")") != std::string::npos; });
+  };
+  EXPECT_EQ(logged("malformed"), 1);
+  EXPECT_EQ(logged("wrong_worker"), 1);
+  EXPECT_EQ(logged("protocol"), 1);
+  for (const std::string& l : lines) EXPECT_EQ(l.find("unknown task 7"), std::string::npos) << l;
 }
 
 TEST(WorkerService, ADyingEvaluatorFailsItsBatchAndTheOthersCarryOn) {

@@ -212,6 +212,7 @@ TEST(Security, StrangersGetNoBatchChangeNothingAndAreCountedInStatus) {
   EXPECT_TRUE(c.value("secured", false));
   EXPECT_EQ(c.value("participants_refused", 0), 3) << c.dump();
   EXPECT_EQ(c.value("results_ignored", 1), 0) << c.dump();
+  EXPECT_EQ(c.value("rejected", nlohmann::json()), nlohmann::json::array()) << c.dump();
   EXPECT_EQ(c.value("workers_seen", 0), 1) << c.dump();
 
   // Nothing they did took effect: one experiment, finished, the digest of
@@ -258,8 +259,11 @@ TEST(Security, AnIdentityThatMayPublishResultsCannotAnswerForAnotherWorker) {
   ASSERT_TRUE(wait_for(
       [&] {
         status = cluster_status(domain, pki.identity("observer", "obs"));
-        return status && !status->is_discarded() && !(*status)["coordinators"].empty() &&
-               (*status)["coordinators"][0].value("transport_problems", 0) > 0;
+        if (!status || status->is_discarded() || (*status)["coordinators"].empty()) return false;
+        for (const nlohmann::json& r : (*status)["coordinators"][0].value("rejected", nlohmann::json::array())) {
+          if (r.value("message", "") == "batch_result" && r.value("kind", "") == "impostor") return true;
+        }
+        return false;
       },
       60.0))
       << (status ? status->dump() : "no status") << coordinator.err();
@@ -269,7 +273,9 @@ TEST(Security, AnIdentityThatMayPublishResultsCannotAnswerForAnotherWorker) {
   // announced yet is ignored by the scheduler as foreign.)
   const nlohmann::json& c = (*status)["coordinators"][0];
   EXPECT_EQ(c.value("batches_reissued", 1), 0) << c.dump();
-  EXPECT_FALSE(lines_with(coordinator.err(), "published by another participant than the worker's; dropped").empty());
+  // Logged once, however many came.
+  EXPECT_EQ(lines_with(coordinator.err(), "rejected batch_result (impostor): ").size(), 1u) << coordinator.err();
+  EXPECT_FALSE(lines_with(coordinator.err(), "published by another participant than the worker's").empty());
   EXPECT_EQ(digest(db), digest(dir.file("alone.db")));
 }
 

@@ -1,5 +1,6 @@
 // CoordinatorStatus over the wire (coordinator.idl): every field survives
-// the round trip; a sample without a host is rejected, naming the field.
+// the round trip; a sample without a host, or with more rejection counts
+// than the bound or an unnamed one, is rejected, naming the field.
 #include <gtest/gtest.h>
 
 #include "proto/idl/wire.h"
@@ -26,23 +27,43 @@ CoordinatorStatus sample_status() {
   s.results_malformed = 7;
   s.transport_problems = 8;
   s.evaluations = 267;
+  s.rejected = {{"batch_result", "late", 9}, {"worker_status", "protocol", 1}, {"submission", "invalid_topology", 2}};
   return s;
 }
 
 TEST(CoordinatorStatusWire, EveryFieldSurvivesTheRoundTrip) {
   const CoordinatorStatus s = sample_status();
-  const mg_idl_CoordinatorStatus sample = to_wire(s);
-  auto back = from_wire(sample);
+  const CoordinatorStatusView view(s);
+  auto back = from_wire(*view.sample());
   ASSERT_TRUE(back.ok()) << back.status().message();
   EXPECT_EQ(*back, s);
 }
 
 TEST(CoordinatorStatusWire, ASampleWithoutHostIsRejectedNamingTheField) {
-  mg_idl_CoordinatorStatus sample = to_wire(sample_status());
+  const CoordinatorStatus s = sample_status();
+  const CoordinatorStatusView view(s);
+  mg_idl_CoordinatorStatus sample = *view.sample();
   sample.host = nullptr;
   auto back = from_wire(sample);
   ASSERT_FALSE(back.ok());
   EXPECT_NE(back.status().message().find("host"), std::string::npos) << back.status().message();
+}
+
+TEST(CoordinatorStatusWire, TooManyOrUnnamedRejectionCountsAreRejectedNamingTheField) {
+  CoordinatorStatus s = sample_status();
+  s.rejected.assign(kMaxRejectionKinds + 1, RejectionCount{"batch_result", "late", 1});
+  {
+    const CoordinatorStatusView view(s);
+    auto back = from_wire(*view.sample());
+    ASSERT_FALSE(back.ok());
+    EXPECT_EQ(back.status().code(), Status::Code::kOverBudget);
+    EXPECT_NE(back.status().message().find("rejected: 257 counts"), std::string::npos) << back.status().message();
+  }
+  s.rejected = {{"batch_result", "late", 1}, {"", "late", 1}};
+  const CoordinatorStatusView view(s);
+  auto back = from_wire(*view.sample());
+  ASSERT_FALSE(back.ok());
+  EXPECT_NE(back.status().message().find("rejected[1]"), std::string::npos) << back.status().message();
 }
 
 }  // namespace

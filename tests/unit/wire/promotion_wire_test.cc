@@ -88,7 +88,7 @@ TEST(PromotionWire, RejectsTooManyCreaturesAndOversizedGenomes) {
     const PromotionEventView view(e);
     auto r = from_wire(*view.sample());
     ASSERT_FALSE(r.ok());
-    EXPECT_EQ(r.status().code(), Status::Code::kInvalidArgument);
+    EXPECT_EQ(r.status().code(), Status::Code::kOverBudget);
     EXPECT_NE(r.status().message().find("more than 1024"), std::string::npos) << r.status().message();
   }
   e.creatures.assign(1, PromotedCreature{1, 1.0, std::vector<std::uint8_t>(kMaxWireGenomeBytes + 1, 0)});

@@ -75,9 +75,14 @@ TEST(TextWire, EveryOtherMessageRefusesAStringThatIsNotUtf8) {
   }
   CoordinatorStatus c;
   c.host = "h";
-  mg_idl_CoordinatorStatus cs = to_wire(c);
+  c.rejected = {{"batch_result", "late", 1}};
+  const CoordinatorStatusView cview(c);
+  mg_idl_CoordinatorStatus cs = *cview.sample();
   cs.version = kBad;
   EXPECT_EQ(refusal(from_wire(cs)), "version: not UTF-8 (byte 4 of 6)");
+  cs = *cview.sample();
+  cs.rejected._buffer[0].kind = kBad;
+  EXPECT_EQ(refusal(from_wire(cs)), "rejected[0].kind: not UTF-8 (byte 4 of 6)");
 }
 
 }  // namespace

@@ -52,9 +52,15 @@ TEST(SubmissionDesk, RejectsABadTopologyWithItsPositionAndStoresNothing) {
   const SubmitReply r = d.submit("r1", bad, "/home/u/bad.toml");
   EXPECT_FALSE(r.accepted);
   EXPECT_EQ(r.message, "/home/u/bad.toml:10:14: grounds[0].population: must be an integer, got a string");
+  EXPECT_EQ(r.refusal, proto::Refusal::kInvalidTopology);
   EXPECT_EQ(d.experiments(), 0);
-  EXPECT_FALSE(d.desk.submit({"r2", "", "big.toml", std::string(kMaxTopologyBytes + 1, '#')}).accepted);
-  EXPECT_FALSE(d.submit("", topology("a", 1)).accepted);
+  const SubmitReply big = d.desk.submit({"r2", "", "big.toml", std::string(kMaxTopologyBytes + 1, '#')});
+  EXPECT_FALSE(big.accepted);
+  EXPECT_EQ(big.refusal, proto::Refusal::kOversized);
+  const SubmitReply nameless = d.submit("", topology("a", 1));
+  EXPECT_FALSE(nameless.accepted);
+  EXPECT_EQ(nameless.message, "request_id: empty");
+  EXPECT_EQ(nameless.refusal, proto::Refusal::kNoRequestId);
   EXPECT_EQ(d.experiments(), 0);
 }
 
@@ -88,9 +94,11 @@ TEST(SubmissionDesk, CancelsOneExperiment) {
   const CancelReply twice = d.desk.cancel({"c2", "tester", 1});
   EXPECT_FALSE(twice.accepted);
   EXPECT_EQ(twice.message, "experiment 1 has already ended (cancelled)");
+  EXPECT_FALSE(twice.refusal.has_value()) << "a well-formed request answered no is not a refused message";
   const CancelReply unknown = d.desk.cancel({"c3", "tester", 9});
   EXPECT_FALSE(unknown.accepted);
   EXPECT_NE(unknown.message.find("no experiment with id 9"), std::string::npos) << unknown.message;
+  EXPECT_EQ(unknown.refusal, proto::Refusal::kUnknownExperiment);
   ASSERT_TRUE(d.runner.run().is_ok());
   EXPECT_EQ(d.store->experiment(1)->status, ExperimentStage::kCancelled);
   EXPECT_EQ(d.store->experiment(2)->status, ExperimentStage::kFinished);

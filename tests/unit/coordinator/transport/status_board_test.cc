@@ -2,6 +2,7 @@
 // report holds after the messages the status topics carry.
 #include <gtest/gtest.h>
 
+#include "coordinator/status/status_text.h"
 #include "coordinator/transport/status_board.h"
 
 namespace mg::coordinator {
@@ -68,6 +69,43 @@ TEST(StatusBoard, ACoordinatorThatLeftIsForgotten) {
   EXPECT_EQ(b.report(kNow).coordinators[0].session, "00000000000000ab");
   b.coordinator_gone(0xab);
   EXPECT_TRUE(b.report(kNow).coordinators.empty());
+}
+
+TEST(StatusBoard, ACoordinatorsRejectedMessagesAreShownByKindInTextAndJson) {
+  StatusBoard b;
+  proto::CoordinatorStatus c;
+  c.session = 0xab;
+  c.host = "node0";
+  c.pid = 17;
+  c.rejected = {{"worker_status", "protocol", 2}, {"batch_result", "late", 5}, {"cancel", "unknown_experiment", 1}};
+  b.coordinator(c);
+  const StatusReport r = b.report(kNow);
+  const std::string text = status_text(r);
+  EXPECT_NE(text.find("messages rejected"), std::string::npos) << text;
+  // The coordinators table has the sum; the rejected table one line per kind.
+  EXPECT_NE(text.find("rejected messages"), std::string::npos) << text;
+  EXPECT_NE(text.find("  node0:17     off       -        0            0        0          0             8\n"),
+            std::string::npos) << text;
+  for (const char* line : {"node0:17     worker_status  protocol            2",
+                           "node0:17     batch_result   late                5",
+                           "node0:17     cancel         unknown_experiment  1"}) {
+    EXPECT_NE(text.find(line), std::string::npos) << line << "\n" << text;
+  }
+  const nlohmann::json j = status_json(r);
+  const nlohmann::json& rejected = j["coordinators"][0]["rejected"];
+  ASSERT_EQ(rejected.size(), 3u);
+  EXPECT_EQ(rejected[1], (nlohmann::json{{"message", "batch_result"}, {"kind", "late"}, {"count", 5}}));
+}
+
+TEST(StatusBoard, ACoordinatorWithoutRejectionsHasNoRejectedTable) {
+  StatusBoard b;
+  proto::CoordinatorStatus c;
+  c.session = 0xab;
+  c.host = "node0";
+  b.coordinator(c);
+  const std::string text = status_text(b.report(kNow));
+  EXPECT_NE(text.find("messages rejected"), std::string::npos) << text;
+  EXPECT_EQ(text.find("rejected messages"), std::string::npos) << text;
 }
 
 }  // namespace
