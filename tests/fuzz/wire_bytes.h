@@ -178,7 +178,8 @@ static_assert(sizeof(mg_idl_BatchResult) == 96, "mg_idl_BatchResult changed: upd
 static_assert(sizeof(mg_idl_GroundStatus) == 80, "mg_idl_GroundStatus changed: update its visit()");
 static_assert(sizeof(mg_idl_PromotedCreature) == 40, "mg_idl_PromotedCreature changed: update its visit()");
 static_assert(sizeof(mg_idl_PromotionEvent) == 48, "mg_idl_PromotionEvent changed: update its visit()");
-static_assert(sizeof(mg_idl_CoordinatorStatus) == 136, "mg_idl_CoordinatorStatus changed: update its visit()");
+static_assert(sizeof(mg_idl_RejectionCount) == 24, "mg_idl_RejectionCount changed: update its visit()");
+static_assert(sizeof(mg_idl_CoordinatorStatus) == 160, "mg_idl_CoordinatorStatus changed: update its visit()");
 static_assert(sizeof(mg_idl_Submission) == 32, "mg_idl_Submission changed: update its visit()");
 static_assert(sizeof(mg_idl_SubmissionReply) == 56, "mg_idl_SubmissionReply changed: update its visit()");
 static_assert(sizeof(mg_idl_CancelRequest) == 24, "mg_idl_CancelRequest changed: update its visit()");
