@@ -157,6 +157,12 @@ class Soak {
       case Fault::kRemoveWorker: {
         if (live_.size() < 2) add_worker();
         std::unique_ptr<Child> w = take_random_worker();
+        // A removal is of a worker that serves: one signalled before its
+        // start blocked SIGTERM (a few ms after exec, longer on a loaded
+        // machine) dies by the signal instead of draining.
+        EXPECT_TRUE(wait_for([&] { return !lines_with(w->err(), "serving with").empty() || !w->running(); },
+                             kStepTimeout))
+            << w->err();
         w->signal(SIGTERM);
         EXPECT_EQ(w->wait(kStopTimeout), std::optional<int>(0)) << w->err();
         gone_.push_back(std::move(w));
