@@ -120,7 +120,9 @@ TEST(HostileMessages, AreRefusedCountedByKindInStatusAndDashboardAndLoggedOncePe
   const dds::Entity owner(participant);
   const dds_entity_t results = matched_writer(participant, &mg_idl_BatchResult_desc, proto::kBatchResultTopic, Qos::kEvent);
   for (std::uint64_t id = 1; id <= 3; ++id) {
-    const proto::wire::BatchResultView v(stray_result(id));
+    // The view points into the result's strings: the result outlives it.
+    const proto::BatchResult stray = stray_result(id);
+    const proto::wire::BatchResultView v(stray);
     ASSERT_EQ(dds_write(results, v.sample()), DDS_RETCODE_OK);
   }
   proto::BatchResult newer = stray_result(4);
