@@ -4,7 +4,8 @@
 //
 // Writing: a *View builds a DDS sample that points into a plain message
 // (strings, genome bytes and sequences are not copied). REQUIRES: the
-// message outlives the view and is not changed while the view is used.
+// message outlives the view and is not changed while the view is used (a
+// view of a temporary does not compile).
 //
 // Reading: from_wire() copies a received sample into a plain message and
 // checks what a sender could get wrong: the protocol version, enumeration
@@ -30,6 +31,7 @@ namespace mg::proto::wire {
 class WorkerStatusView {
  public:
   explicit WorkerStatusView(const WorkerStatus& status);
+  WorkerStatusView(const WorkerStatus&&) = delete;  // a view of a temporary would dangle
   WorkerStatusView(const WorkerStatusView&) = delete;
   WorkerStatusView& operator=(const WorkerStatusView&) = delete;
   const mg_idl_WorkerStatus* sample() const { return &sample_; }
@@ -41,6 +43,7 @@ class WorkerStatusView {
 class BatchView {
  public:
   explicit BatchView(const BatchAssignment& batch);
+  BatchView(const BatchAssignment&&) = delete;  // a view of a temporary would dangle
   BatchView(const BatchView&) = delete;
   BatchView& operator=(const BatchView&) = delete;
   const mg_idl_Batch* sample() const { return &sample_; }
@@ -54,6 +57,7 @@ class BatchView {
 class BatchResultView {
  public:
   explicit BatchResultView(const BatchResult& result);
+  BatchResultView(const BatchResult&&) = delete;  // a view of a temporary would dangle
   BatchResultView(const BatchResultView&) = delete;
   BatchResultView& operator=(const BatchResultView&) = delete;
   const mg_idl_BatchResult* sample() const { return &sample_; }
@@ -66,6 +70,7 @@ class BatchResultView {
 class GroundStatusView {
  public:
   explicit GroundStatusView(const GroundStatus& status);
+  GroundStatusView(const GroundStatus&&) = delete;  // a view of a temporary would dangle
   GroundStatusView(const GroundStatusView&) = delete;
   GroundStatusView& operator=(const GroundStatusView&) = delete;
   const mg_idl_GroundStatus* sample() const { return &sample_; }
@@ -77,6 +82,7 @@ class GroundStatusView {
 class PromotionEventView {
  public:
   explicit PromotionEventView(const PromotionEvent& event);
+  PromotionEventView(const PromotionEvent&&) = delete;  // a view of a temporary would dangle
   PromotionEventView(const PromotionEventView&) = delete;
   PromotionEventView& operator=(const PromotionEventView&) = delete;
   const mg_idl_PromotionEvent* sample() const { return &sample_; }
@@ -94,6 +100,7 @@ Result<GroundStatus> from_wire(const mg_idl_GroundStatus& sample);
 class CoordinatorStatusView {
  public:
   explicit CoordinatorStatusView(const CoordinatorStatus& status);
+  CoordinatorStatusView(const CoordinatorStatus&&) = delete;  // a view of a temporary would dangle
   CoordinatorStatusView(const CoordinatorStatusView&) = delete;
   CoordinatorStatusView& operator=(const CoordinatorStatusView&) = delete;
   const mg_idl_CoordinatorStatus* sample() const { return &sample_; }

@@ -118,7 +118,8 @@ Bytes result_message(const proto::BatchResult& r) {
 }
 
 void coordinator_seeds(const fs::path& dir) {
-  const Bytes status = message(Message::kWorkerStatus, *proto::wire::WorkerStatusView(fixture_worker_status()).sample());
+  const proto::WorkerStatus worker = fixture_worker_status();
+  const Bytes status = message(Message::kWorkerStatus, *proto::wire::WorkerStatusView(worker).sample());
   write(dir / "worker_status", status);
   CoordinatorFixture c;  // the batches the seeds answer
   const proto::BatchResult first = answer(c.transport.sent[0]);
