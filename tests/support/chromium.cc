@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <regex>
 #include <sstream>
 
 #include "tests/support/chromium.h"
@@ -88,6 +89,15 @@ std::string artifact_path(const std::string& name) {
 
 std::string file_url(const std::string& path) {
   return "file://" + std::filesystem::absolute(path).string();
+}
+
+std::vector<long> attr_values(const std::string& dom, const std::string& attr) {
+  std::vector<long> out;
+  const std::regex re(attr + "=\"(-?\\d+)\"");
+  for (auto it = std::sregex_iterator(dom.begin(), dom.end(), re); it != std::sregex_iterator(); ++it) {
+    out.push_back(std::stol((*it)[1]));
+  }
+  return out;
 }
 
 }  // namespace mg::testing

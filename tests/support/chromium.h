@@ -147,4 +147,8 @@ std::string artifact_path(const std::string& name);
 // "file://" + an absolute path.
 std::string file_url(const std::string& path);
 
+// Every integer value of the attribute `attr` in a DOM dump
+// (attr="123"), in document order: the page's test hooks.
+std::vector<long> attr_values(const std::string& dom, const std::string& attr);
+
 }  // namespace mg::testing

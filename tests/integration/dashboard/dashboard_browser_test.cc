@@ -12,7 +12,6 @@
 #include <signal.h>
 
 #include <fstream>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -42,16 +41,6 @@ std::string topology_text() {
                          {"vision", "\"svd\", \"sva\""},
                          {"follow", "population = 12\ntournaments = 24\nround_size = 2\neval_seconds = 2.0"},
                          {"light", "start_distance = 5.0, sensing_radius = 10.0"}});
-}
-
-// Every value of `attr` in the DOM, in document order.
-std::vector<long> attr_values(const std::string& dom, const std::string& attr) {
-  std::vector<long> out;
-  const std::regex re(attr + "=\"(-?\\d+)\"");
-  for (auto it = std::sregex_iterator(dom.begin(), dom.end(), re); it != std::sregex_iterator(); ++it) {
-    out.push_back(std::stol((*it)[1]));
-  }
-  return out;
 }
 
 // How long the experiment may take: a fault (a lost worker, a hung

@@ -13,7 +13,6 @@
 #include <httplib.h>
 
 #include <iostream>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -31,16 +30,6 @@ namespace mg::testing {
 namespace {
 
 using nlohmann::json;
-
-// Every value of `attr` in the DOM, in document order.
-std::vector<long> attr_values(const std::string& dom, const std::string& attr) {
-  std::vector<long> out;
-  const std::regex re(attr + "=\"(-?\\d+)\"");
-  for (auto it = std::sregex_iterator(dom.begin(), dom.end(), re); it != std::sregex_iterator(); ++it) {
-    out.push_back(std::stol((*it)[1]));
-  }
-  return out;
-}
 
 std::size_t occurrences(const std::string& text, const std::string& needle) {
   std::size_t n = 0;
