@@ -153,7 +153,6 @@ std::vector<proto::RejectionCount> CoordinatorService::rejections() const {
 Status CoordinatorService::tend() {
   if (workers_) MG_RETURN_IF_ERROR(workers_->check());
   if (runtime_) live_.update(runtime_->scheduler());
-  live_rejections_.update(rejections());
   if (submissions_) MG_RETURN_IF_ERROR(submissions_->serve(experiments_));
   if (transport_) MG_RETURN_IF_ERROR(publish_coordinator_status());
   return Status::ok();
@@ -187,6 +186,7 @@ Status CoordinatorService::publish_coordinator_status() {
     s.transport_problems = runtime_->transport_problems();
   }
   s.rejected = rejections();
+  live_rejections_.update(s.rejected);  // the dashboard's, at the same pace
   published_at_ = now;
   if (published_ && *published_ == s) return Status::ok();
   MG_RETURN_IF_ERROR(transport_->publish_coordinator_status(s));
